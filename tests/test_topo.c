@@ -1,0 +1,116 @@
+/* Half-edge structure: twins, CCW one-rings, boundary loops, components, and the rejection of
+ * non-manifold and inconsistently oriented input. */
+#include "testutil.h"
+
+#include "core/topo.h"
+
+/* Octahedron: 6 vertices, 8 faces, closed, outward. */
+static const uint32_t octa[] = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+
+static void test_octahedron_closed(void **state)
+{
+    (void)state;
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, octa, 8, 6, NULL));
+    assert_int_equal(t.edge_count, 12);
+    for (uint32_t h = 0; h < 24; h++) {
+        assert_int_not_equal(t.twin[h], SRM_NONE);
+        assert_int_equal(t.twin[t.twin[h]], h);
+        assert_int_equal(srm_he_src(&t, t.twin[h]), srm_he_dst(&t, h));
+    }
+    for (uint32_t v = 0; v < 6; v++) {
+        assert_int_equal(srm_topo_valence(&t, v), 4);
+        assert_false(srm_topo_is_boundary_vertex(&t, v));
+    }
+    /* vertex 4 (apex) has neighbours 0,2,1,3 around it; CCW seen from outside (+z) */
+    uint32_t ring[8];
+    assert_int_equal(srm_topo_ring(&t, 4, ring, 8), 4);
+    uint32_t i0 = 0;
+    while (ring[i0] != 0) i0++;
+    assert_int_equal(ring[(i0 + 1) % 4], 2);
+    assert_int_equal(ring[(i0 + 2) % 4], 1);
+    assert_int_equal(ring[(i0 + 3) % 4], 3);
+    uint32_t *ls, *he, nl;
+    SRM_ASSERT_OK(srm_topo_boundary_loops(&t, &ls, &he, &nl));
+    assert_int_equal(nl, 0);
+    srm_free(ls);
+    srm_free(he);
+    srm_topo_free(&t);
+}
+
+static void test_open_fan_boundary(void **state)
+{
+    (void)state;
+    /* square split into 4 triangles around centre 4: corners 0..3 CCW */
+    const uint32_t tri[] = {4, 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0};
+    const uint32_t open[] = {4, 0, 1, 4, 1, 2, 4, 2, 3}; /* one triangle removed */
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, tri, 4, 5, NULL));
+    assert_false(srm_topo_is_boundary_vertex(&t, 4));
+    assert_true(srm_topo_is_boundary_vertex(&t, 0));
+    assert_int_equal(srm_topo_valence(&t, 0), 3);
+    uint32_t *ls, *he, nl;
+    SRM_ASSERT_OK(srm_topo_boundary_loops(&t, &ls, &he, &nl));
+    assert_int_equal(nl, 1);
+    assert_int_equal(ls[1] - ls[0], 4);
+    for (uint32_t i = 0; i < 4; i++) /* consecutive boundary half-edges chain up */
+        assert_int_equal(srm_he_dst(&t, he[i]), srm_he_src(&t, he[(i + 1) % 4]));
+    srm_free(ls);
+    srm_free(he);
+    srm_topo_free(&t);
+
+    SRM_ASSERT_OK(srm_topo_build(&t, open, 3, 5, NULL));
+    assert_true(srm_topo_is_boundary_vertex(&t, 4));
+    uint32_t ring[8];
+    /* CCW from the boundary edge: 0, 1, 2, 3 */
+    assert_int_equal(srm_topo_ring(&t, 4, ring, 8), 4);
+    for (uint32_t i = 0; i < 4; i++) assert_int_equal(ring[i], i);
+    assert_int_equal(t.edge_count, 3 + 4 - 1 + 1);
+    srm_topo_free(&t);
+}
+
+static void test_components(void **state)
+{
+    (void)state;
+    const uint32_t tri[] = {0, 1, 2, 3, 4, 5, 1, 6, 2};
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, tri, 3, 7, NULL));
+    uint32_t *label, n;
+    SRM_ASSERT_OK(srm_topo_face_components(&t, &label, &n));
+    assert_int_equal(n, 2);
+    assert_int_equal(label[0], label[2]);
+    assert_int_not_equal(label[0], label[1]);
+    srm_free(label);
+    srm_topo_free(&t);
+}
+
+static void test_rejects_bad_topology(void **state)
+{
+    (void)state;
+    srm_topo t;
+    srm_error err;
+    const uint32_t nonmanifold[] = {0, 1, 2, 1, 0, 3, 0, 1, 4}; /* edge 0-1 in three faces */
+    assert_int_equal(srm_topo_build(&t, nonmanifold, 3, 5, &err), SRM_ERR_TOPOLOGY);
+    assert_non_null(strstr(err.message, "non-manifold edge"));
+    const uint32_t flipped[] = {0, 1, 2, 0, 1, 3}; /* both use 0→1 */
+    assert_int_equal(srm_topo_build(&t, flipped, 2, 4, &err), SRM_ERR_TOPOLOGY);
+    assert_non_null(strstr(err.message, "orientation"));
+    const uint32_t pinched[] = {0, 1, 2, 0, 3, 4}; /* two fans meet at vertex 0 */
+    assert_int_equal(srm_topo_build(&t, pinched, 2, 5, &err), SRM_ERR_TOPOLOGY);
+    assert_non_null(strstr(err.message, "pinched"));
+    const uint32_t out_of_range[] = {0, 1, 9};
+    assert_int_equal(srm_topo_build(&t, out_of_range, 1, 3, &err), SRM_ERR_INVALID);
+    const uint32_t repeated[] = {0, 1, 1};
+    assert_int_equal(srm_topo_build(&t, repeated, 1, 3, &err), SRM_ERR_TOPOLOGY);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_octahedron_closed),
+        cmocka_unit_test(test_open_fan_boundary),
+        cmocka_unit_test(test_components),
+        cmocka_unit_test(test_rejects_bad_topology),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,42 @@
+/* Shared helpers for the cmocka tests. */
+#ifndef SRM_TESTUTIL_H
+#define SRM_TESTUTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "srmesh.h"
+
+/* Directory of ../shared/models, or NULL when it does not exist (tests then skip). */
+const char *srm_test_models_dir(void);
+/* Full path of a model file in a static buffer, or NULL when the models folder or file is
+ * absent. */
+const char *srm_test_model_path(const char *name);
+/* A fresh temporary directory for this process (created once, removed at exit). */
+const char *srm_test_tmpdir(void);
+/* Path `tmpdir/name` in a static rotating buffer (8 slots). */
+const char *srm_test_tmpfile(const char *name);
+/* Writes `size` bytes to path; fails the test on error. */
+void srm_test_write_file(const char *path, const void *data, size_t size);
+/* Writes a NUL-terminated string to path. */
+void srm_test_write_text(const char *path, const char *text);
+
+#define SRM_ASSERT_OK(expr)                                                                        \
+    do {                                                                                           \
+        srm_status st_ = (expr);                                                                   \
+        if (st_ != SRM_OK) fail_msg("%s returned %s", #expr, srm_status_str(st_));                 \
+    } while (0)
+
+#define SRM_ASSERT_NEAR(a, b, tol)                                                                 \
+    do {                                                                                           \
+        double a_ = (a), b_ = (b), t_ = (tol);                                                     \
+        if (!(a_ - b_ <= t_ && b_ - a_ <= t_))                                                     \
+            fail_msg("%s = %.17g, expected %s = %.17g within %g", #a, a_, #b, b_, t_);             \
+    } while (0)
+
+#endif

@@ -1,0 +1,44 @@
+/* srmesh: command-line front end of libsrmesh. `srmesh <command> [options]`. */
+#include "cli.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const cli_command commands[] = {
+    /* CLI_COMMAND_TABLE */
+};
+static const size_t command_count = sizeof commands / sizeof commands[0];
+
+static void print_help(FILE *f)
+{
+    fprintf(f, "usage: srmesh <command> [options]\n"
+               "       srmesh <command> --help\n"
+               "       srmesh --version\n\n"
+               "Turns irregular triangle meshes into semi-regular meshes.\n\ncommands:\n");
+    for (size_t i = 0; i < command_count; i++)
+        fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\nExit codes: 0 success, 1 bad input or failure, 2 bad usage.\n");
+    /* CLI_HELP_MESH_ARGUMENT */
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        print_help(stderr);
+        return EXIT_USAGE;
+    }
+    const char *name = argv[1];
+    if (!strcmp(name, "--help") || !strcmp(name, "-h") || !strcmp(name, "help")) {
+        print_help(stdout);
+        return EXIT_OK;
+    }
+    if (!strcmp(name, "--version") || !strcmp(name, "-V")) {
+        printf("srmesh %s\n", SRM_VERSION_STRING);
+        return EXIT_OK;
+    }
+    for (size_t i = 0; i < command_count; i++)
+        if (!strcmp(name, commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "srmesh: unknown command '%s' (see 'srmesh --help')\n", name);
+    return EXIT_USAGE;
+}
