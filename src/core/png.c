@@ -18,9 +18,8 @@
 #define STBIW_REALLOC(p, newsz) srm_realloc_array(p, newsz, 1)
 #define STBIW_FREE(p) srm_free(p)
 #include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+/* No diagnostic pop: unused-function warnings for stb's static functions fire at the end of
+ * the translation unit. */
 
 static void write_chunk(void *context, void *data, int size)
 {
