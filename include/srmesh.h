@@ -93,6 +93,69 @@ srm_status srm_mesh_copy(srm_mesh *dst, const srm_mesh *src);
 
 /* SRM_SECTION_METRIC */
 
+/* ------------------------------------------------------------------------------------------ */
+/* Pictures: a small software rasterizer (z-buffer, Lambert headlight, wireframe, 2x2 SSAA)  */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum srm_render_color {
+    SRM_RENDER_SHADE = 0, /* light grey, shaded */
+    SRM_RENDER_VERTEX,    /* the mesh's per-vertex colours (mesh->colors, e.g. tile labels) */
+    SRM_RENDER_VALENCE,   /* valence: 6 (4 on the boundary) neutral grey; <=4 blue, 5 cyan,
+                           * 7 orange, >=8 red (boundary vertices count 2 more); with a legend */
+    SRM_RENDER_SCALAR     /* options.scalars per vertex through a colour map, with a colour bar */
+} srm_render_color;
+
+typedef enum srm_render_texture {
+    SRM_TEXTURE_NONE = 0,
+    SRM_TEXTURE_CHECKER /* checkerboard of mesh->texcoords (shows a parameterization) */
+} srm_render_texture;
+
+/* A picture's camera looks at the mesh from the direction (azimuth, elevation): azimuth 0,
+ * elevation 0 looks at the front (from +z, +y up); azimuth 90 from +x (the right side);
+ * elevation 90 from +y (the top). The projection is orthographic, fitted so that the mesh's
+ * bounding box (projected) fills SRM_RENDER_FILL of the smaller image side, centred. */
+#define SRM_RENDER_FILL 0.9
+
+typedef struct srm_render_options {
+    int width, height;         /* image size in pixels: 1024 x 1024 */
+    double azimuth, elevation; /* degrees: 0, 0 (front) */
+    int grid;                  /* 0; 1: four views (front, right, top, iso) in a 2x2 grid */
+    int flat;                  /* 0: smooth shading (vertex normals); 1: flat (face normals) */
+    int wireframe;             /* 0; 1: draw the mesh's edges */
+    double line_width;         /* width of drawn edges in pixels: 1.0 */
+    srm_render_color color;    /* SRM_RENDER_SHADE */
+    const double *scalars;     /* SRM_RENDER_SCALAR: one value per vertex (NULL otherwise) */
+    double scalar_min, scalar_max; /* colour-map range; both 0 (default): min(0, smallest) to
+                                    * the largest value */
+    const char *scalar_label;  /* colour-bar title, e.g. "distance": NULL (none) */
+    srm_render_texture texture; /* SRM_TEXTURE_NONE */
+    double checker_scale;      /* checker squares per unit of texture coordinate: 8 */
+    const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture */
+    double overlay_bias;       /* depth tolerance of overlay edges, relative to the bounding-box
+                                * diagonal (coarse edges cut under the surface): 0.01 */
+    int supersample;           /* samples per pixel side, 1..4: 2 (4 samples per pixel) */
+    int legend;                /* 1: draw the colour mode's legend or colour bar, if any */
+} srm_render_options;
+void srm_render_options_default(srm_render_options *opt);
+
+/* Named views: "front", "back", "left", "right", "top", "bottom", "iso". Returns false for
+ * any other name. */
+int srm_render_view_angles(const char *name, double *azimuth, double *elevation);
+
+typedef struct srm_image {
+    int width, height;
+    uint8_t *rgb; /* 3 bytes per pixel, rows top to bottom */
+} srm_image;
+void srm_image_free(srm_image *image);
+
+/* Renders the mesh (white background) into a new image. Fails with SRM_ERR_INVALID on bad
+ * options, out-of-range indices, non-finite positions, or a colour mode / texture whose data
+ * the mesh lacks (colors, texcoords, scalars). Deterministic whatever the thread count. */
+srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_image *image,
+                      srm_error *err);
+/* Writes the image as PNG (atomically: a temporary file renamed into place). */
+srm_status srm_image_write_png(const srm_image *image, const char *path, srm_error *err);
+
 /* SRM_SECTION_RENDER */
 
 /* SRM_SECTION_REMESH */

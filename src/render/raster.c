@@ -1,0 +1,183 @@
+/* Z-buffer rasterization of srm_render: triangles by edge functions at sample centres, and
+ * constant-width edges (capsules around each segment) with a depth test that lets a face's
+ * own edges win over the face. */
+#include "render/render.h"
+
+#include <math.h>
+
+srm_status srm_samples_init(srm_samples *s, int width, int height, srm_error *err)
+{
+    size_t n = (size_t)width * (size_t)height;
+    s->width = width;
+    s->height = height;
+    s->depth = srm_alloc_array(n, sizeof *s->depth);
+    s->face = srm_alloc_array(n, sizeof *s->face);
+    s->wire = srm_calloc(n, 1);
+    if (!s->depth || !s->face || !s->wire) {
+        srm_samples_free(s);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory for a %d x %d sample buffer", width,
+                        height);
+    }
+    for (size_t i = 0; i < n; i++) {
+        s->depth[i] = -INFINITY;
+        s->face[i] = SRM_NONE;
+    }
+    return SRM_OK;
+}
+
+void srm_samples_free(srm_samples *s)
+{
+    srm_free(s->depth);
+    srm_free(s->face);
+    srm_free(s->wire);
+    s->depth = NULL;
+    s->face = NULL;
+    s->wire = NULL;
+}
+
+/* Index range of sample centres (i + 0.5) inside [lo, hi], clamped to [0, limit). */
+static int span(double lo, double hi, int limit, int *first, int *last)
+{
+    double a = ceil(lo - 0.5), b = floor(hi - 0.5);
+    if (a < 0) a = 0;
+    if (b > limit - 1) b = limit - 1;
+    if (!(a <= b)) return 0;
+    *first = (int)a;
+    *last = (int)b;
+    return 1;
+}
+
+static double edge_fn(const double *a, const double *b, double x, double y)
+{
+    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+}
+
+static void raster_face(srm_samples *s, const double *a, const double *b, const double *c,
+                        uint32_t f, int row0, int row1)
+{
+    double area = edge_fn(a, b, c[0], c[1]);
+    if (area == 0 || !isfinite(area)) return;
+    if (area < 0) { /* either orientation: lighting is two-sided */
+        const double *t = b;
+        b = c;
+        c = t;
+        area = -area;
+    }
+    int x0, x1, y0, y1;
+    if (!span(fmin(a[0], fmin(b[0], c[0])), fmax(a[0], fmax(b[0], c[0])), s->width, &x0, &x1))
+        return;
+    if (!span(fmax(fmin(a[1], fmin(b[1], c[1])), row0), fmin(fmax(a[1], fmax(b[1], c[1])), row1),
+              s->height, &y0, &y1))
+        return;
+    if (y0 < row0) y0 = row0;
+    if (y1 > row1 - 1) y1 = row1 - 1;
+    double inv = 1.0 / area;
+    for (int y = y0; y <= y1; y++) {
+        double py = y + 0.5;
+        size_t row = (size_t)y * (size_t)s->width;
+        for (int x = x0; x <= x1; x++) {
+            double px = x + 0.5;
+            double w0 = edge_fn(b, c, px, py), w1 = edge_fn(c, a, px, py);
+            double w2 = edge_fn(a, b, px, py);
+            if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+            float z = (float)((w0 * a[2] + w1 * b[2] + w2 * c[2]) * inv);
+            if (z > s->depth[row + (size_t)x]) {
+                s->depth[row + (size_t)x] = z;
+                s->face[row + (size_t)x] = f;
+            }
+        }
+    }
+}
+
+void srm_raster_faces(srm_samples *s, const double *screen, const uint32_t *triangles,
+                      size_t face_count, int row0, int row1)
+{
+    for (size_t f = 0; f < face_count; f++) {
+        const uint32_t *t = triangles + 3 * f;
+        const double *a = screen + 3 * (size_t)t[0], *b = screen + 3 * (size_t)t[1];
+        const double *c = screen + 3 * (size_t)t[2];
+        /* cheap reject of faces outside the band before the full setup */
+        double ymin = fmin(a[1], fmin(b[1], c[1])), ymax = fmax(a[1], fmax(b[1], c[1]));
+        if (ymax < row0 || ymin > row1) continue;
+        raster_face(s, a, b, c, (uint32_t)f, row0, row1);
+    }
+}
+
+typedef struct edge_job {
+    srm_samples *s;
+    double half_width, bias;
+    uint32_t face; /* SRM_NONE: no face-id test */
+    uint8_t mark;
+    int row0, row1;
+} edge_job;
+
+static void mark_sample(const edge_job *job, int x, int y, const double *p, const double *q,
+                        double len2)
+{
+    double px = x + 0.5 - p[0], py = y + 0.5 - p[1];
+    double dx = q[0] - p[0], dy = q[1] - p[1];
+    double t = len2 > 0 ? (px * dx + py * dy) / len2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double ex = px - t * dx, ey = py - t * dy;
+    if (ex * ex + ey * ey > job->half_width * job->half_width) return;
+    size_t i = (size_t)y * (size_t)job->s->width + (size_t)x;
+    double z = p[2] + t * (q[2] - p[2]);
+    uint32_t f = job->s->face[i];
+    if (f == SRM_NONE || (job->face != SRM_NONE && f == job->face) ||
+        z + job->bias >= job->s->depth[i])
+        job->s->wire[i] = job->mark;
+}
+
+/* Visits, column by column along the segment's major axis, the samples that can lie within
+ * half_width of it: the capsule's cross-section is at most half_width * (len/|major| + 1). */
+static void raster_segment(const edge_job *job, const double *p, const double *q)
+{
+    double dx = q[0] - p[0], dy = q[1] - p[1], len2 = dx * dx + dy * dy, hw = job->half_width;
+    int along_x = fabs(dx) >= fabs(dy);
+    double major = along_x ? dx : dy;
+    int first, last;
+    int limit = along_x ? job->s->width : job->row1;
+    double lo = fmin(along_x ? p[0] : p[1], along_x ? q[0] : q[1]) - hw;
+    double hi = fmax(along_x ? p[0] : p[1], along_x ? q[0] : q[1]) + hw;
+    if (!along_x) lo = fmax(lo, job->row0);
+    if (!span(lo, hi, limit, &first, &last)) return;
+    double len = sqrt(len2);
+    double reach = fabs(major) > 0 ? hw * (len / fabs(major) + 1.0) + 1.0 : hw + 1.0;
+    for (int i = first; i <= last; i++) {
+        double c = i + 0.5;
+        double t = fabs(major) > 0 ? (c - (along_x ? p[0] : p[1])) / major : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        double m = along_x ? p[1] + t * dy : p[0] + t * dx;
+        int j0, j1;
+        double mlo = m - reach, mhi = m + reach;
+        if (along_x) {
+            mlo = fmax(mlo, job->row0);
+            mhi = fmin(mhi, job->row1);
+        }
+        if (!span(mlo, mhi, along_x ? job->row1 : job->s->width, &j0, &j1)) continue;
+        for (int j = j0; j <= j1; j++) {
+            if (along_x) {
+                if (j >= job->row0) mark_sample(job, i, j, p, q, len2);
+            } else {
+                mark_sample(job, j, i, p, q, len2);
+            }
+        }
+    }
+}
+
+void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *triangles,
+                      size_t face_count, double half_width, double bias, int use_face_ids,
+                      uint8_t mark, int row0, int row1)
+{
+    edge_job job = {s, half_width, bias, SRM_NONE, mark, row0, row1};
+    for (size_t f = 0; f < face_count; f++) {
+        const uint32_t *t = triangles + 3 * f;
+        const double *v[3] = {screen + 3 * (size_t)t[0], screen + 3 * (size_t)t[1],
+                              screen + 3 * (size_t)t[2]};
+        double ymin = fmin(v[0][1], fmin(v[1][1], v[2][1])) - half_width;
+        double ymax = fmax(v[0][1], fmax(v[1][1], v[2][1])) + half_width;
+        if (ymax < row0 || ymin > row1) continue;
+        job.face = use_face_ids ? (uint32_t)f : SRM_NONE;
+        for (int k = 0; k < 3; k++) raster_segment(&job, v[k], v[(k + 1) % 3]);
+    }
+}

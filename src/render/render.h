@@ -1,0 +1,107 @@
+/* Internal pieces of the software rasterizer behind srm_render (include/srmesh.h): camera
+ * fitting, z-buffer rasterization of triangles and depth-tested edges into a supersampled
+ * buffer, per-sample shading and the colour maps and legends. */
+#ifndef SRM_RENDER_H
+#define SRM_RENDER_H
+
+#include "core/core.h"
+
+/* ---- camera (camera.c) ---------------------------------------------------------------- */
+
+/* An orthographic view. Screen coordinates are in samples (x right, y down); depth is the
+ * distance along `dir` (towards the camera), so larger depth is nearer. */
+typedef struct srm_view {
+    double right[3], up[3], dir[3];
+    double light[3];        /* headlight: towards the camera, slightly from the upper left */
+    double scale;           /* samples per model unit */
+    double center_r, center_u; /* projected centre of the bounding box */
+    double half_w, half_h;  /* viewport centre in samples */
+} srm_view;
+
+/* Sets up the view from (azimuth, elevation) in degrees, fitted to the box [lo, hi] in a
+ * viewport of width x height samples. */
+void srm_view_setup(srm_view *view, double azimuth, double elevation, const double lo[3],
+                    const double hi[3], int width, int height);
+/* Projects p to (x, y, depth). */
+void srm_view_project(const srm_view *view, const double p[3], double out[3]);
+
+/* ---- sample buffer and rasterization (raster.c) ---------------------------------------- */
+
+enum { SRM_WIRE_NONE = 0, SRM_WIRE_MESH = 1, SRM_WIRE_OVERLAY = 2 };
+
+typedef struct srm_samples {
+    int width, height; /* in samples */
+    float *depth;      /* -INFINITY where nothing was drawn */
+    uint32_t *face;    /* SRM_NONE where nothing was drawn */
+    uint8_t *wire;     /* SRM_WIRE_* of the edge drawn over each sample */
+} srm_samples;
+
+srm_status srm_samples_init(srm_samples *s, int width, int height, srm_error *err);
+void srm_samples_free(srm_samples *s);
+
+/* Draws the faces into the z-buffer, restricted to sample rows [row0, row1) (one band per
+ * thread: every band sees the faces in index order, so the result does not depend on the
+ * banding). `screen` holds projected (x, y, depth) per vertex. Nearest face wins; on equal
+ * depth the first face. Zero-area faces are skipped. */
+void srm_raster_faces(srm_samples *s, const double *screen, const uint32_t *triangles,
+                      size_t face_count, int row0, int row1);
+
+/* Marks the samples within half_width of each face's edges with `mark` where the edge is
+ * visible: the sample shows the edge's own face (when use_face_ids), shows nothing, or the
+ * edge is at most `bias` behind the sample's depth. Rows [row0, row1) only. */
+void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *triangles,
+                      size_t face_count, double half_width, double bias, int use_face_ids,
+                      uint8_t mark, int row0, int row1);
+
+/* ---- colours (colormap.c) -------------------------------------------------------------- */
+
+/* The neutral surface colour of SRM_RENDER_SHADE (and of regular vertices by valence). */
+extern const float srm_render_neutral[3];
+
+/* Colour of a vertex of the given valence (boundary: 1 when on the boundary, where the
+ * regular valence is 4 instead of 6). */
+void srm_valence_color(uint32_t valence, int boundary, float rgb[3]);
+/* Legend entries of the valence colours: count, and for entry i its label and colour. */
+int srm_valence_legend_count(void);
+const char *srm_valence_legend_entry(int i, float rgb[3]);
+
+/* Valence (number of distinct neighbours) and boundary flag (1 when on an edge used by one
+ * face) of every vertex. */
+srm_status srm_vertex_valence(const uint32_t *triangles, size_t face_count, size_t vertex_count,
+                              uint32_t *valence, uint8_t *boundary, srm_error *err);
+
+/* The colour map of SRM_RENDER_SCALAR for t in [0, 1] (clamped): dark blue - teal - yellow
+ * (viridis-like, readable in grey). */
+void srm_colormap(double t, float rgb[3]);
+
+/* ---- shading (shade.c) ----------------------------------------------------------------- */
+
+typedef struct srm_shade_ctx {
+    const srm_mesh *mesh;
+    const srm_view *view;
+    const double *screen;       /* projected vertices */
+    const double *normals;      /* 3 per vertex (smooth shading), NULL for flat */
+    const float *vertex_rgb;    /* 3 per vertex base colours, NULL in scalar mode */
+    const double *scalars;      /* scalar mode */
+    double scalar_min, scalar_max;
+    int checker;                /* texture checker on mesh->texcoords */
+    double checker_scale;
+    const srm_samples *samples;
+    int supersample;
+} srm_shade_ctx;
+
+/* Resolves output pixel rows [row0, row1) of the view (each pixel the mean of its
+ * supersample x supersample shaded samples) into the image region whose top-left pixel is
+ * `dst` (image row stride `stride` bytes). */
+void srm_shade_rows(const srm_shade_ctx *ctx, uint8_t *dst, size_t stride, int pixel_width,
+                    int row0, int row1);
+
+/* ---- legends (legend.c) ---------------------------------------------------------------- */
+
+/* Width in pixels of the legend panel at the image's right side (0: no legend). */
+int srm_legend_width(const srm_render_options *opt, double scalar_min, double scalar_max);
+/* Draws the legend into the panel (the rightmost `panel_width` columns). */
+void srm_legend_draw(uint8_t *rgb, int width, int height, int panel_width,
+                     const srm_render_options *opt, double scalar_min, double scalar_max);
+
+#endif
