@@ -87,6 +87,63 @@ void srm_mesh_free(srm_mesh *mesh);
 /* Deep copy (including optional arrays). */
 srm_status srm_mesh_copy(srm_mesh *dst, const srm_mesh *src);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Reading and writing mesh files (OBJ, OFF, PLY, STL)                                        */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum srm_format {
+    SRM_FORMAT_AUTO = 0, /* from the extension when reading a path, else from the content */
+    SRM_FORMAT_OBJ,
+    SRM_FORMAT_OFF,
+    SRM_FORMAT_PLY,
+    SRM_FORMAT_STL
+} srm_format;
+
+/* The format named by a path's extension (.obj .off .ply .stl, case-insensitive); AUTO when
+ * the extension is none of these. */
+srm_format srm_format_from_path(const char *path);
+/* "obj", "off", "ply", "stl" or "auto". */
+const char *srm_format_name(srm_format format);
+
+/* What a reader did besides parsing. Readers keep unreferenced vertices and degenerate or
+ * duplicate faces as they are (see validation and cleaning); only STL positions are welded. */
+typedef struct srm_read_report {
+    size_t polygons_triangulated; /* faces with more than 3 corners, fan-triangulated */
+    size_t welded_vertices;       /* STL: corners merged into an existing vertex by exact position */
+    int has_texcoords;            /* mesh->texcoords was filled */
+    int has_colors;               /* mesh->colors was filled */
+    srm_format format;            /* the format that was read */
+    int binary;                   /* 1 for binary PLY/STL */
+    size_t bytes;                 /* size of the input */
+    size_t texcoords_dropped;     /* OBJ: vertices whose corners use different vt (texture seams),
+                                   * or vt on some corners only; texcoords are then not read */
+} srm_read_report;
+
+/* Reads a mesh file whose format is given by its extension (by its content when the extension
+ * is unknown). OBJ/OFF/PLY polygons are fan-triangulated. On failure the mesh is empty and err
+ * names the file, the line (text) or byte offset (binary) and the problem. */
+srm_status srm_read_mesh(const char *path, srm_mesh *mesh, srm_read_report *report /*nullable*/,
+                         srm_error *err);
+/* The same from memory; `format` AUTO detects it from the content; `name` is used in messages. */
+srm_status srm_read_mesh_memory(const void *data, size_t size, srm_format format, const char *name,
+                                srm_mesh *mesh, srm_read_report *report, srm_error *err);
+
+typedef struct srm_write_options {
+    int ascii; /* PLY: 0 = binary little endian (default), 1 = ascii. OBJ/OFF are always ASCII,
+                * STL always binary. */
+} srm_write_options;
+void srm_write_options_default(srm_write_options *opt);
+/* Writes in the format named by the path's extension, through a temporary file renamed into
+ * place: a failure never leaves a partial file nor damages an existing one. ASCII numbers are
+ * written with the fewest digits that read back exactly. Texcoords and colors are written when
+ * present (OBJ vt and "v x y z r g b"; OFF as STOFF/COFF; PLY s/t and red/green/blue);
+ * STL stores float32 positions. */
+srm_status srm_write_mesh(const char *path, const srm_mesh *mesh, const srm_write_options *opt /*nullable*/,
+                          srm_error *err);
+/* A file path, or a built-in model spec starting with '@' (then calls srm_procedural). */
+srm_status srm_load_mesh(const char *spec, srm_mesh *mesh, srm_read_report *report /*nullable*/,
+                         srm_error *err);
+
 /* SRM_SECTION_IO */
 
 /* SRM_SECTION_TOPOLOGY */
