@@ -146,7 +146,228 @@ srm_status srm_load_mesh(const char *spec, srm_mesh *mesh, srm_read_report *repo
 
 /* SRM_SECTION_IO */
 
+/* ------------------------------------------------------------------------------------------ */
+/* Built-in models, validation and cleaning                                                   */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Built-in models: "@icosphere", "@icosphere:4", "@torus", "@genus:3", "@disk", "@cylinder",
+ * "@bumpy", ... Parameters follow a ':' separated by ','; an empty or missing one takes its
+ * default (srm_procedural_help lists them). Every model is manifold, free of degenerate
+ * triangles and wound counter-clockwise seen from outside (the disk faces +z). Bad names or
+ * parameters give SRM_ERR_INVALID with a message; on failure the mesh is empty. */
+srm_status srm_procedural(const char *spec, srm_mesh *mesh, srm_error *err);
+/* Multi-line list of the specs with their parameters and defaults (static text). */
+const char *srm_procedural_help(void);
+
+typedef enum srm_orientation {
+    SRM_ORIENTATION_OPEN = 0, /* the mesh has boundary or non-manifold edges: not decided */
+    SRM_ORIENTATION_OUT,      /* closed, consistently oriented, positive signed volume */
+    SRM_ORIENTATION_IN,       /* closed, consistently oriented, negative signed volume */
+    SRM_ORIENTATION_UNKNOWN   /* closed but inconsistently oriented, or zero volume */
+} srm_orientation;
+/* "open", "out", "in", "unknown". */
+const char *srm_orientation_str(srm_orientation orientation);
+
+/* One connected component (faces connected through shared vertices). */
+typedef struct srm_component_report {
+    size_t vertex_count; /* vertices used by the component's faces */
+    size_t face_count;
+    size_t edge_count;
+    size_t boundary_loop_count;
+    long euler;         /* V - E + F of the component */
+    int genus_defined;  /* 1 when the component is manifold and consistently oriented */
+    long genus;         /* (2 - euler - boundary_loops) / 2 when genus_defined, else -1 */
+    double signed_volume;
+} srm_component_report;
+
+/* Everything `srmesh info` prints. Filled by srm_mesh_analyze for any triangle soup.
+ * Definitions:
+ * - "proper" faces have three distinct in-range vertex indices; the topology (edges, fans,
+ *   components, boundary loops, euler) is that of the proper faces. Faces with an index out of
+ *   range are counted in invalid_faces and otherwise ignored.
+ * - a face is degenerate when it repeats a vertex index or its area is zero up to the relative
+ *   tolerance SRM_DEGENERATE_TOLERANCE: |(b-a) x (c-a)| <= tol * (longest edge)^2, i.e. its
+ *   height is below tol times its longest edge. Faces with a non-finite corner are not tested.
+ * - duplicate faces use the same vertex set as an earlier face (whatever the order); each copy
+ *   after the first counts once.
+ * - an edge with more than 2 faces is non-manifold; an edge with 2 faces that both run it in
+ *   the same direction is inconsistently oriented.
+ * - a vertex is non-manifold (pinched) when its faces, linked through the edges they share
+ *   around it, form more than one fan (e.g. two cones touching at their apex, or two boundary
+ *   fans at one vertex).
+ * - boundary loops are the connected chains of edges that have exactly one face.
+ * - euler = used vertices - edges + proper faces; genus is only defined for a single component
+ *   that is manifold and consistently oriented (then (2 - euler - boundary_loops) / 2). */
+#define SRM_DEGENERATE_TOLERANCE 1e-12
+typedef struct srm_mesh_report {
+    size_t vertex_count;
+    size_t used_vertex_count;
+    size_t face_count;
+    size_t edge_count;          /* unique undirected edges of the proper faces */
+    size_t boundary_edge_count; /* edges with exactly one face */
+    size_t non_manifold_edge_count;
+    size_t non_manifold_vertex_count;
+    size_t inconsistent_edge_count;
+    size_t degenerate_face_count;      /* repeated index or zero area */
+    size_t repeated_index_face_count;  /* the part of degenerate_face_count that repeats an index */
+    size_t duplicate_face_count;
+    size_t unreferenced_vertex_count;
+    size_t nonfinite_vertex_count;     /* a NaN or infinite coordinate (any vertex) */
+    size_t invalid_face_count;         /* an index >= vertex_count */
+    size_t coincident_vertex_count;    /* finite vertices sharing their exact position with another */
+    size_t component_count;
+    size_t boundary_loop_count;
+    long euler;
+    int manifold;    /* 1: no non-manifold edge or vertex, no invalid face */
+    int oriented;    /* 1: no inconsistently oriented edge */
+    int closed;      /* 1: no boundary edge (and at least one face) */
+    int genus_defined;
+    long genus;      /* see above; -1 when not defined */
+    srm_component_report *components; /* component_count entries, largest (by faces) first */
+    double signed_volume; /* sum over proper faces with finite corners; meaningful when closed */
+    srm_orientation orientation;
+    double bbox_min[3], bbox_max[3]; /* over finite used vertices (all zero when none) */
+    double bbox_diagonal;
+    double mean_edge_length;         /* over edges with finite ends */
+    /* One example of each defect, for messages (SRM_NONE = UINT32_MAX when there is none). */
+    uint32_t example_non_manifold_edge[2];
+    uint32_t example_inconsistent_edge[2];
+    uint32_t example_non_manifold_vertex;
+    uint32_t example_degenerate_face;
+    uint32_t example_duplicate_face;    /* the later copy */
+    uint32_t example_unreferenced_vertex;
+    uint32_t example_nonfinite_vertex;
+    uint32_t example_invalid_face;
+} srm_mesh_report;
+
+/* Analyzes any triangle soup in O(n) (expected; per-vertex sorts are of a vertex's own edges)
+ * without requiring it to be manifold. On failure (out of memory, more than 2^32-2 vertices or
+ * faces) the report is zeroed. Free with srm_mesh_report_free. */
+srm_status srm_mesh_analyze(const srm_mesh *mesh, srm_mesh_report *report, srm_error *err);
+void srm_mesh_report_free(srm_mesh_report *report);
+
+typedef struct srm_clean_options {
+    int weld_coincident_vertices;   /* 0: merge vertices with exactly equal positions */
+    int drop_degenerate_faces;      /* 0: remove faces with a repeated index or zero area */
+    int drop_duplicate_faces;       /* 1: remove later copies of a face's vertex set */
+    int drop_unreferenced_vertices; /* 1: remove vertices no face uses (texcoords/colors follow) */
+    int orient_outward;             /* 1: flip every face of a closed, manifold, consistently
+                                     * oriented mesh whose signed volume is negative */
+} srm_clean_options;
+void srm_clean_options_default(srm_clean_options *opt);
+
+typedef struct srm_clean_report {
+    size_t welded_vertices;            /* vertices merged into another one */
+    size_t removed_degenerate_faces;
+    size_t removed_duplicate_faces;
+    size_t removed_unreferenced_vertices;
+    int flipped;                       /* 1 when the faces were flipped to face outward */
+    double signed_volume_before;
+    double signed_volume_after;
+} srm_clean_report;
+
+/* Cleans the mesh in place, in the order weld, degenerate, duplicate, unreferenced, orient.
+ * Fails with SRM_ERR_INVALID when a face index is out of range (nothing is changed then).
+ * The remaining faces and vertices keep their relative order. */
+srm_status srm_mesh_clean(srm_mesh *mesh, const srm_clean_options *opt /*nullable: defaults*/,
+                          srm_clean_report *report /*nullable*/, srm_error *err);
+
 /* SRM_SECTION_TOPOLOGY */
+
+/* ------------------------------------------------------------------------------------------ */
+/* Surface distance and mesh quality (DESIGN.md §7)                                           */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Metro-style sampled surface distance (Cignoni et al. 1998). Each mesh is sampled at its used
+ * vertices, along its edges (stratified by length) and over its faces (stratified by area,
+ * uniform inside each face); every sample's distance to the other surface is exact (closest
+ * point through a BVH). The sample of index k depends only on the seed and k, and the sums are
+ * reduced in a fixed order, so the result is bit-identical for any thread count. */
+typedef struct srm_distance_options {
+    size_t samples; /* samples per direction; 0 = 10 x the larger face count (default 0) */
+    uint64_t seed;  /* sampling seed (default 1) */
+    int threads;    /* OpenMP threads; 0 = the OpenMP default (default 0) */
+} srm_distance_options;
+void srm_distance_options_default(srm_distance_options *opt);
+
+typedef struct srm_distance_stats {
+    double max;     /* largest sample distance (the one-sided Hausdorff distance) */
+    double mean;    /* mean sample distance */
+    double rms;     /* root mean square sample distance */
+    double max_rel, mean_rel, rms_rel; /* the same divided by the diagonal `diag` */
+    double psnr;    /* 20 log10(diag / rms) in dB; INFINITY when rms == 0 */
+    size_t samples; /* number of samples */
+} srm_distance_stats;
+
+typedef struct srm_distance_result {
+    double diag;                 /* bounding-box diagonal of A's used vertices */
+    srm_distance_stats forward;  /* samples on A, distances to B */
+    srm_distance_stats backward; /* samples on B, distances to A */
+    srm_distance_stats both;     /* two-sided: max of the maxima, the larger mean and the
+                                  * larger rms (psnr from that rms), samples of both */
+    double seconds;              /* wall time of the computation */
+} srm_distance_result;
+
+/* Two-sided distance between A and B (relative values use A's diagonal). opt may be NULL
+ * (defaults). Fails with SRM_ERR_INVALID when a mesh has no faces of positive area, an index
+ * out of range or a non-finite used coordinate. */
+srm_status srm_mesh_distance(const srm_mesh *a, const srm_mesh *b, const srm_distance_options *opt,
+                             srm_distance_result *result, srm_error *err);
+/* One direction only: samples on `from`, distances to `to`; relative values use `diag`. */
+srm_status srm_mesh_distance_one_sided(const srm_mesh *from, const srm_mesh *to,
+                                       const srm_distance_options *opt, double diag,
+                                       srm_distance_stats *stats, srm_error *err);
+/* Exact distance from every vertex of `from` to the surface `to` (dist: from->vertex_count
+ * entries, unused vertices included), e.g. to colour a render by error. threads as above. */
+srm_status srm_vertex_distances(const srm_mesh *from, const srm_mesh *to, int threads,
+                                double *dist, srm_error *err);
+
+/* Output triangles whose normal disagrees with the input surface (DESIGN.md §7): for every
+ * face of `output` with positive area, the input face closest to its centroid is found and the
+ * face counts as flipped when the two unit normals have a negative dot product. Degenerate
+ * faces on either side are never counted. flags (nullable, output->face_count entries) gets 1
+ * for flipped faces, else 0. Near sharp creases the closest input face may lie on the other
+ * side of the crease: count flips on smooth regions, or read small numbers with care. */
+srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input, int threads,
+                                   size_t *flipped, uint8_t *flags, srm_error *err);
+
+#define SRM_HISTOGRAM_BINS 20
+/* Bin i counts the values in [lo + i w, lo + (i+1) w), w = (hi - lo) / SRM_HISTOGRAM_BINS;
+ * values below lo go to bin 0, values at or above hi to the last bin. */
+typedef struct srm_histogram {
+    double lo, hi;
+    size_t count[SRM_HISTOGRAM_BINS];
+} srm_histogram;
+
+typedef struct srm_value_stats {
+    size_t count;                   /* number of values (0: the rest is 0) */
+    double min, median, mean, max;  /* median: the lower middle value for even counts */
+    srm_histogram hist;
+} srm_value_stats;
+
+/* Triangle and vertex quality of a triangle soup (no manifoldness needed). Valence is the
+ * number of distinct neighbours through edges; a boundary vertex is one on an edge with
+ * exactly one face (its regular valence is 4, an interior vertex's is 6). */
+typedef struct srm_quality_result {
+    size_t faces, vertices;      /* faces, used vertices */
+    size_t interior_vertices, boundary_vertices;
+    size_t degenerate_faces;     /* repeated index or zero area (SRM_DEGENERATE_TOLERANCE) */
+    srm_value_stats roundness;   /* per non-degenerate face: 2 inradius / circumradius (1 for
+                                  * an equilateral triangle); histogram over [0, 1] */
+    srm_value_stats area;        /* per face: area / mean face area; histogram over [0, 4] */
+    srm_value_stats valence;          /* all used vertices; histogram bin i = valence i, the
+                                       * last bin holds valence >= 19 */
+    srm_value_stats valence_interior; /* interior vertices only (same bins) */
+    srm_value_stats valence_boundary; /* boundary vertices only (same bins) */
+    double regular_fraction;          /* interior vertices of valence 6 / interior vertices */
+    double regular_boundary_fraction; /* boundary vertices of valence 4 / boundary vertices */
+} srm_quality_result;
+
+/* Fails with SRM_ERR_INVALID on an index out of range or a mesh without faces. */
+srm_status srm_mesh_quality(const srm_mesh *mesh, srm_quality_result *result, srm_error *err);
+/* Draws the roundness, area and valence histograms with labelled axes into a PNG. */
+srm_status srm_quality_write_png(const srm_quality_result *result, const char *path,
+                                 srm_error *err);
 
 /* SRM_SECTION_METRIC */
 
@@ -169,8 +390,8 @@ typedef enum srm_render_texture {
 
 /* A picture's camera looks at the mesh from the direction (azimuth, elevation): azimuth 0,
  * elevation 0 looks at the front (from +z, +y up); azimuth 90 from +x (the right side);
- * elevation 90 from +y (the top). The projection is orthographic, fitted so that the mesh's
- * bounding box (projected) fills SRM_RENDER_FILL of the smaller image side, centred. */
+ * elevation 90 from +y (the top). The projection is orthographic, fitted so that the screen-
+ * space bounding box of the mesh fills SRM_RENDER_FILL of the image (the limiting side), centred. */
 #define SRM_RENDER_FILL 0.9
 
 typedef struct srm_render_options {
@@ -214,6 +435,140 @@ srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_i
 srm_status srm_image_write_png(const srm_image *image, const char *path, srm_error *err);
 
 /* SRM_SECTION_RENDER */
+
+/* ---- Anisotropy: mean-curvature flow and exaggerated positions (paper §5, DESIGN §6) ---- */
+
+/* Implicit mean-curvature flow (Desbrun et al. 1999): each step solves (M - dt L) X' = M X
+ * with the cotangent Laplacian L and the lumped mixed-Voronoi mass M of the current positions,
+ * by a sparse Cholesky factorization (CHOLMOD: one symbolic analysis, one numeric factorization
+ * per step). Time is measured on the mesh scaled to unit bounding-box diagonal, so results do
+ * not depend on the mesh's size: a round sphere of normalized radius r has r(t)^2 = r^2 - 4t. */
+typedef struct srm_flow_options {
+    uint32_t steps;          /* implicit Euler steps of equal length time/steps; default 0 =
+                              * SRM_FLOW_DEFAULT_STEPS whatever the time (see flow.c: K steps
+                              * damp every curvature mode within ~0.18/K of the exact flow) */
+    double max_cot_weight;   /* cotangent weights are clamped to [0, this]; default 1e4 */
+    int preserve_volume;     /* 1: after each step rescale a closed mesh about its centroid to
+                              * its initial enclosed volume (Desbrun et al. §5); ignored (and
+                              * reported) on meshes with boundary. Default 0 */
+    double time_scale;       /* srm_exaggerate only: X_a is the flow to time a * time_scale.
+                              * Default 1 (t = a, as in the paper and DESIGN §6) */
+} srm_flow_options;
+#define SRM_FLOW_DEFAULT_STEPS 20
+void srm_flow_options_default(srm_flow_options *opt);
+
+typedef struct srm_flow_report {
+    uint32_t steps;                /* steps completed (0 when nothing had to move) */
+    uint32_t steps_planned;        /* steps of the schedule */
+    double step_time;              /* dt of each step, normalized units */
+    double bbox_diagonal;          /* the scale the time was measured in */
+    size_t free_vertex_count;      /* vertices that moved: used and not on the boundary */
+    size_t fixed_vertex_count;     /* surface-boundary vertices: kept exactly in place */
+    size_t clamped_edge_count;     /* edges whose cotangent weight was clamped (negative,
+                                    * huge or degenerate) in at least one step */
+    size_t clamped_edge_max;       /* largest number of clamped edges in one step */
+    int volume_preserved;          /* 1 when the volume rescaling was applied */
+    double seconds;                /* wall time of the whole flow */
+} srm_flow_report;
+
+/* Flows the mesh to `time` (normalized units, >= 0) and writes 3 * vertex_count doubles to
+ * out_positions (which must not alias mesh->positions). Surface-boundary vertices are kept
+ * fixed, so they stay exactly on the boundary curve; vertices used by no face keep their
+ * positions. time 0 copies the positions exactly. Needs a manifold, consistently oriented
+ * mesh (SRM_ERR_TOPOLOGY otherwise); SRM_ERR_NUMERIC when a factorization fails. */
+srm_status srm_mean_curvature_flow(const srm_mesh *mesh, double time,
+                                   const srm_flow_options *opt /*nullable*/,
+                                   double *out_positions, srm_flow_report *report /*nullable*/,
+                                   srm_error *err);
+
+/* Exaggerated positions X~ = (1 + a) X - a X_a (computed as X + a (X - X_a)), where X_a is the
+ * mean-curvature flow of the mesh to time t = a * opt->time_scale (normalized units; opt as
+ * above, NULL for the defaults). a = 0 copies the positions bit for bit without running the
+ * flow. Use X~ for chartification and the MVP weights; resample from the original positions.
+ * Note: on the unit-diagonal scale a round sphere collapses at t = 1/48 and thin parts (legs,
+ * ears) much earlier, so with time_scale 1 only small a keep the smoothed shape meaningful. */
+srm_status srm_exaggerate(const srm_mesh *mesh, double a, const srm_flow_options *opt /*nullable*/,
+                          double *out_positions, srm_flow_report *report /*nullable*/,
+                          srm_error *err);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Chartification (paper §2): Voronoi tiles of the input and the base mesh dual to them        */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The conditions a tiling must satisfy (paper §2), in the order they are checked:
+ * EB  a tile touching the surface boundary has its seed on it (repair: new seed on the boundary
+ *     inside the tile);
+ * NZ  a tile has genus zero (repair: new seed next to the tile's seed);
+ * MB  a tile's boundary is one loop that meets the surface boundary at most once (repair: new
+ *     seed next to the tile's seed);
+ * SC  a tile-boundary curve does not have a single neighbour all around (a closed loop needs at
+ *     least 3 corners, a loop with a surface-boundary run at least 1) (repair: new seed next to
+ *     the middle of the curve);
+ * MN  two tiles touch along one curve only (repair: new seed next to the middle of the shorter
+ *     curve);
+ * NORMAL  the L2,1 normal error ∫|n − n̄|² dσ of a tile, on the mesh scaled to unit area, is below
+ *     normal_eps² (repair: new seed next to the tile's seed). */
+typedef enum srm_chart_condition {
+    SRM_CHART_EB = 0,
+    SRM_CHART_NZ,
+    SRM_CHART_MB,
+    SRM_CHART_SC,
+    SRM_CHART_MN,
+    SRM_CHART_NORMAL,
+    SRM_CHART_CONDITIONS /* count */
+} srm_chart_condition;
+/* "EB", "NZ", "MB", "SC", "MN", "normal". */
+const char *srm_chart_condition_name(srm_chart_condition condition);
+
+typedef enum srm_chart_seeding {
+    SRM_SEEDING_RANDOM = 0, /* random vertices, probability proportional to vertex area */
+    SRM_SEEDING_FARTHEST    /* farthest-point sampling (geodesic) from one random vertex */
+} srm_chart_seeding;
+
+typedef struct srm_chart_options {
+    uint32_t base_vertices;     /* initial number of seeds N (the final count is >= N): 100 */
+    uint64_t seed;              /* random seed: 1 */
+    srm_chart_seeding seeding;  /* SRM_SEEDING_RANDOM */
+    double normal_eps;          /* ε of the normal condition on the unit-area mesh; 0 disables:
+                                 * 0.2. On a sphere a tile of area fraction a has error exactly
+                                 * 2a², so 0.2 only splits tiles larger than 1/7 of a round
+                                 * surface, i.e. it refines large, strongly curved tiles and
+                                 * leaves the usual base counts (N >= 12) alone. */
+    uint32_t max_iterations;    /* flood/check/re-seed rounds before giving up: 200 */
+    uint32_t min_tile_vertices; /* smaller tiles are an error (topological noise): 4 */
+} srm_chart_options;
+void srm_chart_options_default(srm_chart_options *opt);
+
+typedef struct srm_chart_stats {
+    uint32_t initial_seeds;                    /* seeds placed before the first flood */
+    uint32_t tiles;                            /* tiles of the result */
+    uint32_t iterations;                       /* flood/check/re-seed rounds run */
+    uint32_t seeds_added[SRM_CHART_CONDITIONS];/* new seeds per condition */
+    uint32_t lloyd_moves;                      /* seed moves by re-seeding, summed */
+    int converged;              /* 1: labels stable and no seed added; 0: cap hit, the last
+                                 * valid tiling was used (see reason) */
+    char reason[256];           /* why the iteration stopped, one sentence */
+    uint32_t min_tile_size;     /* vertices in the smallest tile */
+    uint32_t max_tile_size;
+    double max_normal_error;    /* largest tile normal error (unit-area mesh) */
+    uint32_t base_vertices, base_edges, base_faces;
+    uint32_t base_boundary_loops;
+    long euler;                 /* of the input and (verified) of the base */
+    double seconds;             /* wall time of srm_chartify */
+} srm_chart_stats;
+
+/* Chartifies a manifold, consistently oriented mesh (clean it first: srm_mesh_clean) and builds
+ * its base mesh: a vertex per tile at its seed vertex's position, a CCW face per tile corner
+ * oriented like the input, boundary edges where consecutive tiles meet on the surface boundary.
+ * The base is verified: manifold, same Euler characteristic and number of boundary loops as the
+ * input, no degenerate face. Several connected components are chartified together, the seeds
+ * distributed by area (each component gets at least one). tile_of_vertex (nullable,
+ * mesh->vertex_count entries) gets each vertex's tile = base vertex (UINT32_MAX for vertices no
+ * face uses). stats is nullable. Errors: SRM_ERR_TOPOLOGY naming the failing condition, tile,
+ * seed vertex and position; SRM_ERR_INVALID for bad options. The same mesh, options and seed
+ * give the same base mesh. */
+srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt, srm_mesh *base,
+                        uint32_t *tile_of_vertex, srm_chart_stats *stats, srm_error *err);
 
 /* SRM_SECTION_REMESH */
 
