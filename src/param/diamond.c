@@ -197,8 +197,11 @@ static void zeta_jacobian(const srm_diamond *d, unsigned k, double rho, double p
 void srm_diamond_zeta(const srm_diamond *d, unsigned k, const double y[2], double zeta[2],
                       double jac[2][2])
 {
-    const double *A = d->A[k], *B = d->B[k];
-    double w0 = A[0] * y[0] - A[1] * y[1] + B[0], w1 = A[0] * y[1] + A[1] * y[0] + B[1];
+    /* W = A (Y − ξ(b_k)) = A Y + B, written so that W is exactly 0 at the corner and loses no
+     * digits to cancellation near it */
+    const double *A = d->A[k];
+    double dy0 = y[0] - srm_diamond_corner_y[k][0], dy1 = y[1] - srm_diamond_corner_y[k][1];
+    double w0 = A[0] * dy0 - A[1] * dy1, w1 = A[0] * dy1 + A[1] * dy0;
     double rho2 = w0 * w0 + w1 * w1;
     double phi = rho2 > 0.0 ? atan2(w1, w0) : 0.0;
     double rad = rho2 > 0.0 ? pow(rho2, 0.5 * d->expo[k]) : 0.0;
