@@ -1,5 +1,5 @@
 /* Orthographic camera of srm_render: a view direction from azimuth/elevation and a fit of the
- * mesh's bounding box into the viewport. */
+ * mesh's bounding box in screen space (of its projected vertices) into the viewport. */
 #include "render/render.h"
 
 #include <math.h>
@@ -46,25 +46,27 @@ static void view_frame(srm_view *view, double azimuth, double elevation)
     normalize3(view->light);
 }
 
-void srm_view_setup(srm_view *view, double azimuth, double elevation, const double lo[3],
-                    const double hi[3], int width, int height)
+void srm_view_setup(srm_view *view, double azimuth, double elevation, const srm_mesh *mesh,
+                    int width, int height)
 {
     view_frame(view, azimuth, elevation);
+    /* the bounding box of the projected surface (corners of faces only: stray unreferenced
+     * vertices do not shrink the picture) */
     double rmin = INFINITY, rmax = -INFINITY, umin = INFINITY, umax = -INFINITY;
-    for (int corner = 0; corner < 8; corner++) {
-        double p[3] = {corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
-                       corner & 4 ? hi[2] : lo[2]};
+    for (size_t i = 0; i < 3 * mesh->face_count; i++) {
+        const double *p = mesh->positions + 3 * (size_t)mesh->triangles[i];
         double r = dot3(p, view->right), u = dot3(p, view->up);
         rmin = fmin(rmin, r);
         rmax = fmax(rmax, r);
         umin = fmin(umin, u);
         umax = fmax(umax, u);
     }
+    if (!(rmin <= rmax)) rmin = rmax = umin = umax = 0; /* no faces */
     double extent_r = rmax - rmin, extent_u = umax - umin;
     double sx = extent_r > 0 ? width / extent_r : INFINITY;
     double sy = extent_u > 0 ? height / extent_u : INFINITY;
     double s = fmin(sx, sy);
-    if (!isfinite(s)) s = 1.0; /* a single point: any scale shows it */
+    if (!isfinite(s)) s = 1.0; /* a single point or segment: any scale shows it */
     view->scale = SRM_RENDER_FILL * s;
     view->center_r = 0.5 * (rmin + rmax);
     view->center_u = 0.5 * (umin + umax);

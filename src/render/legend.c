@@ -96,11 +96,8 @@ static void draw_scalar_bar(uint8_t *rgb, int width, int height, int x, int fs,
     scalar_labels(lo, hi, labels);
     int half_glyph = SRM_FONT_GLYPH_H * fs / 2;
     int ys[3] = {top - half_glyph, top + bar_h / 2 - half_glyph, top + bar_h - 1 - half_glyph};
-    const float tick[3] = {0.1f, 0.1f, 0.1f};
-    for (int i = 0; i < 3; i++) {
-        fill_rect(rgb, width, height, x + bar_w, ys[i] + half_glyph, 2 * fs, fs, tick);
+    for (int i = 0; i < 3; i++) /* no tick marks: they would read as minus signs */
         srm_font_draw(rgb, width, height, x + 14 * fs, ys[i], labels[i], fs, text_rgb);
-    }
 }
 
 void srm_legend_draw(uint8_t *rgb, int width, int height, int panel_width,

@@ -168,7 +168,12 @@ static srm_status vertex_normals(render_ctx *ctx, srm_error *err)
         for (int k = 0; k < 3; k++)
             for (int c2 = 0; c2 < 3; c2++) ctx->normals[3 * (size_t)t[k] + (size_t)c2] += n[c2];
     }
-    return SRM_OK; /* interpolated per sample and normalized there */
+    for (size_t v = 0; v < m->vertex_count; v++) {
+        double *n = ctx->normals + 3 * v, len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (len > 0)
+            for (int k = 0; k < 3; k++) n[k] /= len;
+    }
+    return SRM_OK; /* interpolated per sample and renormalized there */
 }
 
 static srm_status vertex_colors(render_ctx *ctx, srm_error *err)
@@ -262,7 +267,7 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
     srm_status st = srm_samples_init(&s, pw * ss, ph * ss, err);
     if (st != SRM_OK) return st;
     srm_view view;
-    srm_view_setup(&view, az, el, ctx->lo, ctx->hi, pw * ss, ph * ss);
+    srm_view_setup(&view, az, el, ctx->mesh, pw * ss, ph * ss);
     project_all(&view, ctx->mesh, ctx->screen);
     if (o->overlay) project_all(&view, o->overlay, ctx->overlay_screen);
 
@@ -274,7 +279,8 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
                     (int)((long long)s.height * (b + 1) / bands));
 
     srm_shade_ctx sc = {ctx->mesh, &view, ctx->screen, o->flat ? NULL : ctx->normals,
-                        o->color == SRM_RENDER_SCALAR ? NULL : ctx->vertex_rgb, o->scalars,
+                        o->color == SRM_RENDER_SCALAR ? NULL : ctx->vertex_rgb,
+                        o->color == SRM_RENDER_VALENCE, o->scalars,
                         ctx->scalar_min, ctx->scalar_max, o->texture == SRM_TEXTURE_CHECKER,
                         o->checker_scale, &s, ss};
     size_t stride = 3 * (size_t)img->width;

@@ -18,10 +18,10 @@ typedef struct srm_view {
     double half_w, half_h;  /* viewport centre in samples */
 } srm_view;
 
-/* Sets up the view from (azimuth, elevation) in degrees, fitted to the box [lo, hi] in a
- * viewport of width x height samples. */
-void srm_view_setup(srm_view *view, double azimuth, double elevation, const double lo[3],
-                    const double hi[3], int width, int height);
+/* Sets up the view from (azimuth, elevation) in degrees, with the screen-space bounding box
+ * of the mesh's faces filling SRM_RENDER_FILL of the viewport (width x height samples). */
+void srm_view_setup(srm_view *view, double azimuth, double elevation, const srm_mesh *mesh,
+                    int width, int height);
 /* Projects p to (x, y, depth). */
 void srm_view_project(const srm_view *view, const double p[3], double out[3]);
 
@@ -82,6 +82,8 @@ typedef struct srm_shade_ctx {
     const double *screen;       /* projected vertices */
     const double *normals;      /* 3 per vertex (smooth shading), NULL for flat */
     const float *vertex_rgb;    /* 3 per vertex base colours, NULL in scalar mode */
+    int nearest_corner;         /* colour of the face's nearest corner instead of interpolated
+                                 * (valence: each vertex shows as a cell, not a blurred dot) */
     const double *scalars;      /* scalar mode */
     double scalar_min, scalar_max;
     int checker;                /* texture checker on mesh->texcoords */

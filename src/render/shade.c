@@ -57,7 +57,10 @@ static double lighting(const srm_shade_ctx *ctx, const uint32_t *t, const double
 static void base_color(const srm_shade_ctx *ctx, const uint32_t *t, const double w[3],
                        float rgb[3])
 {
-    if (ctx->vertex_rgb) {
+    if (ctx->vertex_rgb && ctx->nearest_corner) {
+        int k = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
+        for (int c = 0; c < 3; c++) rgb[c] = ctx->vertex_rgb[3 * (size_t)t[k] + (size_t)c];
+    } else if (ctx->vertex_rgb) {
         for (int c = 0; c < 3; c++) {
             double sum = 0;
             for (int k = 0; k < 3; k++) sum += w[k] * ctx->vertex_rgb[3 * (size_t)t[k] + (size_t)c];

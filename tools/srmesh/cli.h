@@ -17,6 +17,7 @@ typedef struct cli_command {
 } cli_command;
 
 /* One entry point per subcommand, each in its own cmd_NAME.c. */
+int cmd_render(int argc, char **argv);
 /* CLI_COMMAND_DECLARATIONS */
 
 /* "srmesh CMD: message" on stderr. */

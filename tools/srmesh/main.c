@@ -6,6 +6,7 @@
 #include <string.h>
 
 static const cli_command commands[] = {
+    {"render", "draw a mesh into a PNG picture", cmd_render},
     /* CLI_COMMAND_TABLE */
 };
 static const size_t command_count = sizeof commands / sizeof commands[0];
