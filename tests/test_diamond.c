@@ -49,7 +49,8 @@ static void base_finish(base *b, double h)
     srm_chart_params p;
     srm_chart_params_default(&p);
     p.h = h;
-    SRM_ASSERT_OK(srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count, b->mesh.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count,
+                                 b->mesh.vertex_count, NULL));
     SRM_ASSERT_OK(srm_atlas_build(&b->atlas, &b->topo, &p, NULL));
 }
 static void base_free(base *b)
@@ -82,7 +83,8 @@ static void make_fan(base *b, uint32_t k, bool closed, double h)
         double a = closed ? 2 * PI * i / k : PI * i / k;
         set_pos(b, 1 + i, cos(a), sin(a), 0);
     }
-    for (uint32_t i = 0; i < k; i++) set_tri(b, i, 0, 1 + i, 1 + (i + 1) % rim);
+    for (uint32_t i = 0; i < k; i++)
+        set_tri(b, i, 0, 1 + i, 1 + (i + 1) % rim);
     base_finish(b, h);
 }
 
@@ -90,7 +92,8 @@ static void make_fan(base *b, uint32_t k, bool closed, double h)
 static void make_bipyramid(base *b, uint32_t n, double h)
 {
     base_alloc(b, n + 2, 2 * n, "bipyramid");
-    for (uint32_t i = 0; i < n; i++) set_pos(b, i, cos(2 * PI * i / n), sin(2 * PI * i / n), 0);
+    for (uint32_t i = 0; i < n; i++)
+        set_pos(b, i, cos(2 * PI * i / n), sin(2 * PI * i / n), 0);
     set_pos(b, n, 0, 0, 1);
     set_pos(b, n + 1, 0, 0, -1);
     for (uint32_t i = 0; i < n; i++) {
@@ -125,7 +128,8 @@ static void make_grid(base *b, uint32_t k, double h)
 {
     base_alloc(b, (k + 1) * (k + 1), 2 * k * k, "grid");
     for (uint32_t j = 0; j <= k; j++)
-        for (uint32_t i = 0; i <= k; i++) set_pos(b, j * (k + 1) + i, i, j, 0);
+        for (uint32_t i = 0; i <= k; i++)
+            set_pos(b, j * (k + 1) + i, i, j, 0);
     uint32_t f = 0;
     for (uint32_t j = 0; j < k; j++)
         for (uint32_t i = 0; i < k; i++) {
@@ -142,21 +146,23 @@ static void make_grid(base *b, uint32_t k, double h)
 static uint32_t make_all(base *bs, double h)
 {
     uint32_t c = 0;
-    for (uint32_t n = 3; n <= 10; n++) make_fan(&bs[c++], n, true, h);
-    for (uint32_t n = 1; n <= 6; n++) make_fan(&bs[c++], n, false, h);
-    for (uint32_t n = 3; n <= 10; n++) make_bipyramid(&bs[c++], n, h);
+    for (uint32_t n = 3; n <= 10; n++)
+        make_fan(&bs[c++], n, true, h);
+    for (uint32_t n = 1; n <= 6; n++)
+        make_fan(&bs[c++], n, false, h);
+    for (uint32_t n = 3; n <= 10; n++)
+        make_bipyramid(&bs[c++], n, h);
     make_icosahedron(&bs[c++], h);
     make_grid(&bs[c++], 3, h);
     return c;
 }
 static void free_all(base *bs, uint32_t c)
 {
-    for (uint32_t i = 0; i < c; i++) base_free(&bs[i]);
+    for (uint32_t i = 0; i < c; i++)
+        base_free(&bs[i]);
 }
 
 static const double H_VALUES[] = {0.0, 0.5, 1.0};
-
-
 
 /* A random point of the diamond: a random face, random barycentrics. */
 static void random_point(const srm_diamond *d, srm_uv *s)
@@ -167,7 +173,8 @@ static void random_point(const srm_diamond *d, srm_uv *s)
 }
 
 /* ζ_k(ξ(s)) = R_{b_k}(s) wherever b_k's chart holds s. */
-static void check_zeta_at(const srm_diamond *d, const srm_atlas *a, const srm_uv *s, uint32_t *count)
+static void check_zeta_at(const srm_diamond *d, const srm_atlas *a, const srm_uv *s,
+                          uint32_t *count)
 {
     double y[2];
     assert_true(srm_diamond_to_y(d, a, s, y));
@@ -179,12 +186,14 @@ static void check_zeta_at(const srm_diamond *d, const srm_atlas *a, const srm_uv
             assert_false(srm_diamond_corner_covers(d, k, y, 0.0));
             continue;
         }
-        if (!srm_diamond_corner_covers(d, k, y, 1e-15)) fail_msg("corner %u should cover y = (%g, %g)", k, y[0], y[1]);
+        if (!srm_diamond_corner_covers(d, k, y, 1e-15))
+            fail_msg("corner %u should cover y = (%g, %g)", k, y[0], y[1]);
         double z[2], r[2];
         srm_diamond_zeta(d, k, y, z, NULL);
         assert_true(srm_chart_map(a, d->b[k], s, r));
         if (!(fabs(z[0] - r[0]) <= 1e-12 && fabs(z[1] - r[1]) <= 1e-12))
-            fail_msg("zeta_%u(%g, %g) = (%.17g, %.17g) but R_b = (%.17g, %.17g) (edge %u, he %u)", k, y[0], y[1], z[0], z[1], r[0], r[1], d->edge, d->he);
+            fail_msg("zeta_%u(%g, %g) = (%.17g, %.17g) but R_b = (%.17g, %.17g) (edge %u, he %u)",
+                     k, y[0], y[1], z[0], z[1], r[0], r[1], d->edge, d->he);
         (*count)++;
     }
 }
@@ -275,7 +284,9 @@ static void test_zeta_jacobian(void **state)
                         if (hypot(y[0] - c[0], y[1] - c[1]) < 0.05) continue; /* singular corner */
                         double err = jacobian_error(&d, k, y);
                         if (err > worst) worst = err;
-                        if (!(err < 1e-6)) fail_msg("h = %g, corner %u, y = (%g, %g): relative Jacobian error %g", H_VALUES[hi], k, y[0], y[1], err);
+                        if (!(err < 1e-6))
+                            fail_msg("h = %g, corner %u, y = (%g, %g): relative Jacobian error %g",
+                                     H_VALUES[hi], k, y[0], y[1], err);
                         count++;
                     }
                 }
@@ -303,7 +314,8 @@ static void test_zeta_jacobian_at_corner(void **state)
                 double z[2], jac[2][2];
                 srm_diamond_zeta(&d, k, srm_diamond_corner_y[k], z, jac);
                 assert_true(z[0] == 0.0 && z[1] == 0.0);
-                for (int r = 0; r < 4; r++) assert_true(isfinite(jac[r / 2][r % 2]));
+                for (int r = 0; r < 4; r++)
+                    assert_true(isfinite(jac[r / 2][r % 2]));
             }
         }
     }
@@ -356,10 +368,14 @@ static void test_weight_gradient(void **state)
                         double yp[2] = {y[0], y[1]}, ym[2] = {y[0], y[1]};
                         yp[j] += e;
                         ym[j] -= e;
-                        double fd = (srm_diamond_weight(&d, k, yp, NULL) - srm_diamond_weight(&d, k, ym, NULL)) / (2 * e);
+                        double fd = (srm_diamond_weight(&d, k, yp, NULL) -
+                                     srm_diamond_weight(&d, k, ym, NULL)) /
+                                    (2 * e);
                         double scale = fabs(g[j]) > 1e-3 ? fabs(g[j]) : 1e-3;
                         if (!(fabs(fd - g[j]) <= 1e-6 * scale))
-                            fail_msg("corner %u, y = (%g, %g): dw/dy%d = %.12g, finite difference %.12g", k, y[0], y[1], j, g[j], fd);
+                            fail_msg(
+                                "corner %u, y = (%g, %g): dw/dy%d = %.12g, finite difference %.12g",
+                                k, y[0], y[1], j, g[j], fd);
                     }
                     nonzero += g[0] != 0.0 || g[1] != 0.0;
                 }
@@ -408,7 +424,8 @@ static void test_hinge_map(void **state)
                 assert_true(srm_diamond_contains(&d, y, 1e-15));
                 assert_true(srm_diamond_from_y(&d, y, &back));
                 assert_int_equal(back.face, p.face);
-                for (int c = 0; c < 3; c++) SRM_ASSERT_NEAR(back.bary[c], p.bary[c], 1e-15);
+                for (int c = 0; c < 3; c++)
+                    SRM_ASSERT_NEAR(back.bary[c], p.bary[c], 1e-15);
                 /* ξ is an isometry on each face: base distance to b1 = |y − ξ(b1)| */
                 SRM_ASSERT_NEAR(srm_atlas_dist(a, &p, d.b[0]), hypot(y[0] + 0.5, y[1]), 1e-14);
             }
@@ -419,7 +436,8 @@ static void test_hinge_map(void **state)
             assert_false(srm_diamond_from_y(&d, out, &s));
             assert_int_equal(srm_diamond_contains(&d, below, 0.0), !srm_diamond_is_boundary(&d));
             assert_int_equal(srm_diamond_from_y(&d, below, &s), !srm_diamond_is_boundary(&d));
-            assert_int_equal(srm_diamond_corner_covers(&d, 3, below, 0.0), !srm_diamond_is_boundary(&d));
+            assert_int_equal(srm_diamond_corner_covers(&d, 3, below, 0.0),
+                             !srm_diamond_is_boundary(&d));
             assert_false(srm_diamond_corner_covers(&d, 2, below, 0.0));
             /* a point inside a face outside the diamond is not in it */
             for (uint32_t f = 0; f < a->face_count; f++) {
@@ -439,7 +457,8 @@ static void test_diamond_errors(void **state)
     (void)state;
     base pillow; /* two faces sharing all three vertices */
     base_alloc(&pillow, 3, 2, "pillow");
-    for (uint32_t v = 0; v < 3; v++) set_pos(&pillow, v, v, v * v, 0);
+    for (uint32_t v = 0; v < 3; v++)
+        set_pos(&pillow, v, v, v * v, 0);
     set_tri(&pillow, 0, 0, 1, 2);
     set_tri(&pillow, 1, 1, 0, 2);
     base_finish(&pillow, 1.0);

@@ -50,7 +50,8 @@ static void base_finish(base *b, double h)
     srm_chart_params p;
     srm_chart_params_default(&p);
     p.h = h;
-    SRM_ASSERT_OK(srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count, b->mesh.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count,
+                                 b->mesh.vertex_count, NULL));
     SRM_ASSERT_OK(srm_atlas_build(&b->atlas, &b->topo, &p, NULL));
 }
 static void base_free(base *b)
@@ -83,7 +84,8 @@ static void make_fan(base *b, uint32_t k, bool closed, double h)
         double a = closed ? 2 * PI * i / k : PI * i / k;
         set_pos(b, 1 + i, cos(a), sin(a), 0);
     }
-    for (uint32_t i = 0; i < k; i++) set_tri(b, i, 0, 1 + i, 1 + (i + 1) % rim);
+    for (uint32_t i = 0; i < k; i++)
+        set_tri(b, i, 0, 1 + i, 1 + (i + 1) % rim);
     base_finish(b, h);
 }
 
@@ -91,7 +93,8 @@ static void make_fan(base *b, uint32_t k, bool closed, double h)
 static void make_bipyramid(base *b, uint32_t n, double h)
 {
     base_alloc(b, n + 2, 2 * n, "bipyramid");
-    for (uint32_t i = 0; i < n; i++) set_pos(b, i, cos(2 * PI * i / n), sin(2 * PI * i / n), 0);
+    for (uint32_t i = 0; i < n; i++)
+        set_pos(b, i, cos(2 * PI * i / n), sin(2 * PI * i / n), 0);
     set_pos(b, n, 0, 0, 1);
     set_pos(b, n + 1, 0, 0, -1);
     for (uint32_t i = 0; i < n; i++) {
@@ -126,7 +129,8 @@ static void make_grid(base *b, uint32_t k, double h)
 {
     base_alloc(b, (k + 1) * (k + 1), 2 * k * k, "grid");
     for (uint32_t j = 0; j <= k; j++)
-        for (uint32_t i = 0; i <= k; i++) set_pos(b, j * (k + 1) + i, i, j, 0);
+        for (uint32_t i = 0; i <= k; i++)
+            set_pos(b, j * (k + 1) + i, i, j, 0);
     uint32_t f = 0;
     for (uint32_t j = 0; j < k; j++)
         for (uint32_t i = 0; i < k; i++) {
@@ -143,16 +147,20 @@ static void make_grid(base *b, uint32_t k, double h)
 static uint32_t make_all(base *bs, double h)
 {
     uint32_t c = 0;
-    for (uint32_t n = 3; n <= 10; n++) make_fan(&bs[c++], n, true, h);
-    for (uint32_t n = 1; n <= 6; n++) make_fan(&bs[c++], n, false, h);
-    for (uint32_t n = 3; n <= 10; n++) make_bipyramid(&bs[c++], n, h);
+    for (uint32_t n = 3; n <= 10; n++)
+        make_fan(&bs[c++], n, true, h);
+    for (uint32_t n = 1; n <= 6; n++)
+        make_fan(&bs[c++], n, false, h);
+    for (uint32_t n = 3; n <= 10; n++)
+        make_bipyramid(&bs[c++], n, h);
     make_icosahedron(&bs[c++], h);
     make_grid(&bs[c++], 3, h);
     return c;
 }
 static void free_all(base *bs, uint32_t c)
 {
-    for (uint32_t i = 0; i < c; i++) base_free(&bs[i]);
+    for (uint32_t i = 0; i < c; i++)
+        base_free(&bs[i]);
 }
 
 static const double H_VALUES[] = {0.0, 0.5, 1.0};
@@ -172,7 +180,8 @@ static void test_fans(void **state)
             assert_int_equal(F, srm_topo_face_degree(t, b));
             bool bd = srm_topo_is_boundary_vertex(t, b);
             assert_int_equal(a->boundary[b], bd);
-            assert_int_equal(a->n[b], bd ? 2 * (srm_topo_valence(t, b) - 1) : srm_topo_valence(t, b));
+            assert_int_equal(a->n[b],
+                             bd ? 2 * (srm_topo_valence(t, b) - 1) : srm_topo_valence(t, b));
             for (uint32_t m = 0; m < F; m++) {
                 uint32_t h = a->fan_he[a->fan_start[b] + m];
                 assert_int_equal(a->tri[h], b);
@@ -186,7 +195,8 @@ static void test_fans(void **state)
             }
             if (bd) {
                 assert_int_equal(t->twin[a->fan_he[a->fan_start[b]]], SRM_NONE);
-                assert_int_equal(t->twin[srm_he_prev(a->fan_he[a->fan_start[b] + F - 1])], SRM_NONE);
+                assert_int_equal(t->twin[srm_he_prev(a->fan_he[a->fan_start[b] + F - 1])],
+                                 SRM_NONE);
             }
         }
     }
@@ -197,7 +207,8 @@ static void test_fans(void **state)
 
 /* R_b of the point (1 − λ) b + λ b_{m+1} on the fan edge between τ_m and τ_{m+1}, computed in
  * face τ_m (side 0) or τ_{m+1} (side 1). */
-static void edge_point(const srm_atlas *a, uint32_t b, uint32_t m, double lam, int side, double r[2])
+static void edge_point(const srm_atlas *a, uint32_t b, uint32_t m, double lam, int side,
+                       double r[2])
 {
     uint32_t F = srm_atlas_fan_size(a, b);
     uint32_t h = a->fan_he[a->fan_start[b] + (m + (uint32_t)side) % F];
@@ -240,7 +251,8 @@ static void assert_same_point(const uint32_t *tri, const srm_uv *s, const srm_uv
     srm_uv u;
     if (!srm_uv_in_face(tri, t, s->face, 1e-9, &u))
         fail_msg("points in faces %u and %u do not coincide", s->face, t->face);
-    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(u.bary[k], s->bary[k], tol);
+    for (int k = 0; k < 3; k++)
+        SRM_ASSERT_NEAR(u.bary[k], s->bary[k], tol);
 }
 
 static void test_inverse_roundtrip(void **state)
@@ -403,7 +415,7 @@ static void test_unmap_outside(void **state)
     double below_right[2] = {0.5, -1e-3}, below_left[2] = {-0.5, -1e-3};
     assert_int_equal(srm_chart_unmap(a, 0, below_right, &s), SRM_CHART_OUTSIDE_ANGLE);
     double r[2];
-    assert_true(srm_chart_map(a, 0, &s, r)); /* clamped onto the boundary edge at angle 0 */
+    assert_true(srm_chart_map(a, 0, &s, r));        /* clamped onto the boundary edge at angle 0 */
     SRM_ASSERT_NEAR(r[0], hypot(0.5, 1e-3), 1e-12); /* the radius is kept */
     SRM_ASSERT_NEAR(r[1], 0.0, 1e-12);
     assert_int_equal(srm_chart_unmap(a, 0, below_left, &s), SRM_CHART_OUTSIDE_ANGLE);
@@ -414,7 +426,8 @@ static void test_unmap_outside(void **state)
     assert_int_equal(srm_chart_unmap(a, 0, far, &s), SRM_CHART_OUTSIDE_RADIUS);
     assert_true(s.bary[srm_face_corner(a->tri, s.face, 0)] < 0.0);
     double both[2] = {3.0, -0.5};
-    assert_int_equal(srm_chart_unmap(a, 0, both, &s), SRM_CHART_OUTSIDE_ANGLE | SRM_CHART_OUTSIDE_RADIUS);
+    assert_int_equal(srm_chart_unmap(a, 0, both, &s),
+                     SRM_CHART_OUTSIDE_ANGLE | SRM_CHART_OUTSIDE_RADIUS);
     double origin[2] = {0.0, 0.0};
     assert_int_equal(srm_chart_unmap(a, 0, origin, &s), SRM_CHART_INSIDE);
     SRM_ASSERT_NEAR(s.bary[srm_face_corner(a->tri, s.face, 0)], 1.0, 0.0);
@@ -458,7 +471,8 @@ static void test_corner_dist(void **state)
 {
     (void)state;
     const double centre[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3}, mid[3] = {0.5, 0.5, 0.0};
-    for (unsigned k = 0; k < 3; k++) SRM_ASSERT_NEAR(srm_corner_dist(k, centre), sqrt(3.0) / 3, 1e-15);
+    for (unsigned k = 0; k < 3; k++)
+        SRM_ASSERT_NEAR(srm_corner_dist(k, centre), sqrt(3.0) / 3, 1e-15);
     SRM_ASSERT_NEAR(srm_corner_dist(0, mid), 0.5, 1e-15);
     SRM_ASSERT_NEAR(srm_corner_dist(1, mid), 0.5, 1e-15);
     SRM_ASSERT_NEAR(srm_corner_dist(2, mid), sqrt(3.0) / 2, 1e-15);
@@ -484,7 +498,8 @@ static void test_beta(void **state)
         const double e = 1e-6;
         double fd = (srm_beta(r + e, d0, d1) - srm_beta(r - e, d0, d1)) / (2 * e);
         /* the cubic has β'' jumps at the knots: stay a few steps away from them */
-        if (fabs(r - d0) > 1e-4 && fabs(r - d1) > 1e-4) SRM_ASSERT_NEAR(srm_beta_deriv(r, d0, d1), fd, 1e-8);
+        if (fabs(r - d0) > 1e-4 && fabs(r - d1) > 1e-4)
+            SRM_ASSERT_NEAR(srm_beta_deriv(r, d0, d1), fd, 1e-8);
         assert_true(srm_beta_deriv(r, d0, d1) <= 0.0);
     }
     for (double r = 0.0; r <= 1.0; r += 0.01) {
@@ -504,7 +519,8 @@ static void test_weights_on_base(void **state)
     const srm_atlas *a = &ico.atlas;
     srm_uv c = {7, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
     for (unsigned k = 0; k < 3; k++) /* √3/3 ≈ 0.577 lies inside (Δ0, Δ1) */
-        SRM_ASSERT_NEAR(srm_atlas_weight(a, &c, a->tri[3 * 7 + k]), srm_beta(sqrt(3.0) / 3, 0.4, 0.75), 1e-15);
+        SRM_ASSERT_NEAR(srm_atlas_weight(a, &c, a->tri[3 * 7 + k]),
+                        srm_beta(sqrt(3.0) / 3, 0.4, 0.75), 1e-15);
     srm_uv corner = {7, {1, 0, 0}};
     SRM_ASSERT_NEAR(srm_atlas_weight(a, &corner, a->tri[21]), 1.0, 0.0);
     SRM_ASSERT_NEAR(srm_atlas_weight(a, &corner, a->tri[22]), 0.0, 0.0);
@@ -538,6 +554,26 @@ static void test_uv_helpers(void **state)
     srm_uv v2 = {0, {1e-13, -1e-13, 1.0}};                      /* vertex 2 */
     assert_true(srm_uv_in_face(tri, &v2, 2, SRM_UV_TOL, &out));
     SRM_ASSERT_NEAR(out.bary[2], 1.0, 1e-12);
+    /* chart domains are open stars */
+    assert_true(srm_uv_in_chart(tri, &e, 1) && srm_uv_in_chart(tri, &e, 2));
+    assert_false(srm_uv_in_chart(tri, &e, 0)); /* on the edge opposite vertex 0 */
+    assert_false(srm_uv_in_chart(tri, &e, 3)); /* not a corner of face 0 */
+    srm_uv c = srm_uv_face_center(1);
+    assert_true(c.face == 1 && srm_uv_in_chart(tri, &c, 3));
+    SRM_ASSERT_NEAR(srm_corner_dist(0, c.bary), sqrt(3.0) / 3, 1e-15);
+    srm_uv mid = srm_uv_on_half_edge(3 * 1 + 1, 0.5); /* half-edge 1 → 3 of face 1 */
+    SRM_ASSERT_NEAR(mid.bary[1], 0.5, 0.0);
+    SRM_ASSERT_NEAR(mid.bary[2], 0.5, 0.0);
+    SRM_ASSERT_NEAR(mid.bary[0], 0.0, 0.0);
+    /* Γ's half c(t) → c(e): length √3/6 (inradius), and lerp is linear in arclength */
+    srm_uv q = srm_uv_lerp(&c, &mid, 0.25);
+    /* in a unit triangle with corners (0,0), (1,0), (1/2, √3/2) */
+    double xc = c.bary[1] + 0.5 * c.bary[2], yc = c.bary[2] * sqrt(3.0) / 2;
+    double xm = mid.bary[1] + 0.5 * mid.bary[2], ym = mid.bary[2] * sqrt(3.0) / 2;
+    double xq = q.bary[1] + 0.5 * q.bary[2], yq = q.bary[2] * sqrt(3.0) / 2;
+    double lc = hypot(xm - xc, ym - yc), lq = hypot(xq - xc, yq - yc);
+    SRM_ASSERT_NEAR(lc, sqrt(3.0) / 6, 1e-15);
+    SRM_ASSERT_NEAR(lq / lc, 0.25, 1e-15);
     srm_uv inner = {0, {0.2, 0.3, 0.5}};
     assert_false(srm_uv_in_face(tri, &inner, 1, SRM_UV_TOL, &out));
     assert_int_equal(srm_face_corner(tri, 1, 3), 2);

@@ -36,12 +36,14 @@ static void random_frame(frame *f)
                       {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
                       {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
     memcpy(f->r, m, sizeof m);
-    for (int i = 0; i < 3; i++) f->o[i] = 10 * (rnd() - 0.5);
+    for (int i = 0; i < 3; i++)
+        f->o[i] = 10 * (rnd() - 0.5);
     f->scale = 0.01 + 100 * rnd();
 }
 static void apply(const frame *f, double u, double v, double out[3])
 {
-    for (int i = 0; i < 3; i++) out[i] = f->o[i] + f->scale * (f->r[i][0] * u + f->r[i][1] * v);
+    for (int i = 0; i < 3; i++)
+        out[i] = f->o[i] + f->scale * (f->r[i][0] * u + f->r[i][1] * v);
 }
 
 /* d ring points around a centre in the kernel of a star-shaped polygon: sorted random angles
@@ -50,7 +52,8 @@ static void random_star(uint32_t d, double (*uv)[2])
 {
     double ang[32];
     for (;;) {
-        for (uint32_t j = 0; j < d; j++) ang[j] = 2 * PI * rnd();
+        for (uint32_t j = 0; j < d; j++)
+            ang[j] = 2 * PI * rnd();
         for (uint32_t i = 1; i < d; i++) /* insertion sort */
             for (uint32_t j = i; j > 0 && ang[j] < ang[j - 1]; j--) {
                 double t = ang[j];
@@ -82,7 +85,8 @@ static void test_linear_precision_random_rings(void **state)
         random_frame(&f);
         /* shift the ring so the centre is not at the frame origin */
         double sx = 0.05 * (rnd() - 0.5), sy = 0.05 * (rnd() - 0.5);
-        for (uint32_t j = 0; j < d; j++) apply(&f, uv[j][0] + sx, uv[j][1] + sy, ring + 3 * j);
+        for (uint32_t j = 0; j < d; j++)
+            apply(&f, uv[j][0] + sx, uv[j][1] + sy, ring + 3 * j);
         apply(&f, centre_uv[0] + sx, centre_uv[1] + sy, x);
         bool uniform = true;
         assert_int_equal(srm_mvp_ring_weights(x, ring, d, w, &uniform), 0);
@@ -91,11 +95,13 @@ static void test_linear_precision_random_rings(void **state)
         for (uint32_t j = 0; j < d; j++) {
             assert_true(w[j] > 0.0);
             sum += w[j];
-            for (int i = 0; i < 3; i++) p[i] += w[j] * ring[3 * j + i];
+            for (int i = 0; i < 3; i++)
+                p[i] += w[j] * ring[3 * j + i];
         }
         SRM_ASSERT_NEAR(sum, 1.0, 1e-14);
         /* Σ a_j x_j = x, relative to the ring's size */
-        for (int i = 0; i < 3; i++) SRM_ASSERT_NEAR(p[i], x[i], 1e-12 * f.scale * (1 + fabs(x[i]) / f.scale));
+        for (int i = 0; i < 3; i++)
+            SRM_ASSERT_NEAR(p[i], x[i], 1e-12 * f.scale * (1 + fabs(x[i]) / f.scale));
     }
 }
 
@@ -110,11 +116,13 @@ static void test_regular_ring_uniform(void **state)
             ring[3 * j + 2] = 0.0;
         }
         srm_mvp_ring_weights(x, ring, d, w, NULL);
-        for (uint32_t j = 0; j < d; j++) SRM_ASSERT_NEAR(w[j], 1.0 / d, 1e-15);
+        for (uint32_t j = 0; j < d; j++)
+            SRM_ASSERT_NEAR(w[j], 1.0 / d, 1e-15);
         /* a cone over the ring (3D, non-planar): still symmetric */
         x[2] = 0.7;
         srm_mvp_ring_weights(x, ring, d, w, NULL);
-        for (uint32_t j = 0; j < d; j++) SRM_ASSERT_NEAR(w[j], 1.0 / d, 1e-15);
+        for (uint32_t j = 0; j < d; j++)
+            SRM_ASSERT_NEAR(w[j], 1.0 / d, 1e-15);
         x[2] = 0.0;
     }
 }
@@ -204,11 +212,14 @@ static void test_planar_mesh(void **state)
 
         /* similarity invariance: the weights from scaled, moved positions are the same */
         double *moved = malloc(sizeof(double) * 3 * m.vertex_count);
-        for (size_t i = 0; i < 3 * m.vertex_count; i++) moved[i] = 3.0 * m.positions[i] + (i % 3 == 1 ? 5.0 : -2.0);
+        for (size_t i = 0; i < 3 * m.vertex_count; i++)
+            moved[i] = 3.0 * m.positions[i] + (i % 3 == 1 ? 5.0 : -2.0);
         srm_mvp mvp2;
         SRM_ASSERT_OK(srm_mvp_build(&mvp2, &t, moved, NULL));
-        for (uint32_t i = 0; i < mvp.start[mvp.vertex_count]; i++) SRM_ASSERT_NEAR(mvp2.weight[i], mvp.weight[i], 1e-13);
-        for (uint32_t v = 0; v < mvp.vertex_count; v++) SRM_ASSERT_NEAR(mvp2.area[v], 9.0 * mvp.area[v], 1e-9 * mvp2.area[v]);
+        for (uint32_t i = 0; i < mvp.start[mvp.vertex_count]; i++)
+            SRM_ASSERT_NEAR(mvp2.weight[i], mvp.weight[i], 1e-13);
+        for (uint32_t v = 0; v < mvp.vertex_count; v++)
+            SRM_ASSERT_NEAR(mvp2.area[v], 9.0 * mvp.area[v], 1e-9 * mvp2.area[v]);
         free(moved);
         srm_mvp_free(&mvp2);
         srm_mvp_free(&mvp);
@@ -230,7 +241,8 @@ static void test_octahedron_areas(void **state)
     for (uint32_t v = 0; v < 6; v++) {
         SRM_ASSERT_NEAR(mvp.area[v], 4 * (sqrt(3.0) / 2) / 3, 1e-15);
         assert_int_equal(mvp.start[v + 1] - mvp.start[v], 4);
-        for (uint32_t j = mvp.start[v]; j < mvp.start[v + 1]; j++) SRM_ASSERT_NEAR(mvp.weight[j], 0.25, 1e-15);
+        for (uint32_t j = mvp.start[v]; j < mvp.start[v + 1]; j++)
+            SRM_ASSERT_NEAR(mvp.weight[j], 0.25, 1e-15);
     }
     srm_mvp_free(&mvp);
     srm_topo_free(&t);
@@ -265,7 +277,8 @@ static void test_degenerate_rings(void **state)
     const double coincident[] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 0, -1, 0};
     assert_int_equal(srm_mvp_ring_weights(x, coincident, 4, w, &uniform), 0);
     assert_true(uniform);
-    for (int j = 0; j < 4; j++) SRM_ASSERT_NEAR(w[j], 0.25, 0.0);
+    for (int j = 0; j < 4; j++)
+        SRM_ASSERT_NEAR(w[j], 0.25, 0.0);
     /* all ring points in one direction: every angle 0, sum 0 → uniform */
     const double folded[] = {1, 0, 0, 2, 0, 0, 3, 0, 0};
     srm_mvp_ring_weights(x, folded, 3, w, &uniform);

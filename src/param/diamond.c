@@ -53,7 +53,9 @@ srm_status srm_diamond_init(srm_diamond *d, const srm_atlas *a, uint32_t he, srm
 {
     const srm_topo *t = a->topo;
     if (he >= 3 * a->face_count)
-        return srm_fail(err, SRM_ERR_INVALID, "half-edge %u does not exist (the base mesh has %u faces)", he, a->face_count);
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "half-edge %u does not exist (the base mesh has %u faces)", he,
+                        a->face_count);
     const uint32_t *tri = a->tri;
     uint32_t nx = srm_he_next(he), pv = srm_he_prev(he), tw = t->twin[he];
     d->edge = t->edge_of[he];
@@ -84,7 +86,9 @@ srm_status srm_diamond_init(srm_diamond *d, const srm_atlas *a, uint32_t he, srm
     }
     uint32_t tpv = srm_he_prev(tw);
     if (tri[tpv] == tri[pv])
-        return srm_fail(err, SRM_ERR_TOPOLOGY, "base faces %u and %u on edge (%u, %u) share all three vertices", he / 3, tw / 3, b1, b2);
+        return srm_fail(err, SRM_ERR_TOPOLOGY,
+                        "base faces %u and %u on edge (%u, %u) share all three vertices", he / 3,
+                        tw / 3, b1, b2);
     d->face[1] = tw / 3;
     d->corner_k[1][tw % 3] = 1;
     d->corner_k[1][srm_he_next(tw) % 3] = 0;
@@ -96,7 +100,9 @@ srm_status srm_diamond_init(srm_diamond *d, const srm_atlas *a, uint32_t he, srm
 srm_status srm_diamond_init_edge(srm_diamond *d, const srm_atlas *a, uint32_t e, srm_error *err)
 {
     if (e >= a->topo->edge_count)
-        return srm_fail(err, SRM_ERR_INVALID, "base edge %u does not exist (the base mesh has %u edges)", e, a->topo->edge_count);
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "base edge %u does not exist (the base mesh has %u edges)", e,
+                        a->topo->edge_count);
     return srm_diamond_init(d, a, a->topo->edge_he[e], err);
 }
 
@@ -157,9 +163,12 @@ bool srm_diamond_corner_covers(const srm_diamond *d, unsigned k, const double y[
 {
     switch (k) {
     case 0:
-    case 1: return true;
-    case 2: return y[1] >= -tol;
-    default: return !srm_diamond_is_boundary(d) && y[1] <= tol;
+    case 1:
+        return true;
+    case 2:
+        return y[1] >= -tol;
+    default:
+        return !srm_diamond_is_boundary(d) && y[1] <= tol;
     }
 }
 

@@ -8,6 +8,7 @@
  * of a fan edge agree: t = 1 in τ_m and t = 0 in τ_{m+1} give the same Φ. */
 #include "param.h"
 
+#include <assert.h>
 #include <math.h>
 #include <string.h>
 
@@ -26,7 +27,8 @@ void srm_chart_params_default(srm_chart_params *p)
 srm_status srm_chart_params_check(const srm_chart_params *p, srm_error *err)
 {
     if (!(p->h >= 0.0 && p->h <= 1.0))
-        return srm_fail(err, SRM_ERR_INVALID, "h = %g is out of range: it must lie in [0, 1]", p->h);
+        return srm_fail(err, SRM_ERR_INVALID, "h = %g is out of range: it must lie in [0, 1]",
+                        p->h);
     if (!(p->delta0 > 0.0 && p->delta0 < p->delta1 && p->delta1 < 1.0))
         return srm_fail(err, SRM_ERR_INVALID,
                         "blending radii delta0 = %g, delta1 = %g are invalid: they must satisfy "
@@ -52,7 +54,8 @@ double srm_uv_normalize(srm_uv *s)
         s->bary[0] = s->bary[1] = s->bary[2] = 1.0 / 3.0;
         return clamped > 0.0 ? clamped : INFINITY;
     }
-    for (int k = 0; k < 3; k++) s->bary[k] /= sum;
+    for (int k = 0; k < 3; k++)
+        s->bary[k] /= sum;
     return clamped;
 }
 
@@ -60,6 +63,35 @@ unsigned srm_face_corner(const uint32_t *tri, uint32_t f, uint32_t b)
 {
     const uint32_t *t = tri + 3 * (size_t)f;
     return t[0] == b ? 0u : t[1] == b ? 1u : t[2] == b ? 2u : 3u;
+}
+
+bool srm_uv_in_chart(const uint32_t *tri, const srm_uv *s, uint32_t b)
+{
+    unsigned k = srm_face_corner(tri, s->face, b);
+    return k < 3 && s->bary[k] > 0.0;
+}
+
+srm_uv srm_uv_face_center(uint32_t f)
+{
+    srm_uv s = {f, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}};
+    return s;
+}
+
+srm_uv srm_uv_on_half_edge(uint32_t he, double t)
+{
+    srm_uv s = {he / 3, {0.0, 0.0, 0.0}};
+    s.bary[he % 3] = 1.0 - t;
+    s.bary[srm_he_next(he) % 3] = t;
+    return s;
+}
+
+srm_uv srm_uv_lerp(const srm_uv *a, const srm_uv *b, double t)
+{
+    assert(a->face == b->face);
+    srm_uv s = {a->face, {0.0, 0.0, 0.0}};
+    for (int k = 0; k < 3; k++)
+        s.bary[k] = (1.0 - t) * a->bary[k] + t * b->bary[k];
+    return s;
 }
 
 bool srm_uv_in_face(const uint32_t *tri, const srm_uv *s, uint32_t f, double tol, srm_uv *out)
@@ -147,8 +179,7 @@ srm_status srm_atlas_build(srm_atlas *a, const srm_topo *topo, const srm_chart_p
     return SRM_OK;
 }
 
-bool srm_atlas_uv_in_star(const srm_atlas *a, uint32_t b, const srm_uv *s, double tol,
-                          srm_uv *out)
+bool srm_atlas_uv_in_star(const srm_atlas *a, uint32_t b, const srm_uv *s, double tol, srm_uv *out)
 {
     if (srm_face_corner(a->tri, s->face, b) < 3) {
         *out = *s;

@@ -47,7 +47,8 @@ static double half_angle_tan(const double *a, const double *b, double la, double
 
 static void uniform_weights(uint32_t d, double *w)
 {
-    for (uint32_t j = 0; j < d; j++) w[j] = 1.0 / (double)d;
+    for (uint32_t j = 0; j < d; j++)
+        w[j] = 1.0 / (double)d;
 }
 
 static double ring_edge(const double *ring, uint32_t j, const double x[3], double e[3])
@@ -74,7 +75,8 @@ uint32_t srm_mvp_ring_weights(const double x[3], const double *ring, uint32_t d,
     }
     /* angle α_j between e_j and e_{j+1} contributes tan(α_j/2) / |e| to both w_j and w_{j+1} */
     uint32_t guarded = 0;
-    for (uint32_t j = 0; j < d; j++) w[j] = 0.0;
+    for (uint32_t j = 0; j < d; j++)
+        w[j] = 0.0;
     double e_cur[3], e_next[3], l_cur = ring_edge(ring, 0, x, e_cur);
     for (uint32_t j = 0; j < d; j++) {
         uint32_t j1 = j + 1 < d ? j + 1 : 0;
@@ -88,13 +90,15 @@ uint32_t srm_mvp_ring_weights(const double x[3], const double *ring, uint32_t d,
         l_cur = l_next;
     }
     double sum = 0.0;
-    for (uint32_t j = 0; j < d; j++) sum += w[j];
+    for (uint32_t j = 0; j < d; j++)
+        sum += w[j];
     if (!(sum > 0.0) || !isfinite(sum)) { /* every angle zero: a flat, folded ring */
         uniform_weights(d, w);
         if (uniform) *uniform = true;
         return guarded;
     }
-    for (uint32_t j = 0; j < d; j++) w[j] /= sum;
+    for (uint32_t j = 0; j < d; j++)
+        w[j] /= sum;
     return guarded;
 }
 
@@ -122,7 +126,8 @@ static void vertex_areas(const srm_topo *t, const double *pos, double *area)
         sub3(pos + 3 * (size_t)c[1], pos + 3 * (size_t)c[0], e1);
         sub3(pos + 3 * (size_t)c[2], pos + 3 * (size_t)c[0], e2);
         double third = cross_norm3(e1, e2) / 6.0; /* area / 3 */
-        for (int k = 0; k < 3; k++) area[c[k]] += third;
+        for (int k = 0; k < 3; k++)
+            area[c[k]] += third;
     }
 }
 
@@ -132,9 +137,11 @@ static void fill_row(srm_mvp *mvp, const srm_topo *t, const double *pos, uint32_
 {
     uint32_t s = mvp->start[v], d = mvp->start[v + 1] - s;
     srm_topo_ring(t, v, mvp->nbr + s, d);
-    for (uint32_t j = 0; j < d; j++) memcpy(scratch + 3 * (size_t)j, pos + 3 * (size_t)mvp->nbr[s + j], 3 * sizeof(double));
+    for (uint32_t j = 0; j < d; j++)
+        memcpy(scratch + 3 * (size_t)j, pos + 3 * (size_t)mvp->nbr[s + j], 3 * sizeof(double));
     bool uniform = false;
-    mvp->guarded_angles += srm_mvp_ring_weights(pos + 3 * (size_t)v, scratch, d, mvp->weight + s, &uniform);
+    mvp->guarded_angles +=
+        srm_mvp_ring_weights(pos + 3 * (size_t)v, scratch, d, mvp->weight + s, &uniform);
     mvp->guarded_vertices += uniform;
 }
 

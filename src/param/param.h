@@ -31,7 +31,8 @@
 typedef struct srm_chart_params {
     double h;      /* shape of R_b near b: 0 = polar map (conformal), 1 = magnitude preserved. 1 */
     double delta0; /* blending weight β is 1 up to this base distance. 0.4 */
-    double delta1; /* β is 0 beyond this base distance. 0.75 */
+    double delta1; /* β is 0 beyond this base distance. 0.75 (with delta1 ≤ √3/2 ≈ 0.866 the
+                      weights are continuous: a corner's weight vanishes before the far edge) */
 } srm_chart_params;
 
 void srm_chart_params_default(srm_chart_params *p);
@@ -60,6 +61,20 @@ double srm_uv_normalize(srm_uv *s);
 /* Corner (0, 1, 2) of base vertex b in face f of the triangle array tri, or 3 if b is not a
  * corner of f. */
 unsigned srm_face_corner(const uint32_t *tri, uint32_t f, uint32_t b);
+
+/* Whether s lies in the chart domain Ω_b = the open star of b: exactly when b is a corner of
+ * s.face with a positive coordinate (the open star of b holds the points whose carrier simplex
+ * has b as a vertex, whichever face s is stored in). */
+bool srm_uv_in_chart(const uint32_t *tri, const srm_uv *s, uint32_t b);
+
+/* The barycenter c(f) of face f. */
+srm_uv srm_uv_face_center(uint32_t f);
+/* The point (1 − t) src(he) + t dst(he) on half-edge he, expressed in face he / 3 (t = ½ is the
+ * edge midpoint c(e)). */
+srm_uv srm_uv_on_half_edge(uint32_t he, double t);
+/* (1 − t) a + t b for two points given in the same face (asserted): a straight segment of the
+ * base metric, parameterized by arclength. */
+srm_uv srm_uv_lerp(const srm_uv *a, const srm_uv *b, double t);
 
 /* Expresses s in face f when s lies in the closure of f: every coordinate of s larger than
  * tol must belong to a corner that f shares with s.face. Coordinates ≤ tol of corners f lacks
@@ -115,8 +130,7 @@ static inline double srm_atlas_radial_exponent(const srm_atlas *a, uint32_t b)
 
 /* Expresses s in a face of b's fan (b's star Ω_b, closed), trying s.face first; false if s is
  * not in the closed star within tol. */
-bool srm_atlas_uv_in_star(const srm_atlas *a, uint32_t b, const srm_uv *s, double tol,
-                          srm_uv *out);
+bool srm_atlas_uv_in_star(const srm_atlas *a, uint32_t b, const srm_uv *s, double tol, srm_uv *out);
 
 /* R_b for a point of face f given by barycentrics, where b = tri[3f + k] (the fast path for
  * callers that know the corner). */
@@ -164,10 +178,10 @@ double srm_atlas_weight(const srm_atlas *a, const srm_uv *s, uint32_t b);
  * area[v] = σ(v), a third of the area of the faces around v (every used vertex). */
 typedef struct srm_mvp {
     uint32_t vertex_count;
-    uint32_t *start;  /* V + 1 */
-    uint32_t *nbr;    /* start[V] */
-    double *weight;   /* start[V] */
-    double *area;     /* V */
+    uint32_t *start;           /* V + 1 */
+    uint32_t *nbr;             /* start[V] */
+    double *weight;            /* start[V] */
+    double *area;              /* V */
     uint32_t guarded_angles;   /* ring angles near π whose tan(α/2) was capped */
     uint32_t guarded_vertices; /* rings with a (near) zero-length edge or an unusable sum:
                                   given uniform weights 1/d */
@@ -204,18 +218,18 @@ uint32_t srm_mvp_ring_weights(const double x[3], const double *ring, uint32_t d,
  * both faces, far from the branch cut) and in [0, π/3] on b3's face t1 / b4's face t2. ζ_3 is
  * defined on t1 only, ζ_4 on t2 only. */
 typedef struct srm_diamond {
-    uint32_t edge;       /* base edge id (topo->edge_of) */
-    uint32_t he;         /* half-edge b1 → b2 of t1 */
-    uint32_t b[4];       /* b1, b2, b3, b4 (b4 = SRM_NONE on a boundary edge) */
-    uint32_t face[2];    /* t1, t2 (SRM_NONE on a boundary edge) */
-    uint8_t corner_k[2][3]; /* diamond corner (0..3) of each corner slot of t1 and t2 */
+    uint32_t edge;           /* base edge id (topo->edge_of) */
+    uint32_t he;             /* half-edge b1 → b2 of t1 */
+    uint32_t b[4];           /* b1, b2, b3, b4 (b4 = SRM_NONE on a boundary edge) */
+    uint32_t face[2];        /* t1, t2 (SRM_NONE on a boundary edge) */
+    uint8_t corner_k[2][3];  /* diamond corner (0..3) of each corner slot of t1 and t2 */
     double A[4][2], B[4][2]; /* complex constants of the closed form */
-    double rot[4][2];    /* e^{iθ_k}, θ_k = 2π m_k / n_k */
-    uint32_t m[4];       /* fan index m_k of the rotation (k = 1: may equal the fan size) */
-    uint32_t nk[4];      /* n(b_k) */
-    double alpha[4];     /* 6 / n(b_k) */
-    double expo[4];      /* α − (α − 1) h: ζ_k's radial exponent */
-    double q[4];         /* (α − 1) h / α */
+    double rot[4][2];        /* e^{iθ_k}, θ_k = 2π m_k / n_k */
+    uint32_t m[4];           /* fan index m_k of the rotation (k = 1: may equal the fan size) */
+    uint32_t nk[4];          /* n(b_k) */
+    double alpha[4];         /* 6 / n(b_k) */
+    double expo[4];          /* α − (α − 1) h: ζ_k's radial exponent */
+    double q[4];             /* (α − 1) h / α */
     double delta0, delta1;
 } srm_diamond;
 
