@@ -1,0 +1,28 @@
+/* Defect predicates shared by validation (validate.c) and cleaning (clean.c). Not installed. */
+#ifndef SRM_VALIDATE_H
+#define SRM_VALIDATE_H
+
+#include "core.h"
+
+/* True when the face repeats a vertex index. Indices must be in range. */
+static inline bool srm_face_repeats_index(const uint32_t *t)
+{
+    return t[0] == t[1] || t[1] == t[2] || t[2] == t[0];
+}
+
+/* True when the face's area is zero up to SRM_DEGENERATE_TOLERANCE (see srmesh.h); false
+ * when a corner is not finite. Indices must be in range and distinct. */
+bool srm_face_has_zero_area(const double *positions, const uint32_t *t);
+
+/* Marks (dup[f] = 1) every in-range face whose vertex set equals that of an earlier face;
+ * faces with an out-of-range index are never marked. Returns the number marked in *count. */
+srm_status srm_mark_duplicate_faces(const uint32_t *triangles, size_t face_count,
+                                    size_t vertex_count, uint8_t *dup, size_t *count);
+
+/* rep[v] = the smallest index of a vertex with exactly the same (finite) position as v, or v
+ * itself (also for non-finite positions); *count = the vertices that share their position with
+ * another one. -0.0 and +0.0 are the same coordinate. Expected O(n) (hashing). */
+srm_status srm_coincident_vertices(const double *positions, size_t vertex_count, uint32_t *rep,
+                                   size_t *count);
+
+#endif
