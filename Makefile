@@ -8,7 +8,7 @@ WERROR ?= OFF
 FUZZ_SECONDS ?= 30
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build run test test-release test-asan install fuzz bench clean
+.PHONY: all deps build run pictures test test-release test-asan install fuzz bench clean
 
 all: build
 
@@ -21,6 +21,10 @@ build: deps
 
 run: build
 	@scripts/demo.sh $(BUILD)/srmesh out
+
+# pictures of the demo's stages (scripts/pictures.sh; `make run` first for the later stages)
+pictures: build
+	@scripts/pictures.sh $(BUILD)/srmesh out
 
 test-release: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
