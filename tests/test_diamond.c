@@ -426,9 +426,24 @@ static void test_hinge_map(void **state)
                 assert_int_equal(back.face, p.face);
                 for (int c = 0; c < 3; c++)
                     SRM_ASSERT_NEAR(back.bary[c], p.bary[c], 1e-15);
+                /* the diamond's chart domains agree with the open stars of the base mesh */
+                for (unsigned k = 0; k < 4; k++) {
+                    bool in = d.b[k] != SRM_NONE && srm_uv_in_chart(a->tri, &p, d.b[k]);
+                    assert_int_equal(srm_diamond_in_chart(&d, k, y), in);
+                }
                 /* ξ is an isometry on each face: base distance to b1 = |y − ξ(b1)| */
                 SRM_ASSERT_NEAR(srm_atlas_dist(a, &p, d.b[0]), hypot(y[0] + 0.5, y[1]), 1e-14);
             }
+            /* on the far edges (b2, b3) and (b2, b4) a point is outside b1's chart, inside b2's;
+             * on e it is in b1's and b2's but in neither b3's nor b4's */
+            double far3[2] = {0.25, 0.5 * sqrt(3.0) / 2}, far4[2] = {0.25, -0.5 * sqrt(3.0) / 2};
+            double on_e[2] = {0.1, 0.0};
+            assert_false(srm_diamond_in_chart(&d, 0, far3));
+            assert_true(srm_diamond_in_chart(&d, 1, far3) && srm_diamond_in_chart(&d, 2, far3));
+            assert_int_equal(srm_diamond_in_chart(&d, 1, far4), !srm_diamond_is_boundary(&d));
+            assert_false(srm_diamond_in_chart(&d, 0, far4));
+            assert_true(srm_diamond_in_chart(&d, 0, on_e) && srm_diamond_in_chart(&d, 1, on_e));
+            assert_false(srm_diamond_in_chart(&d, 2, on_e) || srm_diamond_in_chart(&d, 3, on_e));
             /* outside */
             double out[2] = {0.3, 0.6}, below[2] = {0.0, -0.2};
             srm_uv s;

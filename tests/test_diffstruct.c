@@ -267,7 +267,9 @@ static void test_inverse_roundtrip(void **state)
                 for (int s = 0; s < 20; s++) {
                     srm_uv p = {f, {0, 0, 0}};
                     rnd_bary(p.bary);
-                    if (s == 0) p.bary[0] = 1.0, p.bary[1] = p.bary[2] = 0.0; /* a corner */
+                    if (s == 0) p.bary[0] = 1.0, p.bary[1] = p.bary[2] = 0.0;      /* a corner */
+                    if (s == 1) p.bary[0] = 0.0, p.bary[1] = 0.4, p.bary[2] = 0.6; /* an edge */
+                    if (s == 2) p.bary[0] = 0.3, p.bary[1] = 0.7, p.bary[2] = 0.0;
                     for (unsigned k = 0; k < 3; k++) {
                         uint32_t b = a->tri[3 * f + k];
                         double r[2];

@@ -172,6 +172,22 @@ bool srm_diamond_corner_covers(const srm_diamond *d, unsigned k, const double y[
     }
 }
 
+bool srm_diamond_in_chart(const srm_diamond *d, unsigned k, const double y[2])
+{
+    if (!srm_diamond_contains(d, y, 0.0)) return false;
+    double lower = 0.5 - fabs(y[1]) / (2.0 * SQRT3_2); /* ½ (1 − apex coordinate) */
+    switch (k) {
+    case 0:
+        return lower - y[0] > 0.0;
+    case 1:
+        return lower + y[0] > 0.0;
+    case 2:
+        return y[1] > 0.0;
+    default:
+        return !srm_diamond_is_boundary(d) && y[1] < 0.0;
+    }
+}
+
 /* ---- closed-form charts ---- */
 
 /* dst = Rot(c) · m for a complex c and a 2×2 matrix m */

@@ -259,6 +259,10 @@ bool srm_diamond_contains(const srm_diamond *d, const double y[2], double tol);
 /* Whether y lies in a face of the diamond that holds b_k (where ζ_k is R_{b_k}∘ξ⁻¹): always
  * for k = 0, 1; y₂ ≥ −tol for k = 2; y₂ ≤ tol for k = 3 (false on a boundary edge). */
 bool srm_diamond_corner_covers(const srm_diamond *d, unsigned k, const double y[2], double tol);
+/* Whether y, in the closed diamond, lies in the chart domain Ω_{b_k} (the open star of b_k):
+ * the coordinate of b_k in the face holding y is positive. The diamond version of
+ * srm_uv_in_chart, for "v and its ring lie in u⁻¹(Ω_{b_k})" in the energy. */
+bool srm_diamond_in_chart(const srm_diamond *d, unsigned k, const double y[2]);
 
 /* ζ_k(y) and, when jac is non-NULL, its real Jacobian jac[i][j] = ∂ζ_k^i / ∂y_j. At y = ξ(b_k)
  * itself (where the Jacobian is singular unless α = 1 and h = 0) it is evaluated a distance
