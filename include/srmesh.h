@@ -447,7 +447,9 @@ typedef struct srm_flow_options {
     uint32_t steps;          /* implicit Euler steps of equal length time/steps; default 0 =
                               * SRM_FLOW_DEFAULT_STEPS whatever the time (see flow.c: K steps
                               * damp every curvature mode within ~0.18/K of the exact flow) */
-    double max_cot_weight;   /* cotangent weights are clamped to [0, this]; default 1e4 */
+    double max_cot_weight;   /* a sliver (a corner with |cot| >= this, i.e. an angle below
+                              * ~0.006 or above ~179.994 degrees at the default, or a zero-length
+                              * side) has its cotangents clamped to [0, this]; default 1e4 */
     int preserve_volume;     /* 1: after each step rescale a closed mesh about its centroid to
                               * its initial enclosed volume (Desbrun et al. §5); ignored (and
                               * reported) on meshes with boundary. Default 0 */
@@ -464,8 +466,8 @@ typedef struct srm_flow_report {
     double bbox_diagonal;          /* the scale the time was measured in */
     size_t free_vertex_count;      /* vertices that moved: used and not on the boundary */
     size_t fixed_vertex_count;     /* surface-boundary vertices: kept exactly in place */
-    size_t clamped_edge_count;     /* edges whose cotangent weight was clamped (negative,
-                                    * huge or degenerate) in at least one step */
+    size_t clamped_edge_count;     /* edges of slivers whose cotangents were clamped, in at
+                                    * least one step */
     size_t clamped_edge_max;       /* largest number of clamped edges in one step */
     int volume_preserved;          /* 1 when the volume rescaling was applied */
     double seconds;                /* wall time of the whole flow */
@@ -571,6 +573,68 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt, srm_
                         uint32_t *tile_of_vertex, srm_chart_stats *stats, srm_error *err);
 
 /* SRM_SECTION_REMESH */
+
+/* ------------------------------------------------------------------------------------------ */
+/* Remeshing: the whole pipeline (paper §2–§5)                                                */
+/* ------------------------------------------------------------------------------------------ */
+
+#define SRM_MAX_LEVELS 10
+
+/* Progress: stage name ("chartify", "param_init", "optimize", "resample") and the fraction of
+ * that stage done, 0..1. Called from the calling thread only. */
+typedef void (*srm_progress_fn)(const char *stage, double fraction, void *user);
+
+typedef struct srm_options {
+    srm_chart_options chart; /* base count (chart.base_vertices: 100), seed, normal eps, ... */
+    uint32_t level;          /* finest refinement level L (0 = the base mesh): 4 */
+    double h;                /* shape of the charts R_b near base vertices, 0..1: 1 */
+    double delta0, delta1;   /* blending weight radii (base metric): 0.4, 0.75 */
+    uint32_t passes;         /* global optimization passes (0 = initialization only): 1 */
+    double aniso;            /* anisotropy a >= 0 (0 = isotropic): 0 */
+    int threads;             /* worker threads, 0 = all cores: 0 */
+    srm_progress_fn progress; /* NULL: none */
+    void *progress_user;
+} srm_options;
+void srm_options_default(srm_options *opt);
+
+typedef struct srm_remesh_stats {
+    struct {
+        size_t vertices, faces, components, boundary_loops;
+        long genus, euler;
+        double bbox_diagonal;
+    } input;
+    struct {
+        uint32_t vertices, edges, faces;
+    } base;
+    struct {
+        uint32_t level, vertices, faces, irregular_vertices;
+    } output;
+    struct {
+        double energy_initial, energy_final;
+        uint32_t flipped_triangles, degenerate_triangles, uncovered_samples, rejected_regions;
+    } param;
+    srm_chart_stats chart;
+    struct {
+        double chartify, param_init, optimize, resample, total;
+    } seconds;
+} srm_remesh_stats;
+
+typedef struct srm_result {
+    uint32_t level;
+    srm_mesh mesh;    /* level L, hierarchical order (DESIGN.md §5.7; see srm_result_level) */
+    uint32_t level_vertex_count[SRM_MAX_LEVELS + 1]; /* V_l: level l uses the first V_l vertices */
+    srm_mesh base;    /* the base mesh as chartified (vertices at the tile seeds) */
+    uint32_t *tile_of_vertex; /* input vertex -> tile = base vertex (UINT32_MAX: unused vertex) */
+    srm_remesh_stats stats;
+} srm_result;
+
+/* Remeshes a manifold, consistently oriented mesh (clean it first with srm_mesh_clean).
+ * On success *out owns the result (free with srm_result_free). */
+srm_status srm_remesh(const srm_mesh *in, const srm_options *opt, srm_result **out,
+                      srm_error *err);
+/* Level l <= L of a result as a mesh of its own (the first V_l vertices, faces merged 4:1). */
+srm_status srm_result_level(const srm_result *result, uint32_t level, srm_mesh *out);
+void srm_result_free(srm_result *result);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,50 @@
+/* srm_chartify: the public entry point of the first stage (paper §2): tiling, then the base mesh
+ * dual to it, both verified. The pipeline (srm_remesh) calls the internal srm_chart_tile and
+ * srm_base_build directly, because the later stages need the tiling and the curve data. */
+#include "base.h"
+
+#include <string.h>
+
+srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt_in, srm_mesh *base_out,
+                        uint32_t *tile_of_vertex, srm_chart_stats *stats_out, srm_error *err)
+{
+    double t0 = srm_now();
+    srm_chart_options opt;
+    srm_chart_stats local;
+    srm_chart_stats *stats = stats_out ? stats_out : &local;
+    if (opt_in)
+        opt = *opt_in;
+    else
+        srm_chart_options_default(&opt);
+    memset(stats, 0, sizeof *stats);
+    if (base_out) memset(base_out, 0, sizeof *base_out);
+    if (!mesh || !base_out) return srm_fail(err, SRM_ERR_INVALID, "srm_chartify: mesh and base must not be NULL");
+    srm_topo topo;
+    srm_tiling tiling;
+    srm_base base;
+    memset(&tiling, 0, sizeof tiling);
+    memset(&base, 0, sizeof base);
+    srm_error sub;
+    srm_error_clear(&sub);
+    srm_status st = srm_topo_build(&topo, mesh->triangles, mesh->face_count, mesh->vertex_count, &sub);
+    if (st != SRM_OK)
+        return srm_fail(err, st, "cannot chartify: the mesh must be manifold and consistently oriented: %s",
+                        sub.message);
+    st = srm_chart_tile(&topo, mesh->positions, &opt, &tiling, stats, err);
+    if (st == SRM_OK) st = srm_base_build(mesh, &topo, &tiling, &base, err);
+    if (st == SRM_OK) {
+        stats->base_vertices = base.topo.vertex_count;
+        stats->base_edges = base.topo.edge_count;
+        stats->base_faces = base.topo.face_count;
+        stats->base_boundary_loops = base.boundary_loop_count;
+        stats->euler = base.euler;
+        if (tile_of_vertex) memcpy(tile_of_vertex, tiling.label, mesh->vertex_count * sizeof *tile_of_vertex);
+        *base_out = base.mesh;
+        memset(&base.mesh, 0, sizeof base.mesh);
+    }
+    srm_base_free(&base);
+    srm_tiling_free(&tiling);
+    srm_topo_free(&topo);
+    stats->seconds = srm_now() - t0;
+    return st;
+}

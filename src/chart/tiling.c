@@ -1,0 +1,322 @@
+/* The chartification driver (paper §2): flood from the seeds, check the topology conditions and
+ * the normal error, add the repair seeds, move the old seeds by Lloyd re-seeding, and repeat
+ * until the labels are stable and no seed is added. The last tiling that passed every check is
+ * kept, so that hitting the iteration cap (a Lloyd cycle) still gives a valid result. */
+#include "chart.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *srm_chart_condition_name(srm_chart_condition c)
+{
+    static const char *const names[] = {"EB", "NZ", "MB", "SC", "MN", "normal"};
+    return (unsigned)c < SRM_CHART_CONDITIONS ? names[c] : "unknown";
+}
+
+void srm_chart_options_default(srm_chart_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->base_vertices = 100;
+    opt->seed = 1;
+    opt->seeding = SRM_SEEDING_RANDOM;
+    opt->normal_eps = 0.2;
+    opt->max_iterations = 200;
+    opt->min_tile_vertices = 4;
+}
+
+void srm_tiling_free(srm_tiling *t)
+{
+    if (!t) return;
+    srm_free(t->label);
+    srm_free(t->seed);
+    srm_free(t->dist);
+    srm_free(t->tile_start);
+    srm_free(t->tile_vertex);
+    memset(t, 0, sizeof *t);
+}
+
+/* Sets the seeds and rebuilds the per-tile vertex lists from the labels (counting sort). */
+static srm_status index_tiles(srm_tiling *t, const uint32_t *seeds, uint32_t count)
+{
+    uint32_t *s = srm_realloc_array(t->seed, (size_t)count + 1, sizeof *s);
+    if (!s) return SRM_ERR_NOMEM;
+    t->seed = s;
+    uint32_t *st = srm_realloc_array(t->tile_start, (size_t)count + 2, sizeof *st);
+    if (!st) return SRM_ERR_NOMEM;
+    t->tile_start = st;
+    memcpy(t->seed, seeds, (size_t)count * sizeof *seeds);
+    t->tile_count = count;
+    memset(t->tile_start, 0, ((size_t)count + 2) * sizeof *t->tile_start);
+    for (uint32_t v = 0; v < t->vertex_count; v++)
+        if (t->label[v] != SRM_NONE) t->tile_start[t->label[v] + 2]++;
+    for (uint32_t k = 0; k < count; k++) t->tile_start[k + 2] += t->tile_start[k + 1];
+    for (uint32_t v = 0; v < t->vertex_count; v++)
+        if (t->label[v] != SRM_NONE) t->tile_vertex[t->tile_start[t->label[v] + 1]++] = v;
+    return SRM_OK;
+}
+
+typedef struct driver {
+    const srm_topo *topo;
+    const double *p;
+    srm_edge_graph graph;
+    srm_flood_heap heap;
+    double *varea;
+    double total_area;
+    uint32_t *seeds, seed_count, seed_capacity;
+    uint32_t *valid_seeds, valid_count;
+    uint32_t valid_iteration;
+    uint8_t *is_seed;
+    srm_tiling tiling;
+    srm_chart_check check;
+} driver;
+
+static void driver_free(driver *d)
+{
+    srm_edge_graph_free(&d->graph);
+    srm_flood_heap_free(&d->heap);
+    srm_free(d->varea);
+    srm_free(d->seeds);
+    srm_free(d->valid_seeds);
+    srm_free(d->is_seed);
+    srm_tiling_free(&d->tiling);
+    srm_chart_check_free(&d->check);
+}
+
+static srm_status flood_and_index(driver *d, const uint32_t *seeds, uint32_t count)
+{
+    srm_status st = srm_flood(&d->graph, seeds, count, &d->heap, d->tiling.label, d->tiling.dist);
+    return st == SRM_OK ? index_tiles(&d->tiling, seeds, count) : st;
+}
+
+static srm_status append_new_seeds(driver *d)
+{
+    uint32_t need = d->seed_count + d->check.new_seed_count;
+    if (need > d->seed_capacity) {
+        uint32_t cap = need * 2;
+        uint32_t *s = srm_realloc_array(d->seeds, cap, sizeof *s);
+        if (!s) return SRM_ERR_NOMEM;
+        d->seeds = s;
+        d->seed_capacity = cap;
+    }
+    for (uint32_t i = 0; i < d->check.new_seed_count; i++) d->seeds[d->seed_count++] = d->check.new_seeds[i];
+    return SRM_OK;
+}
+
+static srm_status save_valid(driver *d, uint32_t iteration)
+{
+    uint32_t *s = srm_realloc_array(d->valid_seeds, (size_t)d->seed_count + 1, sizeof *s);
+    if (!s) return SRM_ERR_NOMEM;
+    d->valid_seeds = s;
+    memcpy(s, d->seeds, (size_t)d->seed_count * sizeof *s);
+    d->valid_count = d->seed_count;
+    d->valid_iteration = iteration;
+    return SRM_OK;
+}
+
+static uint32_t total_failures(const srm_chart_check *k)
+{
+    uint32_t n = 0;
+    for (int c = 0; c < SRM_CHART_CONDITIONS; c++) n += k->failures[c];
+    return n;
+}
+
+/* One round: flood, trace, check; records the tiling when it passes; adds repair seeds and moves
+ * the old ones. *done is set when nothing changed. */
+static srm_status round_once(driver *d, const srm_chart_options *opt, uint32_t iteration,
+                             srm_chart_stats *stats, bool *done, bool *stuck)
+{
+    srm_tile_curves curves;
+    srm_status st = flood_and_index(d, d->seeds, d->seed_count);
+    if (st != SRM_OK) return st;
+    st = srm_tile_curves_build(d->topo, d->p, d->tiling.label, d->tiling.tile_count, &curves);
+    if (st != SRM_OK) return st;
+    st = srm_chart_check_run(d->topo, &d->graph, d->p, &d->tiling, &curves, opt->normal_eps, d->total_area,
+                             d->is_seed, &d->check);
+    srm_tile_curves_free(&curves);
+    if (st != SRM_OK) return st;
+    bool valid = total_failures(&d->check) == 0;
+    if (valid && (st = save_valid(d, iteration)) != SRM_OK) return st;
+    uint32_t old = d->seed_count;
+    for (uint32_t i = 0; i < old; i++) d->is_seed[d->seeds[i]] = 0;
+    uint32_t moved = srm_chart_lloyd(d->topo, d->p, d->varea, &d->tiling, d->seeds);
+    for (uint32_t i = 0; i < old; i++) d->is_seed[d->seeds[i]] = 1;
+    /* a seed moved onto a vertex chosen for a new seed keeps it; drop that new seed */
+    uint32_t kept = 0;
+    for (uint32_t i = 0; i < d->check.new_seed_count; i++) {
+        uint32_t v = d->check.new_seeds[i];
+        bool clash = false;
+        for (uint32_t j = 0; j < old && !clash; j++) clash = d->seeds[j] == v;
+        if (clash) continue;
+        d->check.new_seeds[kept] = v;
+        d->check.new_seed_reason[kept++] = d->check.new_seed_reason[i];
+    }
+    d->check.new_seed_count = kept;
+    for (uint32_t i = 0; i < kept; i++) stats->seeds_added[d->check.new_seed_reason[i]]++;
+    stats->lloyd_moves += moved;
+    if ((st = append_new_seeds(d)) != SRM_OK) return st;
+    *done = valid && moved == 0;
+    *stuck = !valid && kept == 0 && moved == 0;
+    return SRM_OK;
+}
+
+static srm_status setup(driver *d, const srm_topo *topo, const double *p, const srm_chart_options *opt,
+                        const uint32_t *initial, uint32_t initial_count, srm_error *err)
+{
+    const uint32_t nv = topo->vertex_count;
+    d->topo = topo;
+    d->p = p;
+    d->tiling.vertex_count = nv;
+    d->tiling.label = srm_alloc_array(nv + 1, sizeof *d->tiling.label);
+    d->tiling.dist = srm_alloc_array(nv + 1, sizeof *d->tiling.dist);
+    d->tiling.tile_vertex = srm_alloc_array(nv + 1, sizeof *d->tiling.tile_vertex);
+    d->varea = srm_alloc_array(nv + 1, sizeof *d->varea);
+    d->is_seed = srm_calloc(nv + 1, 1);
+    if (!d->tiling.label || !d->tiling.dist || !d->tiling.tile_vertex || !d->varea || !d->is_seed ||
+        srm_edge_graph_build(topo, p, &d->graph) != SRM_OK)
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory setting up chartification");
+    srm_chart_vertex_areas(topo, p, d->varea);
+    for (uint32_t v = 0; v < nv; v++) d->total_area += d->varea[v];
+    if (!(d->total_area > 0) || !isfinite(d->total_area))
+        return srm_fail(err, SRM_ERR_INVALID, "cannot chartify: the mesh has no area (or a non-finite coordinate)");
+    if (initial) {
+        d->seeds = srm_alloc_array((size_t)initial_count + 1, sizeof *d->seeds);
+        if (!d->seeds) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
+        for (uint32_t i = 0; i < initial_count; i++) {
+            uint32_t v = initial[i];
+            if (v >= nv || topo->out[v] == SRM_NONE || d->is_seed[v])
+                return srm_fail(err, SRM_ERR_INVALID, "initial seed %u (vertex %u) is out of range, unused or repeated", i, v);
+            d->is_seed[v] = 1;
+            d->seeds[d->seed_count++] = v;
+        }
+    } else {
+        srm_status st = srm_chart_initial_seeds(topo, &d->graph, p, opt->base_vertices,
+                                                opt->seeding == SRM_SEEDING_FARTHEST, opt->seed, &d->seeds,
+                                                &d->seed_count, err);
+        if (st != SRM_OK) return st;
+    }
+    d->seed_capacity = d->seed_count;
+    for (uint32_t i = 0; i < d->seed_count; i++) d->is_seed[d->seeds[i]] = 1;
+    return SRM_OK;
+}
+
+static srm_status check_options(const srm_chart_options *opt, srm_error *err)
+{
+    if (opt->base_vertices < 1) return srm_fail(err, SRM_ERR_INVALID, "the base vertex count must be at least 1");
+    if (opt->max_iterations < 1) return srm_fail(err, SRM_ERR_INVALID, "the iteration cap must be at least 1");
+    if (!(opt->normal_eps >= 0) || !isfinite(opt->normal_eps))
+        return srm_fail(err, SRM_ERR_INVALID, "the normal error threshold must be finite and >= 0 (got %g)", opt->normal_eps);
+    if (opt->seeding != SRM_SEEDING_RANDOM && opt->seeding != SRM_SEEDING_FARTHEST)
+        return srm_fail(err, SRM_ERR_INVALID, "unknown seeding method %d", (int)opt->seeding);
+    return SRM_OK;
+}
+
+/* The smallest tile must hold enough vertices for the parameterization (paper §2: topological
+ * noise such as tiny tunnels drives tiles down to single vertices). */
+static srm_status check_tile_sizes(const driver *d, const srm_chart_options *opt, srm_chart_stats *stats,
+                                   srm_error *err)
+{
+    const srm_tiling *t = &d->tiling;
+    uint32_t small = SRM_NONE;
+    stats->min_tile_size = UINT32_MAX;
+    stats->max_tile_size = 0;
+    for (uint32_t T = 0; T < t->tile_count; T++) {
+        uint32_t n = t->tile_start[T + 1] - t->tile_start[T];
+        if (n < stats->min_tile_size) {
+            stats->min_tile_size = n;
+            small = T;
+        }
+        if (n > stats->max_tile_size) stats->max_tile_size = n;
+    }
+    if (small == SRM_NONE || stats->min_tile_size >= opt->min_tile_vertices) return SRM_OK;
+    uint32_t s = t->seed[small];
+    const double *x = d->p + 3 * (size_t)s;
+    return srm_fail(err, SRM_ERR_TOPOLOGY,
+                    "chartification produced a tile too small for the parameterization: tile %u has %u "
+                    "vertices (minimum %u), seed vertex %u at (%g, %g, %g); the topology repairs shrink "
+                    "tiles like this around topological noise (a tiny handle or tunnel) — remove the "
+                    "noise there, or use fewer base vertices", small, stats->min_tile_size,
+                    opt->min_tile_vertices, s, x[0], x[1], x[2]);
+}
+
+static srm_status finish(driver *d, const srm_chart_options *opt, bool converged, bool stuck,
+                         uint32_t iterations, srm_chart_stats *stats, srm_error *err)
+{
+    srm_status st;
+    if (converged) {
+        snprintf(stats->reason, sizeof stats->reason,
+                 "converged after %u iterations: labels stable and no seed added", iterations);
+    } else if (d->valid_count) {
+        if (stuck)
+            snprintf(stats->reason, sizeof stats->reason,
+                     "not converged: stopped at iteration %u with no free vertex to repair a failure; using "
+                     "the last valid tiling, from iteration %u", iterations, d->valid_iteration);
+        else
+            snprintf(stats->reason, sizeof stats->reason,
+                     "not converged: seeds still moving after %u iterations (the cap); using the last valid "
+                     "tiling, from iteration %u", iterations, d->valid_iteration);
+        if ((st = flood_and_index(d, d->valid_seeds, d->valid_count)) != SRM_OK)
+            return srm_fail(err, st, "out of memory flooding the last valid tiling");
+    } else {
+        return srm_fail(err, SRM_ERR_TOPOLOGY,
+                        "chartification found no valid tiling in %u iterations (%u tiles at the end): %s",
+                        iterations, d->tiling.tile_count,
+                        d->check.first_failure[0] ? d->check.first_failure : "no repair was possible");
+    }
+    stats->converged = converged;
+    stats->tiles = d->tiling.tile_count;
+    double *nerr = srm_alloc_array((size_t)d->tiling.tile_count + 1, sizeof *nerr);
+    if (!nerr) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
+    srm_chart_normal_error(d->topo, d->p, d->tiling.label, d->tiling.tile_count, d->total_area, nerr);
+    stats->max_normal_error = 0;
+    for (uint32_t T = 0; T < d->tiling.tile_count; T++)
+        if (nerr[T] > stats->max_normal_error) stats->max_normal_error = nerr[T];
+    srm_free(nerr);
+    return check_tile_sizes(d, opt, stats, err);
+}
+
+srm_status srm_chart_tile(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
+                          srm_tiling *out, srm_chart_stats *stats, srm_error *err)
+{
+    return srm_chart_tile_seeded(topo, positions, opt, NULL, 0, out, stats, err);
+}
+
+srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
+                                 const uint32_t *initial, uint32_t initial_count, srm_tiling *out,
+                                 srm_chart_stats *stats_out, srm_error *err)
+{
+    srm_chart_stats local;
+    srm_chart_stats *stats = stats_out ? stats_out : &local;
+    memset(stats, 0, sizeof *stats);
+    memset(out, 0, sizeof *out);
+    srm_status st = check_options(opt, err);
+    if (st != SRM_OK) return st;
+    driver d;
+    memset(&d, 0, sizeof d);
+    if ((st = setup(&d, topo, positions, opt, initial, initial_count, err)) != SRM_OK) goto done;
+    stats->initial_seeds = d.seed_count;
+    bool converged = false, stuck = false;
+    uint32_t it = 0;
+    while (it < opt->max_iterations && !converged && !stuck) {
+        it++;
+        if ((st = round_once(&d, opt, it, stats, &converged, &stuck)) != SRM_OK) {
+            st = srm_fail(err, st, st == SRM_ERR_INTERNAL ? "internal error tracing the tile boundaries (iteration %u)"
+                                                            : "out of memory in chartification (iteration %u)", it);
+            goto done;
+        }
+    }
+    stats->iterations = it;
+    if (stuck && !d.valid_count) {
+        st = srm_fail(err, SRM_ERR_TOPOLOGY,
+                      "chartification is stuck at iteration %u: %s, and no free vertex is left to repair it "
+                      "(the mesh is probably too coarse for that many tiles, or has topological noise there)",
+                      it, d.check.first_failure);
+        goto done;
+    }
+    if ((st = finish(&d, opt, converged, stuck, it, stats, err)) != SRM_OK) goto done;
+    *out = d.tiling;
+    memset(&d.tiling, 0, sizeof d.tiling);
+done:
+    driver_free(&d);
+    return st;
+}
