@@ -78,6 +78,12 @@ static inline bool srm_text_at_eol(const srm_text *t, char comment)
 {
     return t->p >= t->end || *t->p == '\n' || (comment && *t->p == comment);
 }
+/* The line to name for an error at p: at the end of a file that ends with a newline, the last
+ * line rather than the empty one after it. */
+static inline long srm_text_error_line(const srm_text *t)
+{
+    return t->line - (t->p >= t->end && t->p > t->begin && t->p[-1] == '\n' && t->line > 1);
+}
 /* True when the word at p equals `word` (case-insensitively) followed by whitespace or end. */
 bool srm_text_word_is(const srm_text *t, const char *word);
 /* Advances over a token (up to whitespace). */

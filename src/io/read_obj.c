@@ -324,7 +324,7 @@ srm_status srm_read_obj(const char *data, size_t size, const char *name, srm_mes
     r.err = err;
     srm_status st = parse_statements(&r);
     if (st == SRM_OK && r.statements == 0)
-        st = srm_io_fail_line(err, SRM_ERR_PARSE, name, r.t.line,
+        st = srm_io_fail_line(err, SRM_ERR_PARSE, name, srm_text_error_line(&r.t),
                               "no vertex ('v') or face ('f') statements: not an OBJ mesh");
     if (st == SRM_OK) st = check_forward_references(&r);
     double *tc = NULL;

@@ -41,9 +41,15 @@ static srm_status parse_keyword(off_reader *r)
 {
     srm_text *t = &r->t;
     srm_text_skip_space(t, '#');
-    if (t->p < t->end && (*t->p >= '0' && *t->p <= '9')) return SRM_OK;
     const char *w = t->p;
     srm_text_skip_token(t);
+    bool digits = t->p > w;
+    for (const char *c = w; c < t->p; c++)
+        if (*c < '0' || *c > '9') digits = false;
+    if (digits) { /* no keyword: the file starts with the counts */
+        t->p = w;
+        return SRM_OK;
+    }
     size_t n = (size_t)(t->p - w);
     char tok[64];
     if (n < 3 || n > 9 || memcmp(t->p - 3, "OFF", 3) != 0)
@@ -89,6 +95,7 @@ static srm_status parse_counts(off_reader *r)
         return fail(r, SRM_ERR_PARSE, "negative vertex or face count in the header");
     if (r->h.vertices >= (int64_t)SRM_NONE)
         return fail(r, SRM_ERR_UNSUPPORTED, "too many vertices (at most 2^32-2 are supported)");
+    long header_line = t->line;
     /* the edge count is optional and ignored; it must be on the same line */
     srm_text_skip_line(t);
     /* Each vertex needs at least 3 one-character numbers and separators, each face at least
@@ -96,8 +103,7 @@ static srm_status parse_counts(off_reader *r)
     uint64_t need = (uint64_t)r->h.vertices * 6 + (uint64_t)r->h.faces * 8;
     uint64_t have = (uint64_t)(t->end - t->p) + 1;
     if (need > have) {
-        srm_text_skip_space(t, '#');
-        return srm_io_fail_line(r->err, SRM_ERR_PARSE, t->name, t->line,
+        return srm_io_fail_line(r->err, SRM_ERR_PARSE, t->name, header_line,
                                 "header declares %lld vertices and %lld faces, which need at "
                                 "least %llu bytes, but only %llu bytes follow (truncated file "
                                 "or wrong header)",

@@ -249,7 +249,7 @@ static srm_status parse_header(ply_reader *r)
         if (st != SRM_OK) return st;
         srm_text_skip_line(&t);
     }
-    return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, t.line,
+    return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, srm_text_error_line(&t),
                             "the header has no 'end_header' line (truncated file?)");
 }
 
@@ -267,10 +267,6 @@ static srm_status check_elements(ply_reader *r)
             if (!roles[ROLE_X] || !roles[ROLE_Y] || !roles[ROLE_Z])
                 return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, e->line,
                                         "the vertex element lacks an x, y or z property");
-            if (e->count >= SRM_NONE)
-                return srm_io_fail_line(r->err, SRM_ERR_UNSUPPORTED, r->name, e->line,
-                                        "too many vertices (%llu; at most 2^32-2 are supported)",
-                                        (unsigned long long)e->count);
         }
         if (e->kind == KIND_FACE && !roles[ROLE_FACE])
             return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, e->line,
@@ -520,7 +516,7 @@ static srm_status ascii_token_check(ply_reader *r, srm_text *t, const ply_elemen
 {
     srm_text_skip_space(t, 0);
     if (t->p >= t->end)
-        return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, t->line,
+        return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, srm_text_error_line(t),
                                 "unexpected end of file in '%s' element %llu (truncated data)",
                                 e->name, (unsigned long long)i);
     return SRM_OK;
@@ -618,8 +614,14 @@ static srm_status parse(ply_reader *r)
         (st = check_sizes(r)) != SRM_OK)
         return st;
     uint64_t faces = 0;
-    for (size_t i = 0; i < r->element_count; i++)
-        if (r->elements[i].kind == KIND_FACE) faces = r->elements[i].count;
+    for (size_t i = 0; i < r->element_count; i++) {
+        const ply_element *e = &r->elements[i];
+        if (e->kind == KIND_FACE) faces = e->count;
+        if (e->kind == KIND_VERTEX && e->count >= SRM_NONE)
+            return srm_io_fail_line(r->err, SRM_ERR_UNSUPPORTED, r->name, e->line,
+                                    "too many vertices (%llu; at most 2^32-2 are supported)",
+                                    (unsigned long long)e->count);
+    }
     size_t nv = (size_t)r->vertices;
     if (srm_builder_reserve(&r->b, nv, (size_t)faces) != SRM_OK) return SRM_ERR_NOMEM;
     if (r->want_colors && !(r->colors = srm_alloc_array(nv ? nv : 1, 3))) return SRM_ERR_NOMEM;

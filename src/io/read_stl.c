@@ -153,7 +153,7 @@ static srm_status expect(stl_ascii *s, const char *word)
     if (!srm_text_word_is(t, word)) {
         char tok[64];
         if (t->p >= t->end)
-            return srm_io_fail_line(s->err, SRM_ERR_PARSE, t->name, t->line,
+            return srm_io_fail_line(s->err, SRM_ERR_PARSE, t->name, srm_text_error_line(t),
                                     "unexpected end of file where '%s' was expected (truncated "
                                     "data)",
                                     word);

@@ -144,8 +144,8 @@ static bool ends_token(const srm_text *t, const char *p, char stop)
 static srm_status not_a_number(srm_text *t, const char *what, srm_error *err)
 {
     char tok[64];
-    if (t->p >= t->end)
-        return srm_io_fail_line(err, SRM_ERR_PARSE, t->name, t->line,
+    if (t->p >= t->end) /* name the last line, not the empty one after the final newline */
+        return srm_io_fail_line(err, SRM_ERR_PARSE, t->name, srm_text_error_line(t),
                                 "unexpected end of file where %s was expected (truncated data)",
                                 what);
     return srm_io_fail_line(err, SRM_ERR_PARSE, t->name, t->line,

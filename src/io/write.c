@@ -28,16 +28,22 @@ int srm_format_double(char *buf, double v)
     return n;
 }
 
-/* Writes " a b c ..." for `count` doubles. */
-static void put_doubles(FILE *f, const double *v, int count)
+/* Writes `count` doubles, each preceded by a space except the first when !lead. */
+static void put_numbers(FILE *f, const double *v, int count, bool lead)
 {
     char line[40 * 4];
     size_t n = 0;
     for (int k = 0; k < count; k++) {
-        line[n++] = ' ';
+        if (k || lead) line[n++] = ' ';
         n += (size_t)srm_format_double(line + n, v[k]);
     }
     fwrite(line, 1, n, f);
+}
+
+/* " a b c ..." */
+static void put_doubles(FILE *f, const double *v, int count)
+{
+    put_numbers(f, v, count, true);
 }
 
 /* ---------------------------------------------------------------- OBJ */
@@ -82,7 +88,7 @@ static void write_off(FILE *f, const srm_mesh *m)
     fprintf(f, "%s%sOFF\n%zu %zu 0\n", m->texcoords ? "ST" : "", m->colors ? "C" : "",
             m->vertex_count, m->face_count);
     for (size_t i = 0; i < m->vertex_count; i++) {
-        put_doubles(f, m->positions + 3 * i, 3);
+        put_numbers(f, m->positions + 3 * i, 3, false);
         if (m->colors)
             fprintf(f, " %u %u %u 255", m->colors[3 * i], m->colors[3 * i + 1],
                     m->colors[3 * i + 2]);
@@ -122,7 +128,7 @@ static void write_ply(FILE *f, const srm_mesh *m, bool ascii)
     for (size_t i = 0; i < m->vertex_count; i++) {
         const uint8_t *c = m->colors ? m->colors + 3 * i : NULL;
         if (ascii) {
-            put_doubles(f, m->positions + 3 * i, 3);
+            put_numbers(f, m->positions + 3 * i, 3, false);
             if (c) fprintf(f, " %u %u %u", c[0], c[1], c[2]);
             if (m->texcoords) put_doubles(f, m->texcoords + 2 * i, 2);
             fputc('\n', f);
