@@ -17,7 +17,11 @@ typedef struct cli_command {
 } cli_command;
 
 /* One entry point per subcommand, each in its own cmd_NAME.c. */
+int cmd_convert(int argc, char **argv);
 int cmd_render(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
+int cmd_quality(int argc, char **argv);
+int cmd_info(int argc, char **argv);
 /* CLI_COMMAND_DECLARATIONS */
 
 /* "srmesh CMD: message" on stderr. */

@@ -6,7 +6,11 @@
 #include <string.h>
 
 static const cli_command commands[] = {
+    {"convert", "convert a mesh between OBJ, OFF, PLY and STL", cmd_convert},
     {"render", "draw a mesh into a PNG picture", cmd_render},
+    {"compare", "surface distance between two meshes (Metro-style)", cmd_compare},
+    {"quality", "triangle roundness, area and valence statistics", cmd_quality},
+    {"info", "counts, topology, orientation and validation findings of a mesh", cmd_info},
     /* CLI_COMMAND_TABLE */
 };
 static const size_t command_count = sizeof commands / sizeof commands[0];
@@ -20,7 +24,8 @@ static void print_help(FILE *f)
     for (size_t i = 0; i < command_count; i++)
         fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
     fprintf(f, "\nExit codes: 0 success, 1 bad input or failure, 2 bad usage.\n");
-    /* CLI_HELP_MESH_ARGUMENT */
+    fprintf(f, "\nWherever a MESH file is accepted, a built-in model can be given instead:\n%s",
+            srm_procedural_help());
 }
 
 int main(int argc, char **argv)
