@@ -200,18 +200,19 @@ static void rotate_matrix(const double c[2], double m[2][2])
     }
 }
 
-/* The Jacobian of Y ↦ e^{iθ} H((A Y + B)^α) at W = A Y + B ≠ 0 given in polar form (ρ, φ). */
-static void zeta_jacobian(const srm_diamond *d, unsigned k, double rho, double phi,
-                          double jac[2][2])
+/* The Jacobian of Y ↦ e^{iθ} H(W^α), W = A (Y − ξ(b_k)) ≠ 0, from the quantities the value
+ * needed: ρ = |W|, wn = W / ρ, u = (cos αφ, sin αφ) and rad = ρ^{expo}. The complex derivative
+ * of Y ↦ W^α is c = α A W^{α−1} = α A ρ^{α−1} u conj(wn); DH at p = W^α is |p|^{−q} (I − q u uᵀ),
+ * and |p|^{−q} ρ^{α−1} = ρ^{expo − 1} = rad / ρ, so no further power or trigonometric call. */
+static void zeta_jacobian(const srm_diamond *d, unsigned k, double rho, const double wn[2],
+                          const double u[2], double rad, double jac[2][2])
 {
-    double alpha = d->alpha[k], q = d->q[k];
-    /* C: real matrix of the complex derivative c = α A W^{α−1} */
-    double cabs = alpha * pow(rho, alpha - 1.0), carg = (alpha - 1.0) * phi;
-    double w0 = cabs * cos(carg), w1 = cabs * sin(carg);
-    double c0 = w0 * d->A[k][0] - w1 * d->A[k][1], c1 = w0 * d->A[k][1] + w1 * d->A[k][0];
-    /* DH at p = W^α: |p|^{−q} (I − q u uᵀ) with u = p / |p| = (cos αφ, sin αφ) */
-    double u0 = cos(alpha * phi), u1 = sin(alpha * phi), s = pow(rho, -alpha * q);
-    double h00 = s * (1.0 - q * u0 * u0), h01 = -s * q * u0 * u1, h11 = s * (1.0 - q * u1 * u1);
+    const double *A = d->A[k];
+    double q = d->q[k], scale = d->alpha[k] * rad / rho;
+    double uc0 = u[0] * wn[0] + u[1] * wn[1], uc1 = u[1] * wn[0] - u[0] * wn[1]; /* u·conj(wn) */
+    double c0 = scale * (A[0] * uc0 - A[1] * uc1), c1 = scale * (A[0] * uc1 + A[1] * uc0);
+    double h00 = 1.0 - q * u[0] * u[0], h01 = -q * u[0] * u[1], h11 = 1.0 - q * u[1] * u[1];
+    /* DH · C with C = [[c0, −c1], [c1, c0]], the real matrix of multiplication by c */
     jac[0][0] = h00 * c0 + h01 * c1;
     jac[0][1] = -h00 * c1 + h01 * c0;
     jac[1][0] = h01 * c0 + h11 * c1;
@@ -226,20 +227,25 @@ void srm_diamond_zeta(const srm_diamond *d, unsigned k, const double y[2], doubl
      * digits to cancellation near it */
     const double *A = d->A[k];
     double dy0 = y[0] - srm_diamond_corner_y[k][0], dy1 = y[1] - srm_diamond_corner_y[k][1];
-    double w0 = A[0] * dy0 - A[1] * dy1, w1 = A[0] * dy1 + A[1] * dy0;
-    double rho2 = w0 * w0 + w1 * w1;
-    double phi = rho2 > 0.0 ? atan2(w1, w0) : 0.0;
+    double w[2] = {A[0] * dy0 - A[1] * dy1, A[0] * dy1 + A[1] * dy0};
+    double rho2 = w[0] * w[0] + w[1] * w[1];
+    double phi = rho2 > 0.0 ? atan2(w[1], w[0]) : 0.0;
     double rad = rho2 > 0.0 ? pow(rho2, 0.5 * d->expo[k]) : 0.0;
-    double p0 = rad * cos(d->alpha[k] * phi), p1 = rad * sin(d->alpha[k] * phi);
-    zeta[0] = d->rot[k][0] * p0 - d->rot[k][1] * p1;
-    zeta[1] = d->rot[k][1] * p0 + d->rot[k][0] * p1;
+    double u[2] = {cos(d->alpha[k] * phi), sin(d->alpha[k] * phi)};
+    zeta[0] = rad * (d->rot[k][0] * u[0] - d->rot[k][1] * u[1]);
+    zeta[1] = rad * (d->rot[k][1] * u[0] + d->rot[k][0] * u[1]);
     if (!jac) return;
-    double rho = sqrt(rho2);
-    if (rho < CORNER_EPS) {
+    double rho = sqrt(rho2), wn[2];
+    if (rho < CORNER_EPS) { /* evaluate at W = CORNER_EPS instead (argument 0) */
         rho = CORNER_EPS;
-        phi = 0.0;
+        rad = pow(CORNER_EPS, d->expo[k]);
+        u[0] = wn[0] = 1.0;
+        u[1] = wn[1] = 0.0;
+    } else {
+        wn[0] = w[0] / rho;
+        wn[1] = w[1] / rho;
     }
-    zeta_jacobian(d, k, rho, phi, jac);
+    zeta_jacobian(d, k, rho, wn, u, rad, jac);
 }
 
 double srm_diamond_weight(const srm_diamond *d, unsigned k, const double y[2], double grad[2])
