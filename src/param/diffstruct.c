@@ -230,6 +230,7 @@ unsigned srm_chart_unmap(const srm_atlas *a, uint32_t b, const double r[2], srm_
     unsigned flags = 0;
     double theta = chart_angle(a, b, r, &flags);
     uint32_t faces = srm_atlas_fan_size(a, b);
+    assert(faces > 0 && "R_b⁻¹ of an unused base vertex");
     double u = theta * (double)a->n[b] / (2.0 * PI); /* fan position m + t */
     uint32_t m = u > 0.0 ? (uint32_t)floor(u) : 0;
     if (m >= faces) m = faces - 1; /* θ rounded up to 2π (interior) or exactly π (boundary) */
