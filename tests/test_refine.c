@@ -99,7 +99,7 @@ static void test_rejects_huge_level(void **state)
     SRM_ASSERT_OK(srm_topo_build(&base, octa_tri, 8, 6, NULL));
     srm_refinement r;
     srm_error err;
-    assert_int_equal(srm_refine_build(&r, &base, SRM_MAX_LEVEL + 1, &err), SRM_ERR_INVALID);
+    assert_int_equal(srm_refine_build(&r, &base, SRM_MAX_LEVELS + 1, &err), SRM_ERR_INVALID);
     srm_topo_free(&base);
 }
 

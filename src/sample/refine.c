@@ -89,8 +89,8 @@ srm_status srm_refine_build(srm_refinement *ref, const srm_topo *topo, uint32_t 
                             srm_error *err)
 {
     memset(ref, 0, sizeof *ref);
-    if (level > SRM_MAX_LEVEL)
-        return srm_fail(err, SRM_ERR_INVALID, "level %u is above the maximum %d", level, SRM_MAX_LEVEL);
+    if (level > SRM_MAX_LEVELS)
+        return srm_fail(err, SRM_ERR_INVALID, "level %u is above the maximum %d", level, SRM_MAX_LEVELS);
     const uint64_t n = 1u << level, V0 = topo->vertex_count, E0 = topo->edge_count,
                    F0 = topo->face_count;
     const uint64_t total = V0 + E0 * (n - 1) + F0 * ((n - 1) * (n > 1 ? n - 2 : 0) / 2);

@@ -15,8 +15,6 @@
 
 #include "core/topo.h"
 
-#define SRM_MAX_LEVEL 10
-
 typedef struct srm_sample_site {
     uint32_t face;  /* a base face containing the point */
     uint16_t i, j;  /* grid coordinates: barycentric (n−i−j, i, j)/n in that face */
@@ -27,7 +25,7 @@ typedef struct srm_refinement {
     uint32_t n;     /* 2^L */
     uint32_t base_vertex_count, base_face_count;
     uint32_t vertex_count;                          /* V_L */
-    uint32_t level_vertex_count[SRM_MAX_LEVEL + 1]; /* V_l, l = 0..L */
+    uint32_t level_vertex_count[SRM_MAX_LEVELS + 1]; /* V_l, l = 0..L */
     srm_sample_site *site;                          /* vertex_count */
     const uint32_t *base_tri;                       /* borrowed */
     const srm_topo *base_topo;                      /* borrowed */
