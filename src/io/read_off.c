@@ -123,20 +123,23 @@ static srm_status number(off_reader *r, const char *what, double *out)
 static srm_status parse_color(off_reader *r, size_t v)
 {
     double c[6];
-    bool is_float = false;
+    bool fraction[6] = {false}; /* written with a '.' or exponent: a float colour in 0..1 */
     int n = 0;
     srm_text *t = &r->t;
     for (srm_text_skip_blank(t); !srm_text_at_eol(t, '#') && n < 6; srm_text_skip_blank(t)) {
         const char *w = t->p;
-        srm_status st = srm_text_double(t, 0, "a colour value", &c[n++], r->err);
+        srm_status st = srm_text_double(t, 0, "a colour value", &c[n], r->err);
         if (st != SRM_OK) return st;
         for (; w < t->p; w++)
-            if (*w == '.' || *w == 'e' || *w == 'E') is_float = true;
+            if (*w == '.' || *w == 'e' || *w == 'E') fraction[n] = true;
+        n++;
     }
     int colors = n - (r->h.st ? 2 : 0);
     if (colors != 3 && colors != 4)
         return fail(r, SRM_ERR_PARSE, "a COFF vertex needs 3 or 4 colour values%s",
                     r->h.st ? " followed by 2 texture coordinates" : "");
+    bool is_float = false;
+    for (int k = 0; k < colors; k++) is_float = is_float || fraction[k];
     for (int k = 0; k < 3; k++)
         r->colors[3 * v + (size_t)k] = is_float ? srm_color_byte(c[k])
                                                 : srm_color_byte(c[k] / 255.0);
