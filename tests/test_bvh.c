@@ -64,13 +64,16 @@ static void make_soup(size_t n, double s, double **pos, uint32_t **tri)
     for (size_t f = 0; f < n; f++) {
         double c[3] = {urand(), urand(), urand()};
         for (int j = 0; j < 3; j++)
-            for (int k = 0; k < 3; k++) (*pos)[9 * f + 3 * j + k] = c[k] + urange(-s, s);
+            for (int k = 0; k < 3; k++)
+                (*pos)[9 * f + 3 * j + k] = c[k] + urange(-s, s);
         if (f % 50 == 7) /* collinear corners */
             for (int k = 0; k < 3; k++)
                 (*pos)[9 * f + 6 + k] = 0.5 * ((*pos)[9 * f + k] + (*pos)[9 * f + 3 + k]);
         if (f % 50 == 13) /* two coincident corners */
-            for (int k = 0; k < 3; k++) (*pos)[9 * f + 3 + k] = (*pos)[9 * f + k];
-        for (int j = 0; j < 3; j++) (*tri)[3 * f + j] = (uint32_t)(3 * f + j);
+            for (int k = 0; k < 3; k++)
+                (*pos)[9 * f + 3 + k] = (*pos)[9 * f + k];
+        for (int j = 0; j < 3; j++)
+            (*tri)[3 * f + j] = (uint32_t)(3 * f + j);
     }
 }
 
@@ -97,7 +100,8 @@ static void assert_hit_consistent(const double *pos, const uint32_t *tri, const 
     for (int j = 0; j < 3; j++) {
         assert_true(h->bary[j] >= -1e-15 && h->bary[j] <= 1 + 1e-15);
         sum += h->bary[j];
-        for (int k = 0; k < 3; k++) r[k] += h->bary[j] * pos[3 * tri[3 * h->face + j] + k];
+        for (int k = 0; k < 3; k++)
+            r[k] += h->bary[j] * pos[3 * tri[3 * h->face + j] + k];
     }
     SRM_ASSERT_NEAR(sum, 1.0, 1e-14);
     double d2 = 0;
@@ -222,7 +226,8 @@ static void test_soup_brute_force(void **state)
     for (int i = 0; i < 1500; i++) {
         double p[3] = {urange(-0.5, 1.5), urange(-0.5, 1.5), urange(-0.5, 1.5)};
         if (i % 4 == 0) /* on a triangle's corner */
-            for (int k = 0; k < 3; k++) p[k] = pos[9 * (size_t)(i % n) + k];
+            for (int k = 0; k < 3; k++)
+                p[k] = pos[9 * (size_t)(i % n) + k];
         size_t bf;
         double d2 = brute_closest(pos, tri, n, p, &bf);
         srm_bvh3_hit h;
@@ -244,7 +249,8 @@ static void test_subset_bound_and_empty(void **state)
     make_cube(3, &pos, &tri, &nv, &nf);
     /* Only the faces of the side x = 0 (the first 18 faces). */
     uint32_t subset[18];
-    for (uint32_t i = 0; i < 18; i++) subset[i] = i;
+    for (uint32_t i = 0; i < 18; i++)
+        subset[i] = i;
     srm_bvh3 bvh;
     SRM_ASSERT_OK(srm_bvh3_build(&bvh, pos, nv, tri, nf, subset, 18, NULL));
     const double p[3] = {0.9, 0.5, 0.5};
@@ -282,7 +288,8 @@ static void test_coincident_centroids(void **state)
     const size_t n = 500;
     double pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     uint32_t *tri = malloc(n * 3 * sizeof(uint32_t));
-    for (size_t f = 0; f < n; f++) tri[3 * f] = 0, tri[3 * f + 1] = 1, tri[3 * f + 2] = 2;
+    for (size_t f = 0; f < n; f++)
+        tri[3 * f] = 0, tri[3 * f + 1] = 1, tri[3 * f + 2] = 2;
     srm_bvh3 bvh;
     SRM_ASSERT_OK(srm_bvh3_build(&bvh, pos, 3, tri, n, NULL, 0, NULL));
     const double p[3] = {0.25, 0.25, -2};
@@ -306,7 +313,8 @@ static void test_parallel_queries(void **state)
     enum { Q = 4000 };
     static double pts[Q][3], serial[Q], parallel[Q];
     for (int i = 0; i < Q; i++)
-        for (int k = 0; k < 3; k++) pts[i][k] = urange(-0.5, 1.5);
+        for (int k = 0; k < 3; k++)
+            pts[i][k] = urange(-0.5, 1.5);
     for (int i = 0; i < Q; i++) {
         srm_bvh3_hit h;
         srm_bvh3_closest(&bvh, pts[i], INFINITY, &h);
@@ -318,7 +326,8 @@ static void test_parallel_queries(void **state)
         srm_bvh3_closest(&bvh, pts[i], INFINITY, &h);
         parallel[i] = h.dist2;
     }
-    for (int i = 0; i < Q; i++) assert_true(serial[i] == parallel[i]);
+    for (int i = 0; i < Q; i++)
+        assert_true(serial[i] == parallel[i]);
     srm_bvh3_free(&bvh);
     free(pos);
     free(tri);
@@ -362,12 +371,12 @@ static void assert_located(const srm_bvh2 *bvh, const double *uv, const uint32_t
                            const double q[2], double tol)
 {
     srm_bvh2_hit h;
-    if (!srm_bvh2_locate(bvh, q, tol, &h))
-        fail_msg("point (%.17g, %.17g) not located", q[0], q[1]);
+    if (!srm_bvh2_locate(bvh, q, tol, &h)) fail_msg("point (%.17g, %.17g) not located", q[0], q[1]);
     double r[2] = {0, 0};
     for (int j = 0; j < 3; j++) {
         assert_true(h.bary[j] >= -tol - 1e-15);
-        for (int k = 0; k < 2; k++) r[k] += h.bary[j] * uv[2 * tri[3 * h.face + j] + k];
+        for (int k = 0; k < 2; k++)
+            r[k] += h.bary[j] * uv[2 * tri[3 * h.face + j] + k];
     }
     SRM_ASSERT_NEAR(h.bary[0] + h.bary[1] + h.bary[2], 1.0, 1e-13);
     SRM_ASSERT_NEAR(r[0], q[0], 1e-13);
@@ -386,7 +395,8 @@ static void test_locate_grid_vertices_edges(void **state)
         srm_bvh2 bvh;
         SRM_ASSERT_OK(srm_bvh2_build(&bvh, uv, nv, tri, nf, NULL, 0, NULL));
         /* every vertex, exactly (tolerance 0) */
-        for (size_t v = 0; v < nv; v++) assert_located(&bvh, uv, tri, uv + 2 * v, 0);
+        for (size_t v = 0; v < nv; v++)
+            assert_located(&bvh, uv, tri, uv + 2 * v, 0);
         /* points on every edge, exactly (tolerance 0) */
         for (size_t f = 0; f < nf; f++)
             for (int j = 0; j < 3; j++) {
@@ -433,7 +443,8 @@ static void test_locate_outside_and_nearest(void **state)
         /* the barycentric coordinates give the closest point */
         double r[2] = {0, 0};
         for (int j = 0; j < 3; j++)
-            for (int k = 0; k < 2; k++) r[k] += h.bary[j] * uv[2 * tri[3 * h.face + j] + k];
+            for (int k = 0; k < 2; k++)
+                r[k] += h.bary[j] * uv[2 * tri[3 * h.face + j] + k];
         SRM_ASSERT_NEAR(r[0], inside ? q[0] : cx, 1e-13);
         SRM_ASSERT_NEAR(r[1], inside ? q[1] : cy, 1e-13);
     }

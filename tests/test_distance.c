@@ -20,7 +20,8 @@ static void make_grid(srm_mesh *m, int n)
     size_t f = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
-            uint32_t a = (uint32_t)(i * (n + 1) + j), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
+            uint32_t a = (uint32_t)(i * (n + 1) + j), b = a + 1, c = a + (uint32_t)(n + 1),
+                     d = c + 1;
             uint32_t *t = m->triangles + 3 * f;
             t[0] = a, t[1] = b, t[2] = d, t[3] = a, t[4] = d, t[5] = c;
             f += 2;
@@ -29,7 +30,8 @@ static void make_grid(srm_mesh *m, int n)
 
 static void scale_mesh(srm_mesh *m, double s)
 {
-    for (size_t i = 0; i < 3 * m->vertex_count; i++) m->positions[i] *= s;
+    for (size_t i = 0; i < 3 * m->vertex_count; i++)
+        m->positions[i] *= s;
 }
 
 static srm_distance_result distance(const srm_mesh *a, const srm_mesh *b, size_t samples,
@@ -58,8 +60,8 @@ static void test_sphere_scaled(void **state)
     SRM_ASSERT_NEAR(r.both.mean, 0.01, 0.0002);
     SRM_ASSERT_NEAR(r.forward.max, 0.01, 0.0002);
     SRM_ASSERT_NEAR(r.backward.mean, 0.01, 0.0002);
-    assert_true(r.forward.max <= 0.01 + 1e-12);         /* A's vertices are at radius 1 */
-    SRM_ASSERT_NEAR(r.diag, 2 * sqrt(3.0), 0.01);        /* box of the unit sphere */
+    assert_true(r.forward.max <= 0.01 + 1e-12);   /* A's vertices are at radius 1 */
+    SRM_ASSERT_NEAR(r.diag, 2 * sqrt(3.0), 0.01); /* box of the unit sphere */
     SRM_ASSERT_NEAR(r.both.max_rel, r.both.max / r.diag, 1e-15);
     SRM_ASSERT_NEAR(r.both.psnr, 20 * log10(r.diag / r.both.rms), 1e-12);
     assert_int_equal(r.forward.samples, 10 * a.face_count);
@@ -75,7 +77,8 @@ static void test_grid_constant_offset(void **state)
     make_grid(&a, 16);
     SRM_ASSERT_OK(srm_mesh_copy(&b, &a));
     const double h = 0.03;
-    for (size_t v = 0; v < b.vertex_count; v++) b.positions[3 * v + 2] = h;
+    for (size_t v = 0; v < b.vertex_count; v++)
+        b.positions[3 * v + 2] = h;
     srm_distance_result r = distance(&a, &b, 20000, 0);
     /* Every point is exactly h above or below the other sheet. */
     SRM_ASSERT_NEAR(r.both.max, h, 1e-15);
@@ -96,7 +99,8 @@ static void test_grid_tilt(void **state)
     make_grid(&a, 20);
     SRM_ASSERT_OK(srm_mesh_copy(&b, &a));
     const double s = 0.1; /* B: z = s x */
-    for (size_t v = 0; v < b.vertex_count; v++) b.positions[3 * v + 2] = s * b.positions[3 * v];
+    for (size_t v = 0; v < b.vertex_count; v++)
+        b.positions[3 * v + 2] = s * b.positions[3 * v];
     srm_distance_result r = distance(&a, &b, 0, 0);
     /* Backward: (x, y, s x) is s x above the plane z = 0, x uniform in [0, 1] by area:
      * max s, mean s / 2, rms s / sqrt(3). */
@@ -180,14 +184,16 @@ static void test_one_sided_and_vertex_distances(void **state)
     srm_mesh a, b;
     make_grid(&a, 8);
     SRM_ASSERT_OK(srm_mesh_copy(&b, &a));
-    for (size_t v = 0; v < b.vertex_count; v++) b.positions[3 * v + 2] = -0.25;
+    for (size_t v = 0; v < b.vertex_count; v++)
+        b.positions[3 * v + 2] = -0.25;
     srm_distance_stats st;
     SRM_ASSERT_OK(srm_mesh_distance_one_sided(&a, &b, NULL, 2.0, &st, NULL));
     SRM_ASSERT_NEAR(st.max, 0.25, 1e-15);
     SRM_ASSERT_NEAR(st.max_rel, 0.125, 1e-15);
     double *dist = malloc(a.vertex_count * sizeof(double));
     SRM_ASSERT_OK(srm_vertex_distances(&a, &b, 2, dist, NULL));
-    for (size_t v = 0; v < a.vertex_count; v++) SRM_ASSERT_NEAR(dist[v], 0.25, 1e-15);
+    for (size_t v = 0; v < a.vertex_count; v++)
+        SRM_ASSERT_NEAR(dist[v], 0.25, 1e-15);
     free(dist);
     srm_mesh_free(&a);
     srm_mesh_free(&b);
@@ -236,7 +242,8 @@ static void test_flipped_faces(void **state)
     uint8_t *flags = calloc(b.face_count, 1);
     SRM_ASSERT_OK(srm_count_flipped_faces(&b, &a, 2, &flipped, flags, NULL));
     assert_int_equal(flipped, reversed);
-    for (size_t f = 0; f < b.face_count; f++) assert_int_equal(flags[f], f % 7 == 0);
+    for (size_t f = 0; f < b.face_count; f++)
+        assert_int_equal(flags[f], f % 7 == 0);
     free(flags);
     srm_mesh_free(&a);
     srm_mesh_free(&b);

@@ -21,7 +21,8 @@ static void make_grid(srm_mesh *m, int n)
     size_t f = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
-            uint32_t a = (uint32_t)(i * (n + 1) + j), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
+            uint32_t a = (uint32_t)(i * (n + 1) + j), b = a + 1, c = a + (uint32_t)(n + 1),
+                     d = c + 1;
             uint32_t *t = m->triangles + 3 * f;
             t[0] = a, t[1] = b, t[2] = d, t[3] = a, t[4] = d, t[5] = c;
             f += 2;
@@ -31,7 +32,8 @@ static void make_grid(srm_mesh *m, int n)
 static size_t hist_total(const srm_histogram *h)
 {
     size_t n = 0;
-    for (int i = 0; i < SRM_HISTOGRAM_BINS; i++) n += h->count[i];
+    for (int i = 0; i < SRM_HISTOGRAM_BINS; i++)
+        n += h->count[i];
     return n;
 }
 

@@ -33,7 +33,8 @@ typedef struct builder {
 static double box_measure(int dim, const double *lo, const double *hi)
 {
     double e[3] = {0, 0, 0};
-    for (int k = 0; k < dim; k++) e[k] = hi[k] > lo[k] ? hi[k] - lo[k] : 0;
+    for (int k = 0; k < dim; k++)
+        e[k] = hi[k] > lo[k] ? hi[k] - lo[k] : 0;
     if (dim == 2) return e[0] + e[1];
     return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
@@ -81,8 +82,10 @@ static void select_median(builder *b, uint32_t start, uint32_t count, int axis)
         double pivot = x < y ? (y < z ? y : (x < z ? z : x)) : (x < z ? x : (y < z ? z : y));
         size_t i = lo, j = hi;
         while (i <= j) {
-            while (item_cen(b, o[i], axis) < pivot) i++;
-            while (item_cen(b, o[j], axis) > pivot) j--;
+            while (item_cen(b, o[i], axis) < pivot)
+                i++;
+            while (item_cen(b, o[j], axis) > pivot)
+                j--;
             if (i <= j) {
                 uint32_t t = o[i];
                 o[i] = o[j];
@@ -122,7 +125,8 @@ static void sah_axis(const builder *b, uint32_t start, uint32_t count, int axis,
     double scale = BVH_BINS / (cmax - cmin) * (1 - 1e-12);
     uint32_t n[BVH_BINS] = {0};
     double lo[BVH_BINS][3], hi[BVH_BINS][3];
-    for (int i = 0; i < BVH_BINS; i++) box_empty(lo[i], hi[i]);
+    for (int i = 0; i < BVH_BINS; i++)
+        box_empty(lo[i], hi[i]);
     for (uint32_t i = start; i < start + count; i++) {
         uint32_t it = b->order[i];
         int k = bin_of(item_cen(b, it, axis), cmin, scale);
@@ -182,7 +186,8 @@ static uint32_t build_range(builder *b, uint32_t start, uint32_t count, int dept
         const double *c = b->cen + (size_t)b->dim * it;
         box_grow(b->dim, clo, chi, c, c);
     }
-    for (int k = b->dim; k < 3; k++) node->lo[k] = node->hi[k] = 0;
+    for (int k = b->dim; k < 3; k++)
+        node->lo[k] = node->hi[k] = 0;
     node->start = start;
     node->count = count;
     if (count <= BVH_LEAF_MIN) return idx;
@@ -190,7 +195,8 @@ static uint32_t build_range(builder *b, uint32_t start, uint32_t count, int dept
     uint32_t mid = start;
     if (depth < BVH_SAH_DEPTH) {
         split s = {-1, 0, INFINITY, 0, 0};
-        for (int axis = 0; axis < b->dim; axis++) sah_axis(b, start, count, axis, clo[axis], chi[axis], &s);
+        for (int axis = 0; axis < b->dim; axis++)
+            sah_axis(b, start, count, axis, clo[axis], chi[axis], &s);
         /* Cost of a leaf vs a split, both in units of one triangle test over the parent's
          * measure; one traversal step costs about one test. */
         double parent = box_measure(b->dim, node->lo, node->hi);
@@ -355,7 +361,8 @@ double srm_closest_point_triangle3(const double p[3], const double a[3], const d
 static srm_status check_faces(const uint32_t *triangles, size_t face_count, size_t vertex_count,
                               const uint32_t *subset, size_t n, srm_error *err)
 {
-    if (n > UINT32_MAX / 2) return srm_fail(err, SRM_ERR_INVALID, "BVH: too many triangles (%zu)", n);
+    if (n > UINT32_MAX / 2)
+        return srm_fail(err, SRM_ERR_INVALID, "BVH: too many triangles (%zu)", n);
     for (size_t i = 0; i < n; i++) {
         size_t f = subset ? subset[i] : i;
         if (f >= face_count)
@@ -445,8 +452,7 @@ typedef struct stack_entry {
     double dist2;
 } stack_entry;
 
-bool srm_bvh3_closest(const srm_bvh3 *bvh, const double p[3], double max_dist2,
-                      srm_bvh3_hit *hit)
+bool srm_bvh3_closest(const srm_bvh3 *bvh, const double p[3], double max_dist2, srm_bvh3_hit *hit)
 {
     hit->face = SRM_NONE;
     hit->dist2 = max_dist2;

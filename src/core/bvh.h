@@ -41,16 +41,16 @@ typedef struct srm_bvh_node3 {
 typedef struct srm_bvh3 {
     srm_bvh_node3 *nodes;
     uint32_t node_count;
-    uint32_t tri_count;  /* triangles in the tree */
-    uint32_t *face;      /* tri_count: caller's face index of each slot (leaf order) */
-    double *corners;     /* 9 * tri_count: corner positions of each slot */
+    uint32_t tri_count; /* triangles in the tree */
+    uint32_t *face;     /* tri_count: caller's face index of each slot (leaf order) */
+    double *corners;    /* 9 * tri_count: corner positions of each slot */
 } srm_bvh3;
 
 typedef struct srm_bvh3_hit {
-    uint32_t face;     /* caller's face index, SRM_NONE when nothing was found */
-    double point[3];   /* closest point */
-    double bary[3];    /* its barycentric coordinates w.r.t. the face's corners, in order */
-    double dist2;      /* squared distance */
+    uint32_t face;   /* caller's face index, SRM_NONE when nothing was found */
+    double point[3]; /* closest point */
+    double bary[3];  /* its barycentric coordinates w.r.t. the face's corners, in order */
+    double dist2;    /* squared distance */
 } srm_bvh3_hit;
 
 /* Builds a tree over the faces `subset[0..subset_count)` of (positions, triangles), or over
@@ -64,8 +64,7 @@ void srm_bvh3_free(srm_bvh3 *bvh);
 /* Closest point of the surface to p among points closer than sqrt(max_dist2) (pass INFINITY
  * for no bound). Returns false (hit->face = SRM_NONE) when there is none. Ties between
  * triangles at equal distance go to the first one met; the answer is deterministic. */
-bool srm_bvh3_closest(const srm_bvh3 *bvh, const double p[3], double max_dist2,
-                      srm_bvh3_hit *hit);
+bool srm_bvh3_closest(const srm_bvh3 *bvh, const double p[3], double max_dist2, srm_bvh3_hit *hit);
 
 /* ---------------------------------------------------------------------------------------- */
 /* 2D: point location                                                                       */
@@ -81,15 +80,15 @@ typedef struct srm_bvh2 {
     uint32_t node_count;
     uint32_t tri_count;
     uint32_t *face;
-    double *corners;    /* 6 * tri_count */
-    double max_extent;  /* largest bounding-box side of any triangle (pads location boxes) */
+    double *corners;   /* 6 * tri_count */
+    double max_extent; /* largest bounding-box side of any triangle (pads location boxes) */
 } srm_bvh2;
 
 typedef struct srm_bvh2_hit {
-    uint32_t face;   /* caller's face index, SRM_NONE when nothing was found */
-    double bary[3];  /* barycentric coordinates of the point (locate: may be slightly < 0
-                      * within the tolerance; nearest: of the closest point) */
-    double dist2;    /* nearest: squared distance to the triangle; locate: 0 */
+    uint32_t face;  /* caller's face index, SRM_NONE when nothing was found */
+    double bary[3]; /* barycentric coordinates of the point (locate: may be slightly < 0
+                     * within the tolerance; nearest: of the closest point) */
+    double dist2;   /* nearest: squared distance to the triangle; locate: 0 */
 } srm_bvh2_hit;
 
 /* Builds a 2D tree from `uv` (2 per vertex) as srm_bvh3_build does. */

@@ -132,8 +132,8 @@ static srm_status check_faces2(const double *uv, const uint32_t *triangles, size
             uint32_t v = triangles[3 * f + k];
             if (v >= vertex_count)
                 return srm_fail(err, SRM_ERR_INVALID,
-                                "2D BVH: face %zu uses vertex %u out of range (%zu vertices)", f,
-                                v, vertex_count);
+                                "2D BVH: face %zu uses vertex %u out of range (%zu vertices)", f, v,
+                                vertex_count);
             if (!isfinite(uv[2 * (size_t)v]) || !isfinite(uv[2 * (size_t)v + 1]))
                 return srm_fail(err, SRM_ERR_INVALID,
                                 "2D BVH: vertex %u has a non-finite coordinate", v);
@@ -159,7 +159,8 @@ srm_status srm_bvh2_build(srm_bvh2 *bvh, const double *uv, size_t vertex_count,
     if (!box || !order || !bvh->face || !bvh->corners) goto nomem;
     for (size_t i = 0; i < n; i++) {
         size_t f = subset ? subset[i] : i;
-        const double *a = uv + 2 * (size_t)triangles[3 * f], *b = uv + 2 * (size_t)triangles[3 * f + 1],
+        const double *a = uv + 2 * (size_t)triangles[3 * f],
+                     *b = uv + 2 * (size_t)triangles[3 * f + 1],
                      *c = uv + 2 * (size_t)triangles[3 * f + 2];
         for (int k = 0; k < 2; k++) {
             box[4 * i + k] = fmin(a[k], fmin(b[k], c[k]));

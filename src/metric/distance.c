@@ -45,11 +45,11 @@ static double sample_uniform(uint64_t stream, size_t k, int j)
 
 typedef struct sampler {
     const srm_mesh *mesh;
-    uint32_t *used;       /* used vertices in index order */
+    uint32_t *used; /* used vertices in index order */
     size_t used_count;
     srm_edge_table edges;
-    double *edge_cum;     /* edges.count + 1 prefix sums of edge lengths */
-    double *face_cum;     /* face_count + 1 prefix sums of face areas */
+    double *edge_cum; /* edges.count + 1 prefix sums of edge lengths */
+    double *face_cum; /* face_count + 1 prefix sums of face areas */
     size_t n_vert, n_edge, n_face;
     uint64_t stream;
 } sampler;
@@ -87,8 +87,10 @@ static srm_status sampler_init(sampler *s, const srm_mesh *m, size_t n, uint64_t
     uint8_t *mark = srm_calloc(m->vertex_count, 1);
     s->face_cum = srm_alloc_array(m->face_count + 1, sizeof(double));
     if (!mark || !s->face_cum) goto nomem;
-    for (size_t i = 0; i < 3 * m->face_count; i++) mark[m->triangles[i]] = 1;
-    for (size_t v = 0; v < m->vertex_count; v++) s->used_count += mark[v];
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        mark[m->triangles[i]] = 1;
+    for (size_t v = 0; v < m->vertex_count; v++)
+        s->used_count += mark[v];
     s->used = srm_alloc_array(s->used_count, sizeof(uint32_t));
     if (!s->used) goto nomem;
     for (size_t v = 0, j = 0; v < m->vertex_count; v++)
@@ -97,7 +99,8 @@ static srm_status sampler_init(sampler *s, const srm_mesh *m, size_t n, uint64_t
     mark = NULL;
 
     s->face_cum[0] = 0;
-    for (size_t f = 0; f < m->face_count; f++) s->face_cum[f + 1] = s->face_cum[f] + face_area(m, f);
+    for (size_t f = 0; f < m->face_count; f++)
+        s->face_cum[f + 1] = s->face_cum[f] + face_area(m, f);
     if (!(s->face_cum[m->face_count] > 0)) {
         sampler_free(s);
         return srm_fail(err, SRM_ERR_INVALID, "%s has zero surface area", what);
@@ -110,7 +113,8 @@ static srm_status sampler_init(sampler *s, const srm_mesh *m, size_t n, uint64_t
         const double *a = m->positions + 3 * (size_t)s->edges.v[2 * e],
                      *b = m->positions + 3 * (size_t)s->edges.v[2 * e + 1];
         double d2 = 0;
-        for (int k = 0; k < 3; k++) d2 += (b[k] - a[k]) * (b[k] - a[k]);
+        for (int k = 0; k < 3; k++)
+            d2 += (b[k] - a[k]) * (b[k] - a[k]);
         s->edge_cum[e + 1] = s->edge_cum[e] + sqrt(d2);
     }
     s->n_vert = s->used_count < n / 10 ? s->used_count : n / 10;
@@ -156,7 +160,8 @@ static void sample_point(const sampler *s, size_t k, double p[3])
         u = fmin(fmax(u, 0), 1);
         const double *a = m->positions + 3 * (size_t)s->edges.v[2 * e],
                      *b = m->positions + 3 * (size_t)s->edges.v[2 * e + 1];
-        for (int c = 0; c < 3; c++) p[c] = a[c] + u * (b[c] - a[c]);
+        for (int c = 0; c < 3; c++)
+            p[c] = a[c] + u * (b[c] - a[c]);
         return;
     }
     k -= s->n_edge;
@@ -169,7 +174,8 @@ static void sample_point(const sampler *s, size_t k, double p[3])
     const double *a = m->positions + 3 * (size_t)m->triangles[3 * f],
                  *b = m->positions + 3 * (size_t)m->triangles[3 * f + 1],
                  *c = m->positions + 3 * (size_t)m->triangles[3 * f + 2];
-    for (int d = 0; d < 3; d++) p[d] = w0 * a[d] + w1 * b[d] + w2 * c[d];
+    for (int d = 0; d < 3; d++)
+        p[d] = w0 * a[d] + w1 * b[d] + w2 * c[d];
 }
 
 /* ---- one direction ---------------------------------------------------------------------- */
@@ -246,8 +252,8 @@ static srm_status one_sided(const srm_mesh *from, const srm_mesh *to, const srm_
     srm_status rc = sampler_init(&s, from, n, stream_of(o->seed, direction),
                                  direction ? "mesh B" : "mesh A", err);
     if (rc != SRM_OK) return rc;
-    rc = srm_bvh3_build(&bvh, to->positions, to->vertex_count, to->triangles, to->face_count,
-                        NULL, 0, err);
+    rc = srm_bvh3_build(&bvh, to->positions, to->vertex_count, to->triangles, to->face_count, NULL,
+                        0, err);
     if (rc == SRM_OK) {
         rc = measure(&s, &bvh, srm_metric_threads(o->threads), st, err);
         srm_bvh3_free(&bvh);
@@ -303,16 +309,16 @@ srm_status srm_mesh_distance(const srm_mesh *a, const srm_mesh *b, const srm_dis
     return SRM_OK;
 }
 
-srm_status srm_vertex_distances(const srm_mesh *from, const srm_mesh *to, int threads,
-                                double *dist, srm_error *err)
+srm_status srm_vertex_distances(const srm_mesh *from, const srm_mesh *to, int threads, double *dist,
+                                srm_error *err)
 {
     if (!from || (from->vertex_count && !from->positions))
         return srm_fail(err, SRM_ERR_INVALID, "vertex distances: no source vertices");
     srm_status rc = srm_metric_check_mesh(to, "target mesh", err);
     if (rc != SRM_OK) return rc;
     srm_bvh3 bvh;
-    rc = srm_bvh3_build(&bvh, to->positions, to->vertex_count, to->triangles, to->face_count,
-                        NULL, 0, err);
+    rc = srm_bvh3_build(&bvh, to->positions, to->vertex_count, to->triangles, to->face_count, NULL,
+                        0, err);
     if (rc != SRM_OK) return rc;
     long nv = (long)from->vertex_count;
 #pragma omp parallel for schedule(dynamic, 256) num_threads(srm_metric_threads(threads))

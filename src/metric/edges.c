@@ -15,20 +15,21 @@ static void radix_sort64(uint64_t *keys, uint64_t *tmp, size_t n, size_t *count 
     for (int pass = 0; pass < 4; pass++) {
         int shift = 16 * pass;
         memset(count, 0, 65536 * sizeof(size_t));
-        for (size_t i = 0; i < n; i++) count[(keys[i] >> shift) & 0xffff]++;
+        for (size_t i = 0; i < n; i++)
+            count[(keys[i] >> shift) & 0xffff]++;
         size_t sum = 0;
         for (size_t d = 0; d < 65536; d++) {
             size_t c = count[d];
             count[d] = sum;
             sum += c;
         }
-        for (size_t i = 0; i < n; i++) tmp[count[(keys[i] >> shift) & 0xffff]++] = keys[i];
+        for (size_t i = 0; i < n; i++)
+            tmp[count[(keys[i] >> shift) & 0xffff]++] = keys[i];
         memcpy(keys, tmp, n * sizeof(uint64_t));
     }
 }
 
-srm_status srm_edge_table_build(srm_edge_table *edges, const uint32_t *triangles,
-                                size_t face_count)
+srm_status srm_edge_table_build(srm_edge_table *edges, const uint32_t *triangles, size_t face_count)
 {
     memset(edges, 0, sizeof *edges);
     size_t n = 0;
@@ -96,12 +97,12 @@ srm_status srm_metric_check_mesh(const srm_mesh *mesh, const char *what, srm_err
         uint32_t v = mesh->triangles[i];
         if (v >= mesh->vertex_count)
             return srm_fail(err, SRM_ERR_INVALID,
-                            "%s: face %zu uses vertex %u, out of range (%zu vertices)", what,
-                            i / 3, v, mesh->vertex_count);
+                            "%s: face %zu uses vertex %u, out of range (%zu vertices)", what, i / 3,
+                            v, mesh->vertex_count);
         const double *x = mesh->positions + 3 * (size_t)v;
         if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2]))
-            return srm_fail(err, SRM_ERR_INVALID, "%s: vertex %u has a non-finite coordinate",
-                            what, v);
+            return srm_fail(err, SRM_ERR_INVALID, "%s: vertex %u has a non-finite coordinate", what,
+                            v);
     }
     return SRM_OK;
 }
@@ -118,7 +119,8 @@ double srm_metric_used_diagonal(const srm_mesh *mesh)
     }
     if (!(hi[0] >= lo[0])) return 0;
     double d2 = 0;
-    for (int k = 0; k < 3; k++) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    for (int k = 0; k < 3; k++)
+        d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
     return sqrt(d2);
 }
 

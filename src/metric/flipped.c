@@ -48,7 +48,8 @@ srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input
         if (!degenerate(output->positions, t)) {
             double c[3] = {0, 0, 0}, n[3], m[3];
             for (int j = 0; j < 3; j++)
-                for (int k = 0; k < 3; k++) c[k] += output->positions[3 * (size_t)t[j] + k] / 3;
+                for (int k = 0; k < 3; k++)
+                    c[k] += output->positions[3 * (size_t)t[j] + k] / 3;
             srm_bvh3_hit h;
             if (srm_bvh3_closest(&bvh, c, INFINITY, &h)) {
                 const uint32_t *s = input->triangles + 3 * (size_t)h.face;

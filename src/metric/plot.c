@@ -36,7 +36,8 @@ static void fill_rect(canvas *c, int x0, int y0, int x1, int y1, const uint8_t c
     if (x1 > c->w) x1 = c->w;
     if (y1 > c->h) y1 = c->h;
     for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++) memcpy(c->rgb + 3 * ((size_t)y * c->w + x), col, 3);
+        for (int x = x0; x < x1; x++)
+            memcpy(c->rgb + 3 * ((size_t)y * c->w + x), col, 3);
 }
 
 static void text(canvas *c, int x, int y, const char *s, const uint8_t col[3])
@@ -121,7 +122,8 @@ static void draw_panel(canvas *c, int x0, const panel *p)
     }
     /* bars */
     for (int i = 0; i < SRM_HISTOGRAM_BINS; i++) {
-        int bx0 = px + i * pw / SRM_HISTOGRAM_BINS + 1, bx1 = px + (i + 1) * pw / SRM_HISTOGRAM_BINS - 1;
+        int bx0 = px + i * pw / SRM_HISTOGRAM_BINS + 1,
+            bx1 = px + (i + 1) * pw / SRM_HISTOGRAM_BINS - 1;
         size_t a = p->main->hist.count[i], b = p->extra ? p->extra->hist.count[i] : 0;
         int ha = (int)((double)a / (double)top * ph + 0.5),
             hb = (int)((double)(a + b) / (double)top * ph + 0.5);
@@ -156,8 +158,9 @@ srm_status srm_quality_write_png(const srm_quality_result *q, const char *path, 
     interior.min = q->valence.min;
     interior.median = q->valence.median;
     interior.max = q->valence.max;
-    panel val = {"valence", &interior, q->boundary_vertices ? &q->valence_boundary : NULL,
-                 "interior", "boundary", BLUE, 1};
+    panel val = {"valence",  &interior,  q->boundary_vertices ? &q->valence_boundary : NULL,
+                 "interior", "boundary", BLUE,
+                 1};
     draw_panel(&c, 0, &round);
     draw_panel(&c, PANEL_W, &area);
     draw_panel(&c, 2 * PANEL_W, &val);

@@ -81,7 +81,8 @@ static void face_measures(const srm_mesh *m, srm_quality_result *q, double *buf)
     }
     value_stats(buf, good, 0, 1, &q->roundness);
     double mean = total / (double)nf;
-    for (size_t f = 0; f < nf; f++) area[f] = mean > 0 ? area[f] / mean : 0;
+    for (size_t f = 0; f < nf; f++)
+        area[f] = mean > 0 ? area[f] / mean : 0;
     value_stats(area, nf, 0, 4, &q->area);
 }
 
@@ -96,7 +97,8 @@ static srm_status vertex_measures(const srm_mesh *m, srm_quality_result *q, doub
         srm_free(flags);
         return SRM_ERR_NOMEM;
     }
-    for (size_t i = 0; i < 3 * m->face_count; i++) flags[m->triangles[i]] |= 1;
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        flags[m->triangles[i]] |= 1;
     for (size_t e = 0; e < edges.count; e++) {
         for (int j = 0; j < 2; j++) {
             uint32_t v = edges.v[2 * e + j];

@@ -104,9 +104,12 @@ static int parse_args(int argc, char **argv, const char **paths, srm_distance_op
             if (!cli_parse_long(val, min, max, &v))
                 return cli_usage_error(CMD, "%s: '%s' is not an integer in [%ld, %ld]", a, val, min,
                                        max);
-            if (!strcmp(a, "--samples")) opt->samples = (size_t)v;
-            else if (!strcmp(a, "--seed")) opt->seed = (uint64_t)v;
-            else opt->threads = (int)v;
+            if (!strcmp(a, "--samples"))
+                opt->samples = (size_t)v;
+            else if (!strcmp(a, "--seed"))
+                opt->seed = (uint64_t)v;
+            else
+                opt->threads = (int)v;
         } else if (a[0] == '-' && a[1] != 0) {
             return cli_usage_error(CMD, "unknown option '%s'", a);
         } else if (npaths < 2) {

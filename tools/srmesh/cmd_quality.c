@@ -9,22 +9,22 @@ static const char *const CMD = "quality";
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: srmesh quality MESH [options]\n\n"
-            "Measures the triangles and vertices of MESH (a file or a built-in '@model'):\n"
-            "  roundness  2 inradius / circumradius of each non-degenerate face (1 = equilateral)\n"
-            "  area       each face's area divided by the mean face area\n"
-            "  valence    neighbours of each used vertex, interior and boundary vertices apart\n"
-            "             (regular: 6 inside, 4 on the boundary)\n"
-            "with min, median, mean, max and 20-bin histograms (roundness over [0,1], area over\n"
-            "[0,4], valence bins 0..19, the last one holding 19 and more), the fraction of regular\n"
-            "vertices and the number of degenerate faces (repeated index or zero area).\n\n"
-            "options:\n"
-            "  --json        print the result as JSON\n"
-            "  --png FILE    draw the three histograms with labelled axes into FILE\n"
-            "  -q, --quiet   print nothing but errors (with --png: just write the picture)\n"
-            "  -h, --help    this help\n\n"
-            "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n");
+    fprintf(
+        f, "usage: srmesh quality MESH [options]\n\n"
+           "Measures the triangles and vertices of MESH (a file or a built-in '@model'):\n"
+           "  roundness  2 inradius / circumradius of each non-degenerate face (1 = equilateral)\n"
+           "  area       each face's area divided by the mean face area\n"
+           "  valence    neighbours of each used vertex, interior and boundary vertices apart\n"
+           "             (regular: 6 inside, 4 on the boundary)\n"
+           "with min, median, mean, max and 20-bin histograms (roundness over [0,1], area over\n"
+           "[0,4], valence bins 0..19, the last one holding 19 and more), the fraction of regular\n"
+           "vertices and the number of degenerate faces (repeated index or zero area).\n\n"
+           "options:\n"
+           "  --json        print the result as JSON\n"
+           "  --png FILE    draw the three histograms with labelled axes into FILE\n"
+           "  -q, --quiet   print nothing but errors (with --png: just write the picture)\n"
+           "  -h, --help    this help\n\n"
+           "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n");
 }
 
 static void json_stats(const char *name, const srm_value_stats *s, bool last)
@@ -32,7 +32,8 @@ static void json_stats(const char *name, const srm_value_stats *s, bool last)
     printf("  \"%s\": {\"count\": %zu, \"min\": %.17g, \"median\": %.17g, \"mean\": %.17g, "
            "\"max\": %.17g,\n    \"histogram\": {\"lo\": %.17g, \"hi\": %.17g, \"counts\": [",
            name, s->count, s->min, s->median, s->mean, s->max, s->hist.lo, s->hist.hi);
-    for (int i = 0; i < SRM_HISTOGRAM_BINS; i++) printf("%s%zu", i ? ", " : "", s->hist.count[i]);
+    for (int i = 0; i < SRM_HISTOGRAM_BINS; i++)
+        printf("%s%zu", i ? ", " : "", s->hist.count[i]);
     printf("]}}%s\n", last ? "" : ",");
 }
 
@@ -43,8 +44,8 @@ static void print_json(const char *path, const srm_quality_result *q)
     printf(",\n  \"faces\": %zu,\n  \"vertices\": %zu,\n  \"interior_vertices\": %zu,\n"
            "  \"boundary_vertices\": %zu,\n  \"degenerate_faces\": %zu,\n"
            "  \"regular_fraction\": %.17g,\n  \"regular_boundary_fraction\": %.17g,\n",
-           q->faces, q->vertices, q->interior_vertices, q->boundary_vertices,
-           q->degenerate_faces, q->regular_fraction, q->regular_boundary_fraction);
+           q->faces, q->vertices, q->interior_vertices, q->boundary_vertices, q->degenerate_faces,
+           q->regular_fraction, q->regular_boundary_fraction);
     json_stats("roundness", &q->roundness, false);
     json_stats("area", &q->area, false);
     json_stats("valence", &q->valence, false);
@@ -76,8 +77,7 @@ static void text_hist(const srm_value_stats *s, int integer)
 static void print_text(const char *path, const srm_quality_result *q)
 {
     printf("%s: %zu faces (%zu degenerate), %zu vertices (%zu interior, %zu boundary)\n", path,
-           q->faces, q->degenerate_faces, q->vertices, q->interior_vertices,
-           q->boundary_vertices);
+           q->faces, q->degenerate_faces, q->vertices, q->interior_vertices, q->boundary_vertices);
     text_stats("roundness", &q->roundness);
     text_hist(&q->roundness, 0);
     text_stats("area / mean", &q->area);
