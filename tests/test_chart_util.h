@@ -1,0 +1,118 @@
+/* Shared checks of the chartification tests: an independent count of a mesh's Euler
+ * characteristic (V − E + F by sorting edge keys) and boundary loops (by walking boundary edges),
+ * and the verification of a base mesh against its input. Header-only, included by the
+ * test_chart*.c, test_basemesh.c and test_models_chart.c executables. */
+#ifndef TEST_CHART_UTIL_H
+#define TEST_CHART_UTIL_H
+
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+static inline int tcu_cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* χ = used vertices − unique edges + faces, and the number of boundary loops (edges used by
+ * one face, chained at their vertices; every vertex of a manifold mesh starts at most one). */
+static inline void tcu_topology(const srm_mesh *m, long *euler, long *loops)
+{
+    size_t nf = m->face_count, nv = m->vertex_count;
+    uint64_t *keys = malloc((3 * nf + 1) * sizeof *keys);
+    uint64_t *dir = malloc((3 * nf + 1) * sizeof *dir);
+    char *used = calloc(nv + 1, 1);
+    assert_non_null(keys);
+    assert_non_null(dir);
+    assert_non_null(used);
+    for (size_t f = 0; f < nf; f++)
+        for (int k = 0; k < 3; k++) {
+            uint64_t a = m->triangles[3 * f + k], b = m->triangles[3 * f + (k + 1) % 3];
+            used[a] = 1;
+            keys[3 * f + k] = a < b ? (a << 32 | b) : (b << 32 | a);
+            dir[3 * f + k] = a << 32 | b;
+        }
+    qsort(keys, 3 * nf, sizeof *keys, tcu_cmp_u64);
+    qsort(dir, 3 * nf, sizeof *dir, tcu_cmp_u64);
+    long edges = 0, nused = 0;
+    uint32_t *next = malloc((nv + 1) * sizeof *next);
+    assert_non_null(next);
+    for (size_t v = 0; v < nv; v++) {
+        next[v] = UINT32_MAX;
+        nused += used[v];
+    }
+    for (size_t i = 0; i < 3 * nf;) {
+        size_t j = i;
+        while (j < 3 * nf && keys[j] == keys[i]) j++;
+        edges++;
+        i = j;
+    }
+    /* boundary half-edges: a→b present but b→a absent */
+    long bcount = 0;
+    for (size_t i = 0; i < 3 * nf; i++) {
+        uint64_t a = dir[i] >> 32, b = dir[i] & 0xffffffffu, rev = b << 32 | a;
+        if (!bsearch(&rev, dir, 3 * nf, sizeof *dir, tcu_cmp_u64)) {
+            next[a] = (uint32_t)b;
+            bcount++;
+        }
+    }
+    long nloops = 0;
+    for (size_t v = 0; v < nv; v++) {
+        if (next[v] == UINT32_MAX) continue;
+        nloops++;
+        uint32_t w = (uint32_t)v;
+        while (next[w] != UINT32_MAX) {
+            uint32_t n = next[w];
+            next[w] = UINT32_MAX;
+            w = n;
+        }
+    }
+    *euler = nused - edges + (long)nf;
+    *loops = nloops;
+    free(keys);
+    free(dir);
+    free(used);
+    free(next);
+}
+
+/* A procedural or file mesh, cleaned. */
+static inline void tcu_load(const char *spec, srm_mesh *m)
+{
+    srm_error err;
+    if (srm_load_mesh(spec, m, NULL, &err) != SRM_OK) fail_msg("loading %s: %s", spec, err.message);
+    if (srm_mesh_clean(m, NULL, NULL, &err) != SRM_OK) fail_msg("cleaning %s: %s", spec, err.message);
+}
+
+/* The base mesh is valid for its input: same χ and boundary loops, every base vertex used and
+ * placed at a vertex of its own tile, no face repeating a vertex, labels in range. */
+static inline void tcu_check_base(const srm_mesh *in, const srm_mesh *base, const uint32_t *label)
+{
+    long chi_in, loops_in, chi_b, loops_b;
+    tcu_topology(in, &chi_in, &loops_in);
+    tcu_topology(base, &chi_b, &loops_b);
+    if (chi_b != chi_in || loops_b != loops_in)
+        fail_msg("base: chi %ld, %ld boundary loops; input: chi %ld, %ld loops", chi_b, loops_b, chi_in, loops_in);
+    srm_mesh_report rep;
+    SRM_ASSERT_OK(srm_mesh_analyze(base, &rep, NULL));
+    assert_int_equal(rep.manifold, 1);
+    assert_int_equal(rep.oriented, 1);
+    assert_int_equal(rep.degenerate_face_count, 0);
+    assert_int_equal(rep.duplicate_face_count, 0);
+    assert_int_equal(rep.unreferenced_vertex_count, 0);
+    srm_mesh_report_free(&rep);
+    char *placed = calloc(base->vertex_count + 1, 1);
+    assert_non_null(placed);
+    for (size_t v = 0; v < in->vertex_count; v++) {
+        assert_true(label[v] < base->vertex_count);
+        const double *p = in->positions + 3 * v, *q = base->positions + 3 * (size_t)label[v];
+        if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) placed[label[v]] = 1;
+    }
+    for (size_t b = 0; b < base->vertex_count; b++)
+        if (!placed[b]) fail_msg("base vertex %zu is not at a vertex of its tile", b);
+    free(placed);
+}
+
+#endif
