@@ -310,7 +310,7 @@ static void test_invalid_index_and_coincident(void **state)
     const double pos[] = {0, 0, 0, -0.0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2};
     const uint32_t one[] = {0, 3, 5};
     analyze(pos, 6, one, 1, &r);
-    assert_int_equal(r.coincident_vertex_count, 5);
+    assert_int_equal(r.coincident_vertex_count, 3); /* 6 vertices, 3 distinct positions */
     srm_mesh_report_free(&r);
 }
 

@@ -93,23 +93,32 @@ static void sort_bucket(bucket_entry *e, size_t n)
     }
 }
 
-/* CSR buckets: start[b]..start[b+1] in entries; bucket_of[i] gives the bucket of item i. */
-static srm_status bucket_sort(const uint32_t *bucket_of, const bucket_entry *items, size_t n,
-                              uint32_t nbuckets, uint32_t **start_out, bucket_entry **sorted_out)
+/* Produces item i: false to skip it, else its bucket and entry. */
+typedef bool (*bucket_item_fn)(const void *ctx, uint32_t i, uint32_t *bucket, bucket_entry *entry);
+
+/* Counting sort of items 0..n-1 into CSR buckets (start[b]..start[b+1] in sorted), each bucket
+ * then sorted by its entries' keys. Items are generated twice (count, place) rather than
+ * stored, which halves the memory touched on large meshes. */
+static srm_status bucket_sort(bucket_item_fn item, const void *ctx, uint32_t n, uint32_t nbuckets,
+                              uint32_t **start_out, bucket_entry **sorted_out)
 {
     uint32_t *start = srm_calloc((size_t)nbuckets + 1, sizeof *start);
-    bucket_entry *sorted = srm_alloc_array(n, sizeof *sorted);
-    if (!start || !sorted) {
+    if (!start) return SRM_ERR_NOMEM;
+    uint32_t b, total = 0;
+    bucket_entry e;
+    for (uint32_t i = 0; i < n; i++)
+        if (item(ctx, i, &b, &e)) start[b + 1]++, total++;
+    bucket_entry *sorted = srm_alloc_array(total ? total : 1, sizeof *sorted);
+    if (!sorted) {
         srm_free(start);
-        srm_free(sorted);
         return SRM_ERR_NOMEM;
     }
-    for (size_t i = 0; i < n; i++) start[bucket_of[i] + 1]++;
-    for (uint32_t b = 0; b < nbuckets; b++) start[b + 1] += start[b];
-    for (size_t i = 0; i < n; i++) sorted[start[bucket_of[i]]++] = items[i];
-    for (uint32_t b = nbuckets; b > 0; b--) start[b] = start[b - 1];
+    for (uint32_t k = 0; k < nbuckets; k++) start[k + 1] += start[k];
+    for (uint32_t i = 0; i < n; i++)
+        if (item(ctx, i, &b, &e)) sorted[start[b]++] = e;
+    for (uint32_t k = nbuckets; k > 0; k--) start[k] = start[k - 1];
     start[0] = 0;
-    for (uint32_t b = 0; b < nbuckets; b++) sort_bucket(sorted + start[b], start[b + 1] - start[b]);
+    for (uint32_t k = 0; k < nbuckets; k++) sort_bucket(sorted + start[k], start[k + 1] - start[k]);
     *start_out = start;
     *sorted_out = sorted;
     return SRM_OK;
@@ -124,6 +133,24 @@ static void sort3(const uint32_t *t, uint32_t s[3])
     s[0] = a, s[1] = b, s[2] = c;
 }
 
+typedef struct face_set {
+    const uint32_t *tri;
+    size_t nv;
+} face_set;
+
+/* Face f by its sorted vertex set: bucket = smallest vertex, keys = the other two. */
+static bool face_item(const void *ctx, uint32_t f, uint32_t *bucket, bucket_entry *e)
+{
+    const face_set *fs = ctx;
+    const uint32_t *t = fs->tri + 3 * (size_t)f;
+    if (t[0] >= fs->nv || t[1] >= fs->nv || t[2] >= fs->nv) return false;
+    uint32_t s[3];
+    sort3(t, s);
+    *bucket = s[0];
+    *e = (bucket_entry){s[1], s[2], f};
+    return true;
+}
+
 srm_status srm_mark_duplicate_faces(const uint32_t *tri, size_t nf, size_t nv, uint8_t *dup,
                                     size_t *count)
 {
@@ -131,35 +158,20 @@ srm_status srm_mark_duplicate_faces(const uint32_t *tri, size_t nf, size_t nv, u
     memset(dup, 0, nf);
     if (nf == 0) return SRM_OK;
     if (nv >= UINT32_MAX || nf >= UINT32_MAX) return SRM_ERR_INVALID;
-    uint32_t *bucket_of = srm_alloc_array(nf, sizeof *bucket_of);
-    bucket_entry *items = srm_alloc_array(nf, sizeof *items);
-    uint32_t *start = NULL;
-    bucket_entry *sorted = NULL;
-    srm_status st = SRM_ERR_NOMEM;
-    if (!bucket_of || !items) goto done;
-    size_t n = 0;
-    for (size_t f = 0; f < nf; f++) {
-        const uint32_t *t = tri + 3 * f;
-        if (t[0] >= nv || t[1] >= nv || t[2] >= nv) continue;
-        uint32_t s[3];
-        sort3(t, s);
-        bucket_of[n] = s[0];
-        items[n++] = (bucket_entry){s[1], s[2], (uint32_t)f};
-    }
-    st = bucket_sort(bucket_of, items, n, (uint32_t)nv, &start, &sorted);
-    if (st != SRM_OK) goto done;
+    uint32_t *start;
+    bucket_entry *sorted;
+    face_set fs = {tri, nv};
+    srm_status st = bucket_sort(face_item, &fs, (uint32_t)nf, (uint32_t)nv, &start, &sorted);
+    if (st != SRM_OK) return st;
     for (size_t b = 0; b < nv; b++)
         for (uint32_t i = start[b] + 1; i < start[b + 1]; i++)
             if (sorted[i - 1].key == sorted[i].key && sorted[i - 1].key2 == sorted[i].key2) {
                 dup[sorted[i].id] = 1;
                 (*count)++;
             }
-done:
-    srm_free(bucket_of);
-    srm_free(items);
     srm_free(start);
     srm_free(sorted);
-    return st;
+    return SRM_OK;
 }
 
 /* ---- coincident positions: open addressing on the coordinates' bits ---- */
@@ -192,12 +204,7 @@ srm_status srm_coincident_vertices(const double *pos, size_t nv, uint32_t *rep, 
         cap *= 2;
     }
     uint32_t *table = srm_alloc_array(cap, sizeof *table);
-    uint8_t *shared = srm_calloc(nv ? nv : 1, 1);
-    if (!table || !shared) {
-        srm_free(table);
-        srm_free(shared);
-        return SRM_ERR_NOMEM;
-    }
+    if (!table) return SRM_ERR_NOMEM;
     for (size_t i = 0; i < cap; i++) table[i] = SRM_NONE;
     for (size_t v = 0; v < nv; v++) {
         const double *p = pos + 3 * v;
@@ -213,16 +220,10 @@ srm_status srm_coincident_vertices(const double *pos, size_t nv, uint32_t *rep, 
             table[slot] = (uint32_t)v;
             continue;
         }
-        uint32_t first = table[slot];
-        rep[v] = first;
-        if (!shared[first]) {
-            shared[first] = 1;
-            (*count)++;
-        }
+        rep[v] = table[slot];
         (*count)++;
     }
     srm_free(table);
-    srm_free(shared);
     return SRM_OK;
 }
 
@@ -426,25 +427,24 @@ static void classify_edge(analysis *a, uint32_t lo, uint32_t hi, const bucket_en
     }
 }
 
+/* Half-edge h of a proper face: bucket = its smaller endpoint, key = the larger one. */
+static bool half_edge_item(const void *ctx, uint32_t h, uint32_t *bucket, bucket_entry *e)
+{
+    const analysis *a = ctx;
+    if (a->face_kind[h / 3] != FACE_PROPER) return false;
+    uint32_t u = a->tri[h], w = a->tri[h % 3 == 2 ? h - 2 : h + 1];
+    *bucket = u < w ? u : w;
+    *e = (bucket_entry){u < w ? w : u, 0, h};
+    return true;
+}
+
 static srm_status analyze_edges(analysis *a)
 {
-    size_t nh = 3 * (size_t)a->nf;
-    uint32_t *bucket_of = srm_alloc_array(nh, sizeof *bucket_of);
-    bucket_entry *items = srm_alloc_array(nh, sizeof *items);
-    uint32_t *start = NULL;
-    bucket_entry *sorted = NULL;
-    srm_status st = SRM_ERR_NOMEM;
-    if (!bucket_of || !items) goto done;
-    size_t n = 0;
-    for (uint32_t h = 0; h < nh; h++) {
-        a->corner_parent[h] = h;
-        if (a->face_kind[h / 3] != FACE_PROPER) continue;
-        uint32_t u = a->tri[h], w = a->tri[h % 3 == 2 ? h - 2 : h + 1];
-        bucket_of[n] = u < w ? u : w;
-        items[n++] = (bucket_entry){u < w ? w : u, 0, h};
-    }
-    st = bucket_sort(bucket_of, items, n, a->nv, &start, &sorted);
-    if (st != SRM_OK) goto done;
+    uint32_t nh = 3 * a->nf, *start;
+    bucket_entry *sorted;
+    for (uint32_t h = 0; h < nh; h++) a->corner_parent[h] = h;
+    srm_status st = bucket_sort(half_edge_item, a, nh, a->nv, &start, &sorted);
+    if (st != SRM_OK) return st;
     double length_sum = 0;
     size_t length_count = 0;
     for (uint32_t lo = 0; lo < a->nv; lo++) {
@@ -456,12 +456,9 @@ static srm_status analyze_edges(analysis *a)
         }
     }
     a->r->mean_edge_length = length_count ? length_sum / (double)length_count : 0.0;
-done:
-    srm_free(bucket_of);
-    srm_free(items);
     srm_free(start);
     srm_free(sorted);
-    return st;
+    return SRM_OK;
 }
 
 /* A vertex whose corners did not all merge into one fan is pinched. */

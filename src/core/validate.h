@@ -20,8 +20,9 @@ srm_status srm_mark_duplicate_faces(const uint32_t *triangles, size_t face_count
                                     size_t vertex_count, uint8_t *dup, size_t *count);
 
 /* rep[v] = the smallest index of a vertex with exactly the same (finite) position as v, or v
- * itself (also for non-finite positions); *count = the vertices that share their position with
- * another one. -0.0 and +0.0 are the same coordinate. Expected O(n) (hashing). */
+ * itself (also for non-finite positions); *count = the vertices whose position repeats that of
+ * an earlier vertex (rep[v] != v), i.e. what welding would remove. -0.0 and +0.0 are the same
+ * coordinate. Expected O(n) (hashing). */
 srm_status srm_coincident_vertices(const double *positions, size_t vertex_count, uint32_t *rep,
                                    size_t *count);
 
