@@ -408,9 +408,13 @@ typedef struct srm_render_options {
     const char *scalar_label;  /* colour-bar title, e.g. "distance": NULL (none) */
     srm_render_texture texture; /* SRM_TEXTURE_NONE */
     double checker_scale;      /* checker squares per unit of texture coordinate: 8 */
-    const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture */
-    double overlay_bias;       /* depth tolerance of overlay edges, relative to the bounding-box
-                                * diagonal (coarse edges cut under the surface): 0.01 */
+    const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture
+                                * (red, twice line_width wide) */
+    int overlay_snap;          /* 1: overlay edges are split into short pieces whose points move
+                                * to the closest point of the mesh, so that a coarse base mesh's
+                                * chords show as curves on the surface; 0: straight edges */
+    double overlay_bias;       /* depth tolerance of overlay edges, relative to the mesh's
+                                * bounding-box diagonal: 0.003 */
     int supersample;           /* samples per pixel side, 1..4: 2 (4 samples per pixel) */
     int legend;                /* 1: draw the colour mode's legend or colour bar, if any */
 } srm_render_options;

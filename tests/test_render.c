@@ -448,6 +448,44 @@ static void test_overlay_edges_drawn(void **state)
     srm_mesh_free(&m);
 }
 
+/* An icosahedron's edges over the sphere it is inscribed in: straight, they are chords under
+ * the surface and only their ends show; snapped onto the surface they show along their whole
+ * length (the front half of the 30 edges). */
+static int red_pixels(const srm_image *img)
+{
+    int n = 0;
+    for (int i = 0; i < img->width * img->height; i++) {
+        const uint8_t *p = img->rgb + 3 * i;
+        n += p[0] > 150 && p[1] < 90 && p[2] < 90;
+    }
+    return n;
+}
+
+static void test_overlay_snapped_onto_surface(void **state)
+{
+    (void)state;
+    srm_mesh sphere = {0}, ico = {0};
+    SRM_ASSERT_OK(srm_procedural("@icosphere:4", &sphere, NULL));
+    SRM_ASSERT_OK(srm_procedural("@icosphere:0", &ico, NULL));
+    srm_render_options o;
+    srm_render_options_default(&o);
+    o.width = o.height = 200;
+    o.overlay = &ico;
+    srm_image snapped, straight;
+    render_ok(&sphere, &o, &snapped);
+    o.overlay_snap = 0;
+    render_ok(&sphere, &o, &straight);
+    /* the sphere's radius is 90 px: an edge (63.4 degrees of arc) is ~100 px long, drawn 2 px
+     * wide; about 15 edges face the camera, foreshortened */
+    int a = red_pixels(&snapped), b = red_pixels(&straight);
+    assert_true(a > 1500);
+    assert_true(b * 3 < a);
+    srm_image_free(&snapped);
+    srm_image_free(&straight);
+    srm_mesh_free(&sphere);
+    srm_mesh_free(&ico);
+}
+
 /* ---- grid, PNG, determinism, validation ----------------------------------------------- */
 
 static void test_grid_views(void **state)
@@ -631,6 +669,7 @@ int main(void)
         cmocka_unit_test(test_colormap_ends_and_order),
         cmocka_unit_test(test_checker_texture),
         cmocka_unit_test(test_overlay_edges_drawn),
+        cmocka_unit_test(test_overlay_snapped_onto_surface),
         cmocka_unit_test(test_grid_views),
         cmocka_unit_test(test_png_written),
         cmocka_unit_test(test_deterministic_across_threads),

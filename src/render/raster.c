@@ -181,3 +181,17 @@ void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *tria
         for (int k = 0; k < 3; k++) raster_segment(&job, v[k], v[(k + 1) % 3]);
     }
 }
+
+void srm_raster_segments(srm_samples *s, const double *screen, const uint32_t *segments,
+                         size_t segment_count, double half_width, double bias, uint8_t mark,
+                         int row0, int row1)
+{
+    edge_job job = {s, half_width, bias, SRM_NONE, mark, row0, row1};
+    for (size_t i = 0; i < segment_count; i++) {
+        const double *p = screen + 3 * (size_t)segments[2 * i];
+        const double *q = screen + 3 * (size_t)segments[2 * i + 1];
+        if (fmax(p[1], q[1]) + half_width < row0 || fmin(p[1], q[1]) - half_width > row1)
+            continue;
+        raster_segment(&job, p, q);
+    }
+}

@@ -15,6 +15,7 @@
 
 #define MAX_SIDE 16384
 #define WIRE_BIAS 1e-3 /* own-edge depth tolerance, relative to the bounding-box diagonal */
+#define OVERLAY_PIECES 256.0 /* snapped overlay edges: pieces at most diagonal / this long */
 
 void srm_render_options_default(srm_render_options *opt)
 {
@@ -25,7 +26,8 @@ void srm_render_options_default(srm_render_options *opt)
     opt->color = SRM_RENDER_SHADE;
     opt->texture = SRM_TEXTURE_NONE;
     opt->checker_scale = 8.0;
-    opt->overlay_bias = 0.01;
+    opt->overlay_snap = 1;
+    opt->overlay_bias = 0.003;
     opt->supersample = 2;
     opt->legend = 1;
 }
@@ -133,6 +135,7 @@ typedef struct render_ctx {
     float *vertex_rgb; /* all modes but scalar */
     double scalar_min, scalar_max;
     double *screen, *overlay_screen;
+    srm_polylines overlay_lines;
 } render_ctx;
 
 static void bounding_box(const srm_mesh *m, double lo[3], double hi[3])
@@ -233,12 +236,12 @@ static int thread_count(void)
 #endif
 }
 
-static void project_all(const srm_view *view, const srm_mesh *m, double *screen)
+static void project_all(const srm_view *view, const double *points, size_t count,
+                        double *screen)
 {
-    long long n = (long long)m->vertex_count;
+    long long n = (long long)count;
 #pragma omp parallel for schedule(static)
-    for (long long v = 0; v < n; v++)
-        srm_view_project(view, m->positions + 3 * v, screen + 3 * v);
+    for (long long v = 0; v < n; v++) srm_view_project(view, points + 3 * v, screen + 3 * v);
 }
 
 static void raster_band(const render_ctx *ctx, const srm_view *view, srm_samples *s, int r0,
@@ -252,9 +255,9 @@ static void raster_band(const render_ctx *ctx, const srm_view *view, srm_samples
                          0.5 * o->line_width * o->supersample, WIRE_BIAS * ctx->diagonal, 1,
                          SRM_WIRE_MESH, r0, r1);
     if (o->overlay)
-        srm_raster_edges(s, ctx->overlay_screen, o->overlay->triangles, o->overlay->face_count,
-                         o->line_width * o->supersample, o->overlay_bias * ctx->diagonal, 0,
-                         SRM_WIRE_OVERLAY, r0, r1);
+        srm_raster_segments(s, ctx->overlay_screen, ctx->overlay_lines.segments,
+                            ctx->overlay_lines.segment_count, o->line_width * o->supersample,
+                            o->overlay_bias * ctx->diagonal, SRM_WIRE_OVERLAY, r0, r1);
     (void)view;
 }
 
@@ -268,8 +271,10 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
     if (st != SRM_OK) return st;
     srm_view view;
     srm_view_setup(&view, az, el, ctx->mesh, pw * ss, ph * ss);
-    project_all(&view, ctx->mesh, ctx->screen);
-    if (o->overlay) project_all(&view, o->overlay, ctx->overlay_screen);
+    project_all(&view, ctx->mesh->positions, ctx->mesh->vertex_count, ctx->screen);
+    if (o->overlay)
+        project_all(&view, ctx->overlay_lines.points, ctx->overlay_lines.point_count,
+                    ctx->overlay_screen);
 
     int bands = thread_count();
     if (bands > s.height) bands = s.height;
@@ -307,8 +312,13 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
     else if ((st = vertex_colors(ctx, err)) != SRM_OK)
         return st;
     ctx->screen = srm_alloc_array(3 * m->vertex_count + 1, sizeof *ctx->screen);
-    if (o->overlay)
-        ctx->overlay_screen = srm_alloc_array(3 * o->overlay->vertex_count + 1, sizeof(double));
+    if (o->overlay) {
+        st = srm_overlay_polylines(o->overlay, m, o->overlay_snap, ctx->diagonal / OVERLAY_PIECES,
+                                   &ctx->overlay_lines, err);
+        if (st != SRM_OK) return st;
+        ctx->overlay_screen =
+            srm_alloc_array(3 * ctx->overlay_lines.point_count + 1, sizeof(double));
+    }
     if (!ctx->screen || (o->overlay && !ctx->overlay_screen))
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for projected vertices");
 
@@ -350,6 +360,7 @@ srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_i
     srm_free(ctx.vertex_rgb);
     srm_free(ctx.screen);
     srm_free(ctx.overlay_screen);
+    srm_polylines_free(&ctx.overlay_lines);
     if (st != SRM_OK) {
         srm_image_free(&img);
         return st;

@@ -53,6 +53,28 @@ void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *tria
                       size_t face_count, double half_width, double bias, int use_face_ids,
                       uint8_t mark, int row0, int row1);
 
+/* Marks the samples within half_width of the segments (pairs of indices into screen) where
+ * they are at most `bias` behind the sample's depth or over the background. */
+void srm_raster_segments(srm_samples *s, const double *screen, const uint32_t *segments,
+                         size_t segment_count, double half_width, double bias, uint8_t mark,
+                         int row0, int row1);
+
+/* ---- overlay (overlay.c) --------------------------------------------------------------- */
+
+typedef struct srm_polylines {
+    double *points; /* 3 per point */
+    size_t point_count;
+    uint32_t *segments; /* 2 point indices per segment */
+    size_t segment_count;
+} srm_polylines;
+
+/* The overlay's unique edges as segments. With snap, every edge is split into pieces of at
+ * most `piece` (model units) whose points, and the overlay's vertices, are moved to their
+ * closest points on `surface`. */
+srm_status srm_overlay_polylines(const srm_mesh *overlay, const srm_mesh *surface, int snap,
+                                 double piece, srm_polylines *out, srm_error *err);
+void srm_polylines_free(srm_polylines *p);
+
 /* ---- colours (colormap.c) -------------------------------------------------------------- */
 
 /* The neutral surface colour of SRM_RENDER_SHADE (and of regular vertices by valence). */

@@ -50,7 +50,7 @@ expect 0 render --help
 grep -q -- "--color" "$tmp/out" || fail "--help does not list --color"
 grep -q "default 1024x1024" "$tmp/out" || fail "--help does not give the default size"
 for opt in --size --view --azimuth --elevation --grid --reference --texture --checker-scale \
-    --wireframe --overlay --flat --line-width --supersample; do
+    --wireframe --overlay --overlay-straight --flat --line-width --supersample --no-legend; do
     grep -q -- "$opt" "$tmp/out" || fail "--help does not list $opt"
 done
 expect 2 render
@@ -98,6 +98,7 @@ expect_png "$tmp/f.png" 200 150
 expect 0 render @bumpy:2 -o "$tmp/f.png" --size 200x150 --color distance --reference @icosphere:3 \
     --range 0.5 --no-legend
 expect 0 render @bumpy:3 -o "$tmp/g.png" --size 80x80 --overlay @icosphere:0
+expect 0 render @bumpy:3 -o "$tmp/g.png" --size 80x80 --overlay @icosphere:0 --overlay-straight
 expect_png "$tmp/g.png" 80 80
 
 # per-vertex colours and texture coordinates from a hand-written PLY

@@ -39,7 +39,9 @@ static void usage(FILE *f)
             "                         texture coordinates (shows a parameterization)\n"
             "  --checker-scale S      checker squares per unit of texture coordinate (default 8)\n"
             "  --wireframe            draw the mesh's edges\n"
-            "  --overlay MESH2        draw MESH2's edges (red) over the picture, e.g. a base mesh\n"
+            "  --overlay MESH2        draw MESH2's edges (red) over the picture, e.g. a base mesh;\n"
+            "                         they follow the surface (split and moved to closest points)\n"
+            "  --overlay-straight     draw the overlay's edges as straight segments instead\n"
             "  --flat                 flat shading (default: smooth, with vertex normals)\n"
             "  --line-width PX        width of drawn edges in pixels (default 1; overlay: twice)\n"
             "  --supersample N        samples per pixel side, 1..4 (default 2)\n"
@@ -115,6 +117,8 @@ static int parse_args(int argc, char **argv, render_args *a)
             a->opt.wireframe = 1;
         } else if (!strcmp(arg, "--flat")) {
             a->opt.flat = 1;
+        } else if (!strcmp(arg, "--overlay-straight")) {
+            a->opt.overlay_snap = 0;
         } else if (!strcmp(arg, "--no-legend")) {
             a->opt.legend = 0;
         } else if (!strcmp(arg, "-q") || !strcmp(arg, "--quiet")) {
