@@ -214,7 +214,8 @@ typedef struct srm_mesh_report {
     size_t unreferenced_vertex_count;
     size_t nonfinite_vertex_count;     /* a NaN or infinite coordinate (any vertex) */
     size_t invalid_face_count;         /* an index >= vertex_count */
-    size_t coincident_vertex_count;    /* finite vertices sharing their exact position with another */
+    size_t coincident_vertex_count;    /* finite vertices repeating the exact position of an earlier
+                                        * vertex (vertex count - distinct positions, over finite ones) */
     size_t component_count;
     size_t boundary_loop_count;
     long euler;
