@@ -89,6 +89,12 @@ void srm_flood_heap_free(srm_flood_heap *h);
  * vertices get SRM_NONE / INFINITY. Seeds must be distinct. O(E log V). */
 srm_status srm_flood(const srm_edge_graph *g, const uint32_t *seeds, uint32_t seed_count,
                      srm_flood_heap *heap, uint32_t *label, double *dist);
+/* Re-floods after seeds moved or were added: `old_seeds` (old_count) produced label/dist; tiles
+ * whose seed is unchanged keep their distances, the others are recomputed. Gives the distances of
+ * a full flood (labels may differ on exact ties only), in time proportional to the changed part. */
+srm_status srm_flood_update(const srm_edge_graph *g, const uint32_t *seeds, uint32_t seed_count,
+                            const uint32_t *old_seeds, uint32_t old_count, srm_flood_heap *heap,
+                            uint32_t *label, double *dist);
 /* Adds one source to an existing distance field (farthest-point seeding): only vertices that
  * get closer are touched. */
 srm_status srm_flood_add(const srm_edge_graph *g, uint32_t source, uint32_t source_label,

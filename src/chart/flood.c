@@ -164,6 +164,43 @@ srm_status srm_flood(const srm_edge_graph *g, const uint32_t *seeds, uint32_t se
     return propagate(g, heap, label, dist);
 }
 
+srm_status srm_flood_update(const srm_edge_graph *g, const uint32_t *seeds, uint32_t seed_count,
+                            const uint32_t *old_seeds, uint32_t old_count, srm_flood_heap *heap,
+                            uint32_t *label, double *dist)
+{
+    /* A vertex of an unchanged tile keeps its distance: its shortest path runs inside its tile.
+     * The vertices of moved tiles are recomputed from the new seeds and from the frontier of the
+     * tiles that stay; propagation also lets new or moved seeds take vertices from the rest. */
+    const uint32_t nv = g->vertex_count;
+    heap->count = 0;
+    bool any = false;
+    for (uint32_t t = 0; t < old_count && !any; t++) any = seeds[t] != old_seeds[t];
+    if (any) {
+        for (uint32_t v = 0; v < nv; v++) {
+            uint32_t l = label[v];
+            if (l != SRM_NONE && l < old_count && seeds[l] != old_seeds[l]) {
+                label[v] = SRM_NONE;
+                dist[v] = INFINITY;
+            }
+        }
+        for (uint32_t v = 0; v < nv; v++) {
+            if (label[v] != SRM_NONE || g->start[v] == g->start[v + 1]) continue;
+            for (uint32_t i = g->start[v]; i < g->start[v + 1]; i++) {
+                uint32_t w = g->nbr[i];
+                if (label[w] != SRM_NONE && heap_push(heap, dist[w], w) != SRM_OK) return SRM_ERR_NOMEM;
+            }
+        }
+    }
+    for (uint32_t t = 0; t < seed_count; t++) {
+        if (t < old_count && seeds[t] == old_seeds[t]) continue;
+        uint32_t v = seeds[t];
+        dist[v] = 0.0;
+        label[v] = t;
+        if (heap_push(heap, 0.0, v) != SRM_OK) return SRM_ERR_NOMEM;
+    }
+    return propagate(g, heap, label, dist);
+}
+
 srm_status srm_flood_add(const srm_edge_graph *g, uint32_t source, uint32_t source_label,
                          srm_flood_heap *heap, uint32_t *label, double *dist)
 {

@@ -64,7 +64,8 @@ typedef struct driver {
     double *varea;
     double total_area;
     uint32_t *seeds, seed_count, seed_capacity;
-    uint32_t *valid_seeds, valid_count;
+    uint32_t *valid_seeds, valid_count, *valid_label;
+    double *valid_dist;
     uint32_t valid_iteration;
     uint8_t *is_seed;
     srm_tiling tiling;
@@ -78,15 +79,23 @@ static void driver_free(driver *d)
     srm_free(d->varea);
     srm_free(d->seeds);
     srm_free(d->valid_seeds);
+    srm_free(d->valid_label);
+    srm_free(d->valid_dist);
     srm_free(d->is_seed);
     srm_tiling_free(&d->tiling);
     srm_chart_check_free(&d->check);
 }
 
-static srm_status flood_and_index(driver *d, const uint32_t *seeds, uint32_t count)
+/* Incremental flood from the tiling of the previous round (same result up to ties). */
+static srm_status reflood_and_index(driver *d)
 {
-    srm_status st = srm_flood(&d->graph, seeds, count, &d->heap, d->tiling.label, d->tiling.dist);
-    return st == SRM_OK ? index_tiles(&d->tiling, seeds, count) : st;
+    srm_status st;
+    if (d->tiling.tile_count == 0)
+        st = srm_flood(&d->graph, d->seeds, d->seed_count, &d->heap, d->tiling.label, d->tiling.dist);
+    else
+        st = srm_flood_update(&d->graph, d->seeds, d->seed_count, d->tiling.seed, d->tiling.tile_count, &d->heap,
+                              d->tiling.label, d->tiling.dist);
+    return st == SRM_OK ? index_tiles(&d->tiling, d->seeds, d->seed_count) : st;
 }
 
 static srm_status append_new_seeds(driver *d)
@@ -109,6 +118,13 @@ static srm_status save_valid(driver *d, uint32_t iteration)
     if (!s) return SRM_ERR_NOMEM;
     d->valid_seeds = s;
     memcpy(s, d->seeds, (size_t)d->seed_count * sizeof *s);
+    /* the labels themselves: a fresh flood could break ties differently from the incremental one */
+    size_t nv = d->tiling.vertex_count;
+    if (!d->valid_label) d->valid_label = srm_alloc_array(nv + 1, sizeof *d->valid_label);
+    if (!d->valid_dist) d->valid_dist = srm_alloc_array(nv + 1, sizeof *d->valid_dist);
+    if (!d->valid_label || !d->valid_dist) return SRM_ERR_NOMEM;
+    memcpy(d->valid_label, d->tiling.label, nv * sizeof *d->valid_label);
+    memcpy(d->valid_dist, d->tiling.dist, nv * sizeof *d->valid_dist);
     d->valid_count = d->seed_count;
     d->valid_iteration = iteration;
     return SRM_OK;
@@ -127,7 +143,7 @@ static srm_status round_once(driver *d, const srm_chart_options *opt, uint32_t i
                              srm_chart_stats *stats, bool *done, bool *stuck)
 {
     srm_tile_curves curves;
-    srm_status st = flood_and_index(d, d->seeds, d->seed_count);
+    srm_status st = reflood_and_index(d);
     if (st != SRM_OK) return st;
     st = srm_tile_curves_build(d->topo, d->p, d->tiling.label, d->tiling.tile_count, &curves);
     if (st != SRM_OK) return st;
@@ -255,8 +271,11 @@ static srm_status finish(driver *d, const srm_chart_options *opt, bool converged
             snprintf(stats->reason, sizeof stats->reason,
                      "not converged: seeds still moving after %u iterations (the cap); using the last valid "
                      "tiling, from iteration %u", iterations, d->valid_iteration);
-        if ((st = flood_and_index(d, d->valid_seeds, d->valid_count)) != SRM_OK)
-            return srm_fail(err, st, "out of memory flooding the last valid tiling");
+        size_t nv = d->tiling.vertex_count;
+        memcpy(d->tiling.label, d->valid_label, nv * sizeof *d->tiling.label);
+        memcpy(d->tiling.dist, d->valid_dist, nv * sizeof *d->tiling.dist);
+        if ((st = index_tiles(&d->tiling, d->valid_seeds, d->valid_count)) != SRM_OK)
+            return srm_fail(err, st, "out of memory restoring the last valid tiling");
     } else {
         return srm_fail(err, SRM_ERR_TOPOLOGY,
                         "chartification found no valid tiling in %u iterations (%u tiles at the end): %s",
