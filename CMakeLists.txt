@@ -78,6 +78,11 @@ if(SRM_BUILD_TESTS)
 endif()
 
 if(SRM_FUZZ)
+  # instrument the library for libFuzzer and the sanitizers; whoever links it gets the runtimes
+  target_compile_options(srmesh_obj PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(srmesh_static INTERFACE -fsanitize=address,undefined)
+  target_link_options(srmesh_shared PRIVATE -fsanitize=address,undefined)
   add_subdirectory(fuzz)
 endif()
 

@@ -169,6 +169,16 @@ static void truncated_binary(void **state)
     memset(ply + n, 0, 14); /* 3.5 indices */
     n += 14;
     expect_failure("t.ply", ply, n, SRM_ERR_PARSE, "truncated data in 'face' element 0", 0, (long long)face + 1);
+    /* a list longer than the least the size check assumes, then a fixed-size element that
+     * no longer fits (found by fuzzing: it was skipped past the end) */
+    const char *h2 = "ply\nformat binary_little_endian 1.0\nelement a 1\nproperty list uchar uchar l\n"
+                     "element b 2\nproperty int q\nelement vertex 0\nproperty float x\n"
+                     "property float y\nproperty float z\nend_header\n";
+    n = strlen(h2);
+    memcpy(ply, h2, n);
+    const unsigned char body[9] = {5, 1, 2, 3, 4, 5, 0, 0, 0};
+    memcpy(ply + n, body, sizeof body);
+    expect_failure("s.ply", ply, n + sizeof body, SRM_ERR_PARSE, "truncated data in 'b' element 0", 0, (long long)n + 6);
 }
 
 /* ------------------------------------------------------------------------ header counts */

@@ -468,7 +468,13 @@ static srm_status bin_element(ply_reader *r, bin_cursor *c, const ply_element *e
         if (e->props[k].count_type != PLY_NONE) fixed = false;
         record += type_size[e->props[k].type];
     }
-    if (e->kind == KIND_OTHER && fixed) { /* checked by check_sizes: fits */
+    if (e->kind == KIND_OTHER && fixed) { /* skipped at once (lists before may have used more
+                                            * than check_sizes assumed, so check again) */
+        if (record && e->count > (c->size - c->pos) / record) {
+            size_t fit = (c->size - c->pos) / record;
+            c->pos += fit * record;
+            return truncated(r, c, e, fit);
+        }
         c->pos += (size_t)e->count * record;
         return SRM_OK;
     }
