@@ -6,6 +6,7 @@
 #include "core/core.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 static const double tet_pos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
 static const uint32_t tet_tri[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
@@ -32,11 +33,12 @@ static void test_nothing_to_do(void **state)
     SRM_ASSERT_OK(srm_mesh_copy(&orig, &m));
     srm_clean_report rep;
     SRM_ASSERT_OK(srm_mesh_clean(&m, NULL, &rep, NULL));
-    assert_int_equal(rep.welded_vertices + rep.removed_degenerate_faces + rep.removed_duplicate_faces +
-                         rep.removed_unreferenced_vertices,
+    assert_int_equal(rep.welded_vertices + rep.removed_degenerate_faces +
+                         rep.removed_duplicate_faces + rep.removed_unreferenced_vertices,
                      0);
     assert_false(rep.flipped);
-    assert_true(rep.signed_volume_before > 0 && rep.signed_volume_after == rep.signed_volume_before);
+    assert_true(rep.signed_volume_before > 0 &&
+                rep.signed_volume_after == rep.signed_volume_before);
     assert_int_equal(m.vertex_count, orig.vertex_count);
     assert_int_equal(m.face_count, orig.face_count);
     assert_memory_equal(m.positions, orig.positions, 3 * m.vertex_count * sizeof(double));
@@ -58,7 +60,8 @@ static void test_unreferenced_vertices_with_attributes(void **state)
     for (int v = 0; v < 6; v++) {
         m.texcoords[2 * v] = v;
         m.texcoords[2 * v + 1] = 10 * v;
-        for (int k = 0; k < 3; k++) m.colors[3 * v + k] = (uint8_t)(20 * v + k);
+        for (int k = 0; k < 3; k++)
+            m.colors[3 * v + k] = (uint8_t)(20 * v + k);
     }
     SRM_ASSERT_OK(srm_mesh_copy(&orig, &m));
     srm_clean_report rep;
@@ -72,7 +75,8 @@ static void test_unreferenced_vertices_with_attributes(void **state)
         assert_true(m.texcoords[2 * i] == kept[i] && m.texcoords[2 * i + 1] == 10 * kept[i]);
         assert_int_equal(m.colors[3 * i + 2], 20 * kept[i] + 2);
     }
-    for (size_t f = 0; f < 4; f++) assert_same_corner_positions(&m, f, &orig, f);
+    for (size_t f = 0; f < 4; f++)
+        assert_same_corner_positions(&m, f, &orig, f);
     srm_mesh_report r;
     SRM_ASSERT_OK(srm_mesh_analyze(&m, &r, NULL));
     assert_int_equal(r.unreferenced_vertex_count, 0);
@@ -233,6 +237,53 @@ static void test_invalid_index_is_refused(void **state)
     srm_mesh_free(&m);
 }
 
+typedef struct fail_after {
+    long remaining;
+} fail_after;
+
+static void *failing_malloc(size_t size, void *user)
+{
+    fail_after *f = user;
+    return f->remaining-- <= 0 ? NULL : malloc(size);
+}
+
+static void *failing_realloc(void *p, size_t size, void *user)
+{
+    fail_after *f = user;
+    return f->remaining-- <= 0 ? NULL : realloc(p, size);
+}
+
+static void plain_free(void *p, void *user)
+{
+    (void)user;
+    free(p);
+}
+
+/* Every allocation failure gives NOMEM and leaves a mesh that can still be freed. */
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    srm_clean_options opt;
+    srm_clean_options_default(&opt);
+    opt.weld_coincident_vertices = opt.drop_degenerate_faces = 1;
+    int failures = 0, successes = 0;
+    for (long n = 0; n < 40; n++) {
+        srm_mesh m;
+        SRM_ASSERT_OK(srm_procedural("@icosphere:1", &m, NULL));
+        fail_after f = {n};
+        srm_allocator a = {failing_malloc, failing_realloc, plain_free, &f};
+        srm_set_allocator(&a);
+        srm_status st = srm_mesh_clean(&m, &opt, NULL, NULL);
+        srm_set_allocator(NULL);
+        if (st == SRM_OK)
+            successes++;
+        else
+            failures++, assert_int_equal(st, SRM_ERR_NOMEM);
+        srm_mesh_free(&m);
+    }
+    assert_true(failures > 0 && successes > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +295,7 @@ int main(void)
         cmocka_unit_test(test_open_mesh_is_not_flipped),
         cmocka_unit_test(test_weld_coincident_vertices),
         cmocka_unit_test(test_invalid_index_is_refused),
+        cmocka_unit_test(test_allocation_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,7 +12,7 @@ typedef struct expected_model {
     size_t vertices, used_vertices, faces;
     long euler;
     size_t boundary_loops;
-    long genus; /* -1: not given (several components) */
+    long genus;           /* -1: not given (several components) */
     int orientation_sign; /* +1 out, -1 in, 0 not given ("(open)") */
     size_t components;
 } expected_model;
@@ -60,7 +60,8 @@ static void check_model(const expected_model *e)
     assert_int_equal(r.unreferenced_vertex_count, e->vertices - e->used_vertices);
     assert_int_equal(r.face_count, e->faces);
     assert_int_equal(r.euler, e->euler);
-    assert_int_equal(r.edge_count, (long)e->used_vertices + (long)e->faces - e->euler); /* chi = V - E + F */
+    assert_int_equal(r.edge_count,
+                     (long)e->used_vertices + (long)e->faces - e->euler); /* chi = V - E + F */
     assert_int_equal(r.boundary_loop_count, e->boundary_loops);
     assert_int_equal(r.component_count, e->components);
     if (e->genus >= 0) {
@@ -77,9 +78,11 @@ static void check_model(const expected_model *e)
     assert_int_equal(r.repeated_index_face_count, 0);
     assert_int_equal(r.duplicate_face_count, 0);
     assert_int_equal(r.nonfinite_vertex_count, 0);
-    if (e->orientation_sign) assert_true(e->orientation_sign > 0 ? r.signed_volume > 0 : r.signed_volume < 0);
+    if (e->orientation_sign)
+        assert_true(e->orientation_sign > 0 ? r.signed_volume > 0 : r.signed_volume < 0);
     if (e->boundary_loops == 0 && e->components == 1)
-        assert_int_equal(r.orientation, e->orientation_sign > 0 ? SRM_ORIENTATION_OUT : SRM_ORIENTATION_IN);
+        assert_int_equal(r.orientation,
+                         e->orientation_sign > 0 ? SRM_ORIENTATION_OUT : SRM_ORIENTATION_IN);
     else
         assert_int_equal(r.orientation, SRM_ORIENTATION_OPEN);
     if (strcmp(e->file, "dragon.off")) {
@@ -95,7 +98,8 @@ static void test_all_models(void **state)
 {
     (void)state;
     if (!srm_test_models_dir()) skip();
-    for (size_t i = 0; i < sizeof models / sizeof models[0]; i++) check_model(&models[i]);
+    for (size_t i = 0; i < sizeof models / sizeof models[0]; i++)
+        check_model(&models[i]);
 }
 
 static void test_dragon_components(void **state)
@@ -113,7 +117,8 @@ static void test_dragon_components(void **state)
     assert_int_equal(c->boundary_loop_count, 257);
     assert_true(c->genus_defined);
     assert_int_equal(c->genus, 46);
-    for (size_t i = 1; i < r.component_count; i++) assert_true(r.components[i].face_count <= 85);
+    for (size_t i = 1; i < r.component_count; i++)
+        assert_true(r.components[i].face_count <= 85);
     assert_int_equal(r.coincident_vertex_count, 2100);
     /* Not in SOURCES.md (its "no degenerate faces" is about repeated indices): the scan has
      * faces with two corners at the same position, hence zero area. A separate script over
@@ -157,7 +162,7 @@ static void test_bunny_cleaning_drops_unreferenced(void **state)
     srm_clean_report rep;
     SRM_ASSERT_OK(srm_mesh_clean(&m, NULL, &rep, NULL));
     assert_int_equal(rep.removed_unreferenced_vertices, 35947 - 34834); /* SOURCES.md */
-    assert_false(rep.flipped); /* open: left alone */
+    assert_false(rep.flipped);                                          /* open: left alone */
     SRM_ASSERT_OK(srm_mesh_analyze(&m, &r, NULL));
     assert_int_equal(r.vertex_count, 34834);
     assert_int_equal(r.unreferenced_vertex_count, 0);

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #define PI 3.14159265358979323846
 
@@ -26,16 +27,20 @@ static void assert_clean_manifold(const char *spec, const srm_mesh_report *r)
         r->unreferenced_vertex_count || r->nonfinite_vertex_count || r->component_count != 1 ||
         r->coincident_vertex_count)
         fail_msg("%s: manifold %d oriented %d degenerate %zu duplicate %zu unreferenced %zu "
-                 "components %zu coincident %zu", spec, r->manifold, r->oriented,
-                 r->degenerate_face_count, r->duplicate_face_count, r->unreferenced_vertex_count,
-                 r->component_count, r->coincident_vertex_count);
+                 "components %zu coincident %zu",
+                 spec, r->manifold, r->oriented, r->degenerate_face_count, r->duplicate_face_count,
+                 r->unreferenced_vertex_count, r->component_count, r->coincident_vertex_count);
 }
 
-static void assert_topology(const char *spec, const srm_mesh_report *r, long euler, size_t loops, long genus)
+static void assert_topology(const char *spec, const srm_mesh_report *r, long euler, size_t loops,
+                            long genus)
 {
-    if (r->euler != euler || r->boundary_loop_count != loops || !r->genus_defined || r->genus != genus)
-        fail_msg("%s: euler %ld (expected %ld), loops %zu (expected %zu), genus %ld/%d (expected %ld)",
-                 spec, r->euler, euler, r->boundary_loop_count, loops, r->genus, r->genus_defined, genus);
+    if (r->euler != euler || r->boundary_loop_count != loops || !r->genus_defined ||
+        r->genus != genus)
+        fail_msg(
+            "%s: euler %ld (expected %ld), loops %zu (expected %zu), genus %ld/%d (expected %ld)",
+            spec, r->euler, euler, r->boundary_loop_count, loops, r->genus, r->genus_defined,
+            genus);
 }
 
 static double smallest_angle_deg(const srm_mesh *m)
@@ -62,7 +67,8 @@ static double smallest_angle_deg(const srm_mesh *m)
 
 static void face_normal(const srm_mesh *m, size_t f, double n[3], double centroid[3])
 {
-    const double *a = m->positions + 3 * m->triangles[3 * f], *b = m->positions + 3 * m->triangles[3 * f + 1],
+    const double *a = m->positions + 3 * m->triangles[3 * f],
+                 *b = m->positions + 3 * m->triangles[3 * f + 1],
                  *c = m->positions + 3 * m->triangles[3 * f + 2];
     double u[3], v[3];
     for (int i = 0; i < 3; i++) {
@@ -277,10 +283,25 @@ static void test_bumpy(void **state)
 static void test_bad_specs(void **state)
 {
     (void)state;
-    const char *bad[] = {"@nosuch", "@icosphere:20", "@icosphere:2.5", "@icosphere:x", "@icosphere:-1",
-                         "@torus:1,2", "@torus:1,0.5,2", "@genus:1,2,3", "@genus:-1", "@genus:33",
-                         "@disk:0", "@cylinder:0", "@bumpy:3,0.9", "icosphere", "@", "@torus:1,0.4,4096,4096",
-                         "@icosphere:", "@icosphere:1e400", "@icosphere:nan"};
+    const char *bad[] = {"@nosuch",
+                         "@icosphere:20",
+                         "@icosphere:2.5",
+                         "@icosphere:x",
+                         "@icosphere:-1",
+                         "@torus:1,2",
+                         "@torus:1,0.5,2",
+                         "@genus:1,2,3",
+                         "@genus:-1",
+                         "@genus:33",
+                         "@disk:0",
+                         "@cylinder:0",
+                         "@bumpy:3,0.9",
+                         "icosphere",
+                         "@",
+                         "@torus:1,0.4,4096,4096",
+                         "@icosphere:",
+                         "@icosphere:1e400",
+                         "@icosphere:nan"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         srm_mesh m;
         srm_error err;
@@ -334,6 +355,61 @@ static void test_deterministic(void **state)
     srm_mesh_free(&b);
 }
 
+/* ---- allocation failures: NOMEM, an empty mesh, no leak ---- */
+
+typedef struct fail_after {
+    long remaining;
+} fail_after;
+
+static void *failing_malloc(size_t size, void *user)
+{
+    fail_after *f = user;
+    return f->remaining-- <= 0 ? NULL : malloc(size);
+}
+
+static void *failing_realloc(void *p, size_t size, void *user)
+{
+    fail_after *f = user;
+    return f->remaining-- <= 0 ? NULL : realloc(p, size);
+}
+
+static void plain_free(void *p, void *user)
+{
+    (void)user;
+    free(p);
+}
+
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    const char *specs[] = {"@genus:1,2", "@bumpy:2", "@disk:3", "@torus:1,0.4,8,4",
+                           "@cylinder:1,8,3"};
+    for (size_t i = 0; i < sizeof specs / sizeof specs[0]; i++) {
+        int failures = 0, successes = 0;
+        for (long n = 0; n < 40; n++) {
+            fail_after f = {n};
+            srm_allocator a = {failing_malloc, failing_realloc, plain_free, &f};
+            srm_mesh m;
+            srm_error err;
+            srm_error_clear(&err);
+            srm_set_allocator(&a);
+            srm_status st = srm_procedural(specs[i], &m, &err);
+            srm_set_allocator(NULL);
+            if (st == SRM_OK) {
+                successes++;
+                srm_mesh_free(&m);
+                continue;
+            }
+            failures++;
+            assert_int_equal(st, SRM_ERR_NOMEM);
+            assert_true(err.message[0] != 0);
+            assert_null(m.positions);
+            assert_null(m.triangles);
+        }
+        assert_true(failures > 0 && successes > 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -346,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_bad_specs),
         cmocka_unit_test(test_help_lists_every_model),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_allocation_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

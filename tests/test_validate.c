@@ -17,7 +17,8 @@ static void make(srm_mesh *m, const double *pos, size_t nv, const uint32_t *tri,
     memcpy(m->triangles, tri, 3 * nf * sizeof *tri);
 }
 
-static void analyze(const double *pos, size_t nv, const uint32_t *tri, size_t nf, srm_mesh_report *r)
+static void analyze(const double *pos, size_t nv, const uint32_t *tri, size_t nf,
+                    srm_mesh_report *r)
 {
     srm_mesh m;
     make(&m, pos, nv, tri, nf);
@@ -26,8 +27,9 @@ static void analyze(const double *pos, size_t nv, const uint32_t *tri, size_t nf
 }
 
 /* Only the listed defect may be present. */
-static void assert_only(const srm_mesh_report *r, size_t nm_edges, size_t nm_vertices, size_t inconsistent,
-                        size_t degenerate, size_t duplicate, size_t unreferenced, size_t nonfinite)
+static void assert_only(const srm_mesh_report *r, size_t nm_edges, size_t nm_vertices,
+                        size_t inconsistent, size_t degenerate, size_t duplicate,
+                        size_t unreferenced, size_t nonfinite)
 {
     assert_int_equal(r->non_manifold_edge_count, nm_edges);
     assert_int_equal(r->non_manifold_vertex_count, nm_vertices);
@@ -126,7 +128,8 @@ static void test_pinched_vertex(void **state)
     uint32_t tri2[24];
     memcpy(pos2, tet_pos, sizeof tet_pos);
     for (int v = 1; v < 4; v++)
-        for (int k = 0; k < 3; k++) pos2[3 * (v + 3) + k] = -tet_pos[3 * v + k];
+        for (int k = 0; k < 3; k++)
+            pos2[3 * (v + 3) + k] = -tet_pos[3 * v + k];
     for (int i = 0; i < 12; i++) {
         tri2[i] = tet_tri[i];
         tri2[12 + i] = tet_tri[i] == 0 ? 0 : tet_tri[i] + 3;
@@ -157,7 +160,8 @@ static void test_flipped_face(void **state)
     /* the example is an edge of face 0 as it runs in both faces */
     uint32_t a = r.example_inconsistent_edge[0], b = r.example_inconsistent_edge[1];
     int found = 0;
-    for (int k = 0; k < 3; k++) found += tri[k] == a && tri[(k + 1) % 3] == b;
+    for (int k = 0; k < 3; k++)
+        found += tri[k] == a && tri[(k + 1) % 3] == b;
     assert_int_equal(found, 1);
     srm_mesh_report_free(&r);
 }
@@ -277,7 +281,8 @@ static void test_annulus_boundary_loops(void **state)
 {
     (void)state;
     /* square annulus: outer 0-3, inner 4-7, 8 triangles facing +z; chi = 0, two loops */
-    const double pos[] = {-2, -2, 0, 2, -2, 0, 2, 2, 0, -2, 2, 0, -1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    const double pos[] = {-2, -2, 0, 2, -2, 0, 2, 2, 0, -2, 2, 0,
+                          -1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
     const uint32_t tri[] = {0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
     srm_mesh_report r;
     analyze(pos, 8, tri, 8, &r);

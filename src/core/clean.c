@@ -22,9 +22,10 @@ static srm_status check_indices(const srm_mesh *m, srm_error *err)
                         m->vertex_count, m->face_count);
     for (size_t i = 0; i < 3 * m->face_count; i++)
         if (m->triangles[i] >= m->vertex_count)
-            return srm_fail(err, SRM_ERR_INVALID,
-                            "cannot clean: face %zu refers to vertex %u, but the mesh has only %zu vertices",
-                            i / 3, m->triangles[i], m->vertex_count);
+            return srm_fail(
+                err, SRM_ERR_INVALID,
+                "cannot clean: face %zu refers to vertex %u, but the mesh has only %zu vertices",
+                i / 3, m->triangles[i], m->vertex_count);
     return SRM_OK;
 }
 
@@ -37,8 +38,10 @@ static srm_status weld(srm_mesh *m, size_t *welded)
     if (!rep) return SRM_ERR_NOMEM;
     srm_status st = srm_coincident_vertices(m->positions, m->vertex_count, rep, &shared);
     if (st == SRM_OK) {
-        for (size_t i = 0; i < 3 * m->face_count; i++) m->triangles[i] = rep[m->triangles[i]];
-        for (size_t v = 0; v < m->vertex_count; v++) *welded += rep[v] != v;
+        for (size_t i = 0; i < 3 * m->face_count; i++)
+            m->triangles[i] = rep[m->triangles[i]];
+        for (size_t v = 0; v < m->vertex_count; v++)
+            *welded += rep[v] != v;
     }
     srm_free(rep);
     return st;
@@ -70,7 +73,8 @@ static size_t drop_degenerate(srm_mesh *m, uint8_t *drop)
 
 static srm_status drop_duplicates(srm_mesh *m, uint8_t *drop, size_t *removed)
 {
-    srm_status st = srm_mark_duplicate_faces(m->triangles, m->face_count, m->vertex_count, drop, removed);
+    srm_status st =
+        srm_mark_duplicate_faces(m->triangles, m->face_count, m->vertex_count, drop, removed);
     if (st == SRM_OK && *removed) compact_faces(m, drop);
     return st;
 }
@@ -80,20 +84,24 @@ static srm_status drop_unreferenced(srm_mesh *m, size_t *removed)
 {
     uint32_t *remap = srm_alloc_array(m->vertex_count ? m->vertex_count : 1, sizeof *remap);
     if (!remap) return SRM_ERR_NOMEM;
-    for (size_t v = 0; v < m->vertex_count; v++) remap[v] = SRM_NONE;
-    for (size_t i = 0; i < 3 * m->face_count; i++) remap[m->triangles[i]] = 0;
+    for (size_t v = 0; v < m->vertex_count; v++)
+        remap[v] = SRM_NONE;
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        remap[m->triangles[i]] = 0;
     size_t w = 0;
     for (size_t v = 0; v < m->vertex_count; v++) {
         if (remap[v] == SRM_NONE) continue;
         remap[v] = (uint32_t)w;
         if (w != v) {
             memcpy(m->positions + 3 * w, m->positions + 3 * v, 3 * sizeof *m->positions);
-            if (m->texcoords) memcpy(m->texcoords + 2 * w, m->texcoords + 2 * v, 2 * sizeof *m->texcoords);
+            if (m->texcoords)
+                memcpy(m->texcoords + 2 * w, m->texcoords + 2 * v, 2 * sizeof *m->texcoords);
             if (m->colors) memcpy(m->colors + 3 * w, m->colors + 3 * v, 3);
         }
         w++;
     }
-    for (size_t i = 0; i < 3 * m->face_count; i++) m->triangles[i] = remap[m->triangles[i]];
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        m->triangles[i] = remap[m->triangles[i]];
     *removed = m->vertex_count - w;
     m->vertex_count = w;
     srm_free(remap);
@@ -140,12 +148,18 @@ srm_status srm_mesh_clean(srm_mesh *mesh, const srm_clean_options *opt, srm_clea
     srm_status st = check_indices(mesh, err);
     if (st != SRM_OK) return st;
     uint8_t *drop = srm_alloc(mesh->face_count ? mesh->face_count : 1);
-    if (!drop) return srm_fail(err, SRM_ERR_NOMEM, "out of memory cleaning a mesh of %zu faces", mesh->face_count);
+    if (!drop)
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory cleaning a mesh of %zu faces",
+                        mesh->face_count);
     if (opt->weld_coincident_vertices) st = weld(mesh, &report->welded_vertices);
-    if (st == SRM_OK && opt->drop_degenerate_faces) report->removed_degenerate_faces = drop_degenerate(mesh, drop);
-    if (st == SRM_OK && opt->drop_duplicate_faces) st = drop_duplicates(mesh, drop, &report->removed_duplicate_faces);
-    if (st == SRM_OK && opt->drop_unreferenced_vertices) st = drop_unreferenced(mesh, &report->removed_unreferenced_vertices);
+    if (st == SRM_OK && opt->drop_degenerate_faces)
+        report->removed_degenerate_faces = drop_degenerate(mesh, drop);
+    if (st == SRM_OK && opt->drop_duplicate_faces)
+        st = drop_duplicates(mesh, drop, &report->removed_duplicate_faces);
+    if (st == SRM_OK && opt->drop_unreferenced_vertices)
+        st = drop_unreferenced(mesh, &report->removed_unreferenced_vertices);
     srm_free(drop);
-    if (st != SRM_OK) return srm_fail(err, st, "out of memory cleaning a mesh of %zu faces", mesh->face_count);
+    if (st != SRM_OK)
+        return srm_fail(err, st, "out of memory cleaning a mesh of %zu faces", mesh->face_count);
     return orient(mesh, opt->orient_outward != 0, report, err);
 }

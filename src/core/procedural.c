@@ -52,7 +52,8 @@ static void even_position(const srm_topo *t, const double *old, uint32_t v, bool
     double beta = loop_beta(n);
     for (int k = 0; k < 3; k++) {
         double s = 0;
-        for (uint32_t i = 0; i < n; i++) s += old[3 * (size_t)ring[i] + k];
+        for (uint32_t i = 0; i < n; i++)
+            s += old[3 * (size_t)ring[i] + k];
         out[k] = (1.0 - n * beta) * p[k] + beta * s;
     }
 }
@@ -62,19 +63,22 @@ static void odd_position(const srm_topo *t, const double *old, uint32_t h, bool 
     const double *a = old + 3 * (size_t)srm_he_src(t, h), *b = old + 3 * (size_t)srm_he_dst(t, h);
     uint32_t o = t->twin[h];
     if (!loop || o == SRM_NONE) {
-        for (int k = 0; k < 3; k++) out[k] = 0.5 * (a[k] + b[k]);
+        for (int k = 0; k < 3; k++)
+            out[k] = 0.5 * (a[k] + b[k]);
         return;
     }
     const double *c = old + 3 * (size_t)srm_he_src(t, srm_he_prev(h));
     const double *d = old + 3 * (size_t)srm_he_src(t, srm_he_prev(o));
-    for (int k = 0; k < 3; k++) out[k] = 0.375 * (a[k] + b[k]) + 0.125 * (c[k] + d[k]);
+    for (int k = 0; k < 3; k++)
+        out[k] = 0.375 * (a[k] + b[k]) + 0.125 * (c[k] + d[k]);
 }
 
 static void split_faces(const srm_topo *t, uint32_t nv, uint32_t *out)
 {
     for (uint32_t f = 0; f < t->face_count; f++) {
         const uint32_t *v = t->tri + 3 * (size_t)f;
-        uint32_t m0 = nv + t->edge_of[3 * f], m1 = nv + t->edge_of[3 * f + 1], m2 = nv + t->edge_of[3 * f + 2];
+        uint32_t m0 = nv + t->edge_of[3 * f], m1 = nv + t->edge_of[3 * f + 1],
+                 m2 = nv + t->edge_of[3 * f + 2];
         const uint32_t quad[12] = {v[0], m0, m2, m0, v[1], m1, m2, m1, v[2], m0, m1, m2};
         memcpy(out + 12 * (size_t)f, quad, sizeof quad);
     }
@@ -90,7 +94,8 @@ srm_status srm_subdivide(srm_mesh *mesh, bool loop, srm_error *err)
     uint32_t nv = (uint32_t)mesh->vertex_count;
     if (srm_mesh_init(&out, (size_t)nv + t.edge_count, 4 * mesh->face_count) != SRM_OK) {
         srm_topo_free(&t);
-        return srm_fail(err, SRM_ERR_NOMEM, "out of memory subdividing a mesh of %zu faces", mesh->face_count);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory subdividing a mesh of %zu faces",
+                        mesh->face_count);
     }
     for (uint32_t v = 0; v < nv; v++)
         even_position(&t, mesh->positions, v, loop, out.positions + 3 * (size_t)v, ring, 64);
@@ -108,15 +113,18 @@ srm_status srm_subdivide(srm_mesh *mesh, bool loop, srm_error *err)
 static srm_status icosahedron(srm_mesh *m, srm_error *err)
 {
     const double g = (1.0 + sqrt(5.0)) / 2.0;
-    const double v[12][3] = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
-                             {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
-    static const uint32_t f[60] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,
-                                   11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8,
-                                   3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    const double v[12][3] = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
+                             {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
+                             {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+    static const uint32_t f[60] = {0, 11, 5, 0, 5,  1,  0,  1,  7,  0,  7, 10, 0, 10, 11,
+                                   1, 5,  9, 5, 11, 4,  11, 10, 2,  10, 7, 6,  7, 1,  8,
+                                   3, 9,  4, 3, 4,  2,  3,  2,  6,  3,  6, 8,  3, 8,  9,
+                                   4, 9,  5, 2, 4,  11, 6,  2,  10, 8,  6, 7,  9, 8,  1};
     if (srm_mesh_init(m, 12, 20) != SRM_OK) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
     const double s = 1.0 / sqrt(1.0 + g * g);
     for (int i = 0; i < 12; i++)
-        for (int k = 0; k < 3; k++) m->positions[3 * i + k] = v[i][k] * s;
+        for (int k = 0; k < 3; k++)
+            m->positions[3 * i + k] = v[i][k] * s;
     memcpy(m->triangles, f, sizeof f);
     return SRM_OK;
 }
@@ -126,7 +134,8 @@ static void project_to_unit_sphere(srm_mesh *m)
     for (size_t v = 0; v < m->vertex_count; v++) {
         double *p = m->positions + 3 * v;
         double r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        for (int k = 0; k < 3; k++) p[k] /= r;
+        for (int k = 0; k < 3; k++)
+            p[k] /= r;
     }
 }
 
@@ -157,8 +166,10 @@ static srm_status build_bumpy(const double *p, srm_mesh *m, srm_error *err)
     const double amp = p[1], freq = p[2];
     for (size_t v = 0; v < m->vertex_count; v++) {
         double *x = m->positions + 3 * v;
-        double r = 1.0 + amp * sin(freq * x[0] + 0.3) * sin(freq * x[1] + 1.1) * sin(freq * x[2] + 2.3);
-        for (int k = 0; k < 3; k++) x[k] *= r;
+        double r =
+            1.0 + amp * sin(freq * x[0] + 0.3) * sin(freq * x[1] + 1.1) * sin(freq * x[2] + 2.3);
+        for (int k = 0; k < 3; k++)
+            x[k] *= r;
     }
     return SRM_OK;
 }
@@ -168,7 +179,8 @@ static srm_status build_bumpy(const double *p, srm_mesh *m, srm_error *err)
 static srm_status alloc_model(srm_mesh *m, size_t nv, size_t nf, srm_error *err)
 {
     if (nf > SRM_PROCEDURAL_MAX_FACES)
-        return srm_fail(err, SRM_ERR_INVALID, "too many triangles (%zu, at most %zu)", nf, SRM_PROCEDURAL_MAX_FACES);
+        return srm_fail(err, SRM_ERR_INVALID, "too many triangles (%zu, at most %zu)", nf,
+                        SRM_PROCEDURAL_MAX_FACES);
     if (srm_mesh_init(m, nv, nf) != SRM_OK)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for %zu vertices and %zu faces", nv, nf);
     return SRM_OK;
@@ -186,7 +198,9 @@ static srm_status build_torus(const double *p, srm_mesh *m, srm_error *err)
 {
     const double R = p[0], r = p[1];
     const uint32_t nu = (uint32_t)p[2], nv = (uint32_t)p[3];
-    if (r >= R) return srm_fail(err, SRM_ERR_INVALID, "the tube radius r = %g must be smaller than R = %g", r, R);
+    if (r >= R)
+        return srm_fail(err, SRM_ERR_INVALID, "the tube radius r = %g must be smaller than R = %g",
+                        r, R);
     srm_status st = alloc_model(m, (size_t)nu * nv, 2 * (size_t)nu * nv, err);
     if (st != SRM_OK) return st;
     for (uint32_t j = 0; j < nv; j++)
@@ -258,7 +272,8 @@ static srm_status build_disk(const double *p, srm_mesh *m, srm_error *err)
     uint32_t *t = m->triangles;
     for (uint32_t k = 1; k <= n; k++) {
         /* the centre (k = 1) is a ring of one vertex that never advances */
-        uint64_t in = k == 1 ? 1 : 6 * (uint64_t)(k - 1), out = 6 * (uint64_t)k, i = k == 1 ? 1 : 0, o = 0;
+        uint64_t in = k == 1 ? 1 : 6 * (uint64_t)(k - 1), out = 6 * (uint64_t)k, i = k == 1 ? 1 : 0,
+                 o = 0;
         while (i < in || o < out) {
             /* advance the ring whose next vertex comes first by angle (outer one on ties) */
             if (o < out && (i == in || (o + 1) * in <= (i + 1) * out)) {
@@ -285,26 +300,45 @@ static srm_status build_genus(const double *p, srm_mesh *m, srm_error *err)
 
 static const model_spec models[] = {
     {"icosphere", 1, {{"SUBDIV", 4, 0, 8, true}}, build_icosphere},
-    {"torus", 4, {{"R", 1, 1e-6, 1e6, false}, {"r", 0.4, 1e-6, 1e6, false}, {"NU", 96, 3, 4096, true}, {"NV", 48, 3, 4096, true}}, build_torus},
+    {"torus",
+     4,
+     {{"R", 1, 1e-6, 1e6, false},
+      {"r", 0.4, 1e-6, 1e6, false},
+      {"NU", 96, 3, 4096, true},
+      {"NV", 48, 3, 4096, true}},
+     build_torus},
     {"genus", 2, {{"G", 2, 0, 32, true}, {"LEVELS", 3, 0, 6, true}}, build_genus},
     {"disk", 1, {{"RINGS", 40, 1, 1000, true}}, build_disk},
-    {"cylinder", 3, {{"HEIGHT", 2, 1e-6, 1e6, false}, {"NU", 96, 3, 4096, true}, {"NV", 36, 2, 4096, true}}, build_cylinder},
-    {"bumpy", 3, {{"SUBDIV", 5, 0, 8, true}, {"AMP", 0.2, 0, 0.5, false}, {"FREQ", 4, 0, 32, false}}, build_bumpy},
+    {"cylinder",
+     3,
+     {{"HEIGHT", 2, 1e-6, 1e6, false}, {"NU", 96, 3, 4096, true}, {"NV", 36, 2, 4096, true}},
+     build_cylinder},
+    {"bumpy",
+     3,
+     {{"SUBDIV", 5, 0, 8, true}, {"AMP", 0.2, 0, 0.5, false}, {"FREQ", 4, 0, 32, false}},
+     build_bumpy},
 };
 static const size_t model_count = sizeof models / sizeof models[0];
 
 const char *srm_procedural_help(void)
 {
-    return "  @icosphere[:SUBDIV]          unit sphere: icosahedron split 1-to-4 SUBDIV times (default 4,\n"
+    return "  @icosphere[:SUBDIV]          unit sphere: icosahedron split 1-to-4 SUBDIV times "
+           "(default 4,\n"
            "                               at most 8); 10*4^SUBDIV+2 vertices\n"
-           "  @torus[:R,r,NU,NV]           torus around z, radii R > r (default 1, 0.4), NU x NV grid\n"
+           "  @torus[:R,r,NU,NV]           torus around z, radii R > r (default 1, 0.4), NU x NV "
+           "grid\n"
            "                               (default 96 x 48)\n"
-           "  @genus[:G,LEVELS]            closed surface of genus G (0..32, default 2): a plate with G\n"
-           "                               holes, smoothed by LEVELS Loop subdivisions (0..6, default 3)\n"
-           "  @disk[:RINGS]                planar unit disk facing +z, RINGS hexagonal rings (default 40)\n"
-           "  @cylinder[:HEIGHT,NU,NV]     open tube of radius 1 along z (default height 2, NU 96 around,\n"
+           "  @genus[:G,LEVELS]            closed surface of genus G (0..32, default 2): a plate "
+           "with G\n"
+           "                               holes, smoothed by LEVELS Loop subdivisions (0..6, "
+           "default 3)\n"
+           "  @disk[:RINGS]                planar unit disk facing +z, RINGS hexagonal rings "
+           "(default 40)\n"
+           "  @cylinder[:HEIGHT,NU,NV]     open tube of radius 1 along z (default height 2, NU 96 "
+           "around,\n"
            "                               NV 36 rings)\n"
-           "  @bumpy[:SUBDIV,AMP,FREQ]     sphere with smooth bumps: radius 1 + AMP*sin(FREQ x+.3)*\n"
+           "  @bumpy[:SUBDIV,AMP,FREQ]     sphere with smooth bumps: radius 1 + AMP*sin(FREQ "
+           "x+.3)*\n"
            "                               sin(FREQ y+1.1)*sin(FREQ z+2.3) (default 5, 0.2, 4)\n"
            "  Empty parameters keep their default, e.g. @torus:,0.2\n";
 }
@@ -324,35 +358,42 @@ static srm_status parse_param(const char *spec, const param_spec *ps, const char
         *value = ps->def;
         return SRM_OK;
     }
-    if (len >= sizeof buf) return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s is too long", spec, ps->name);
+    if (len >= sizeof buf)
+        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s is too long", spec,
+                        ps->name);
     memcpy(buf, text, len);
     buf[len] = 0;
     char *end;
     errno = 0;
     double v = strtod(buf, &end);
     if (errno || end == buf || *end || !isfinite(v))
-        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s = '%s' is not a number", spec, ps->name, buf);
+        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s = '%s' is not a number",
+                        spec, ps->name, buf);
     if (ps->integer && v != floor(v))
-        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s = %s must be an integer", spec, ps->name, buf);
+        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s = %s must be an integer",
+                        spec, ps->name, buf);
     if (v < ps->min || v > ps->max)
-        return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': %s = %s is out of range (%g to %g)", spec,
-                        ps->name, buf, ps->min, ps->max);
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "built-in model '%s': %s = %s is out of range (%g to %g)", spec, ps->name,
+                        buf, ps->min, ps->max);
     *value = v;
     return SRM_OK;
 }
 
 /* "a,b,,d" into values; missing or empty fields take the defaults. */
-static srm_status parse_params(const char *spec, const model_spec *ms, const char *args, double *values,
-                               srm_error *err)
+static srm_status parse_params(const char *spec, const model_spec *ms, const char *args,
+                               double *values, srm_error *err)
 {
-    for (int i = 0; i < ms->param_count; i++) values[i] = ms->params[i].def;
+    for (int i = 0; i < ms->param_count; i++)
+        values[i] = ms->params[i].def;
     if (!args) return SRM_OK;
     int i = 0;
     for (const char *s = args;; i++) {
         const char *comma = strchr(s, ',');
         size_t len = comma ? (size_t)(comma - s) : strlen(s);
         if (i >= ms->param_count)
-            return srm_fail(err, SRM_ERR_INVALID, "built-in model '%s': too many parameters (@%s takes %d)", spec,
+            return srm_fail(err, SRM_ERR_INVALID,
+                            "built-in model '%s': too many parameters (@%s takes %d)", spec,
                             ms->name, ms->param_count);
         srm_status st = parse_param(spec, &ms->params[i], s, len, &values[i], err);
         if (st != SRM_OK) return st;
@@ -369,14 +410,16 @@ static srm_status unknown_model(const char *spec, srm_error *err)
         size_t used = strlen(names);
         snprintf(names + used, sizeof names - used, "%s@%s", i ? ", " : "", models[i].name);
     }
-    return srm_fail(err, SRM_ERR_INVALID, "unknown built-in model '%s' (known: %s; see 'srmesh --help')", spec, names);
+    return srm_fail(err, SRM_ERR_INVALID,
+                    "unknown built-in model '%s' (known: %s; see 'srmesh --help')", spec, names);
 }
 
 srm_status srm_procedural(const char *spec, srm_mesh *mesh, srm_error *err)
 {
     memset(mesh, 0, sizeof *mesh);
     if (!spec || spec[0] != '@')
-        return srm_fail(err, SRM_ERR_INVALID, "built-in model spec '%s' does not start with '@'", spec ? spec : "(null)");
+        return srm_fail(err, SRM_ERR_INVALID, "built-in model spec '%s' does not start with '@'",
+                        spec ? spec : "(null)");
     const char *name = spec + 1, *colon = strchr(name, ':');
     const model_spec *ms = find_model(name, colon ? (size_t)(colon - name) : strlen(name));
     if (!ms) return unknown_model(spec, err);

@@ -48,12 +48,14 @@ static size_t plate_quads(const plate *p, uint32_t *quads)
         for (uint32_t c = 0; c < p->cols; c++) {
             if (!is_solid(p, c, r)) continue;
             const uint32_t ci[4] = {c, c + 1, c + 1, c}, cj[4] = {r, r, r + 1, r + 1};
-            const long nc[4] = {c, (long)c + 1, c, (long)c - 1}, nr[4] = {(long)r - 1, r, (long)r + 1, r};
+            const long nc[4] = {c, (long)c + 1, c, (long)c - 1},
+                       nr[4] = {(long)r - 1, r, (long)r + 1, r};
             if (quads) {
                 put_quad(quads + 4 * n, lattice(p, c, r, false), lattice(p, c + 1, r, false),
                          lattice(p, c + 1, r + 1, false), lattice(p, c, r + 1, false));
-                put_quad(quads + 4 * (n + 1), lattice(p, c, r + 1, true), lattice(p, c + 1, r + 1, true),
-                         lattice(p, c + 1, r, true), lattice(p, c, r, true));
+                put_quad(quads + 4 * (n + 1), lattice(p, c, r + 1, true),
+                         lattice(p, c + 1, r + 1, true), lattice(p, c + 1, r, true),
+                         lattice(p, c, r, true));
             }
             n += 2;
             for (int e = 0; e < 4; e++) { /* cell edge a -> b (CCW), wall where nothing is across */
@@ -79,8 +81,10 @@ static void plate_coordinates(plate *p)
         p->y[j] = y;
         if (j < p->rows) y += j == 1 ? HOLE_WIDTH : SOLID_WIDTH;
     }
-    for (uint32_t i = 0; i < p->nx; i++) p->x[i] -= 0.5 * x; /* centre on the origin */
-    for (uint32_t j = 0; j < p->ny; j++) p->y[j] -= 0.5 * y;
+    for (uint32_t i = 0; i < p->nx; i++)
+        p->x[i] -= 0.5 * x; /* centre on the origin */
+    for (uint32_t j = 0; j < p->ny; j++)
+        p->y[j] -= 0.5 * y;
 }
 
 /* Lattice vertices (top then bottom), then one centre per quad, each quad a fan of 4. */
@@ -100,7 +104,8 @@ static void coarse_mesh(const plate *p, const uint32_t *quads, size_t nq, srm_me
         double *v = m->positions + 3 * (size_t)centre;
         for (int k = 0; k < 3; k++) {
             v[k] = 0;
-            for (int i = 0; i < 4; i++) v[k] += 0.25 * m->positions[3 * (size_t)c[i] + k];
+            for (int i = 0; i < 4; i++)
+                v[k] += 0.25 * m->positions[3 * (size_t)c[i] + k];
         }
         for (int i = 0; i < 4; i++) {
             uint32_t *t = m->triangles + 3 * (4 * q + (size_t)i);
@@ -113,12 +118,14 @@ static void coarse_mesh(const plate *p, const uint32_t *quads, size_t nq, srm_me
 
 srm_status srm_procedural_genus(long genus, long levels, srm_mesh *m, srm_error *err)
 {
+    memset(m, 0, sizeof *m);
     plate p = {.cols = 2 * (uint32_t)genus + 1, .rows = 3};
     p.nx = p.cols + 1;
     p.ny = p.rows + 1;
     size_t nq = plate_quads(&p, NULL);
     if (((4 * nq) << (2 * levels)) > SRM_PROCEDURAL_MAX_FACES)
-        return srm_fail(err, SRM_ERR_INVALID, "too many triangles (%zu, at most %zu): lower G or LEVELS",
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "too many triangles (%zu, at most %zu): lower G or LEVELS",
                         (4 * nq) << (2 * levels), SRM_PROCEDURAL_MAX_FACES);
     p.x = srm_alloc_array(p.nx, sizeof *p.x);
     p.y = srm_alloc_array(p.ny, sizeof *p.y);
@@ -135,7 +142,8 @@ srm_status srm_procedural_genus(long genus, long levels, srm_mesh *m, srm_error 
     srm_free(p.x);
     srm_free(p.y);
     srm_free(quads);
-    for (long i = 0; i < levels && st == SRM_OK; i++) st = srm_subdivide(m, true, err);
+    for (long i = 0; i < levels && st == SRM_OK; i++)
+        st = srm_subdivide(m, true, err);
     if (st != SRM_OK) srm_mesh_free(m);
     return st;
 }

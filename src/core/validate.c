@@ -113,12 +113,15 @@ static srm_status bucket_sort(bucket_item_fn item, const void *ctx, uint32_t n, 
         srm_free(start);
         return SRM_ERR_NOMEM;
     }
-    for (uint32_t k = 0; k < nbuckets; k++) start[k + 1] += start[k];
+    for (uint32_t k = 0; k < nbuckets; k++)
+        start[k + 1] += start[k];
     for (uint32_t i = 0; i < n; i++)
         if (item(ctx, i, &b, &e)) sorted[start[b]++] = e;
-    for (uint32_t k = nbuckets; k > 0; k--) start[k] = start[k - 1];
+    for (uint32_t k = nbuckets; k > 0; k--)
+        start[k] = start[k - 1];
     start[0] = 0;
-    for (uint32_t k = 0; k < nbuckets; k++) sort_bucket(sorted + start[k], start[k + 1] - start[k]);
+    for (uint32_t k = 0; k < nbuckets; k++)
+        sort_bucket(sorted + start[k], start[k + 1] - start[k]);
     *start_out = start;
     *sorted_out = sorted;
     return SRM_OK;
@@ -205,7 +208,8 @@ srm_status srm_coincident_vertices(const double *pos, size_t nv, uint32_t *rep, 
     }
     uint32_t *table = srm_alloc_array(cap, sizeof *table);
     if (!table) return SRM_ERR_NOMEM;
-    for (size_t i = 0; i < cap; i++) table[i] = SRM_NONE;
+    for (size_t i = 0; i < cap; i++)
+        table[i] = SRM_NONE;
     for (size_t v = 0; v < nv; v++) {
         const double *p = pos + 3 * v;
         rep[v] = (uint32_t)v;
@@ -236,14 +240,14 @@ typedef struct analysis {
     uint32_t nv, nf;
     uint8_t *face_kind;
     uint8_t *vflag;
-    uint32_t *vparent;    /* components: vertices joined by proper faces */
-    uint32_t *bparent;    /* boundary chains: vertices joined by boundary edges */
-    uint32_t *comp_of;    /* component id of every vertex of a proper face */
+    uint32_t *vparent;       /* components: vertices joined by proper faces */
+    uint32_t *bparent;       /* boundary chains: vertices joined by boundary edges */
+    uint32_t *comp_of;       /* component id of every vertex of a proper face */
     uint32_t *corner_parent; /* fans: corners joined through edges around their vertex */
     uint32_t *fan_unions;    /* successful corner unions per vertex */
     uint32_t *corners;       /* proper-face corners per vertex */
     srm_component_report *comp;
-    uint32_t *comp_defects;  /* non-manifold or inconsistent elements per component */
+    uint32_t *comp_defects; /* non-manifold or inconsistent elements per component */
     uint32_t ncomp;
     double center[3];
 } analysis;
@@ -325,7 +329,8 @@ static double face_volume(const analysis *a, const uint32_t *t)
 {
     double p[3][3];
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) p[i][k] = a->pos[3 * (size_t)t[i] + k] - a->center[k];
+        for (int k = 0; k < 3; k++)
+            p[i][k] = a->pos[3 * (size_t)t[i] + k] - a->center[k];
     double cx = p[1][1] * p[2][2] - p[1][2] * p[2][1];
     double cy = p[1][2] * p[2][0] - p[1][0] * p[2][2];
     double cz = p[1][0] * p[2][1] - p[1][1] * p[2][0];
@@ -346,7 +351,8 @@ static void find_zero_area_faces(analysis *a)
 /* Components by vertex connectivity; ids in order of their smallest vertex. */
 static srm_status build_components(analysis *a)
 {
-    for (uint32_t v = 0; v < a->nv; v++) a->vparent[v] = v;
+    for (uint32_t v = 0; v < a->nv; v++)
+        a->vparent[v] = v;
     for (uint32_t f = 0; f < a->nf; f++) {
         if (a->face_kind[f] != FACE_PROPER) continue;
         const uint32_t *t = a->tri + 3 * (size_t)f;
@@ -442,7 +448,8 @@ static srm_status analyze_edges(analysis *a)
 {
     uint32_t nh = 3 * a->nf, *start;
     bucket_entry *sorted;
-    for (uint32_t h = 0; h < nh; h++) a->corner_parent[h] = h;
+    for (uint32_t h = 0; h < nh; h++)
+        a->corner_parent[h] = h;
     srm_status st = bucket_sort(half_edge_item, a, nh, a->nv, &start, &sorted);
     if (st != SRM_OK) return st;
     double length_sum = 0;
@@ -450,7 +457,8 @@ static srm_status analyze_edges(analysis *a)
     for (uint32_t lo = 0; lo < a->nv; lo++) {
         for (uint32_t i = start[lo]; i < start[lo + 1];) {
             uint32_t j = i + 1;
-            while (j < start[lo + 1] && sorted[j].key == sorted[i].key) j++;
+            while (j < start[lo + 1] && sorted[j].key == sorted[i].key)
+                j++;
             classify_edge(a, lo, sorted[i].key, sorted + i, j - i, &length_sum, &length_count);
             i = j;
         }
@@ -487,7 +495,8 @@ static srm_status find_duplicates_and_coincident(analysis *a, const srm_mesh *me
     uint8_t *dup = srm_alloc(a->nf ? a->nf : 1);
     uint32_t *rep = srm_alloc_array(a->nv ? a->nv : 1, sizeof *rep);
     srm_status st = SRM_ERR_NOMEM;
-    if (dup && rep) st = srm_mark_duplicate_faces(a->tri, a->nf, a->nv, dup, &r->duplicate_face_count);
+    if (dup && rep)
+        st = srm_mark_duplicate_faces(a->tri, a->nf, a->nv, dup, &r->duplicate_face_count);
     if (st == SRM_OK) {
         for (uint32_t f = 0; f < a->nf; f++)
             if (dup[f]) {
@@ -510,7 +519,8 @@ static int compare_components(const void *pa, const void *pb)
 {
     const ranked_component *a = pa, *b = pb;
     if (a->c.face_count != b->c.face_count) return a->c.face_count > b->c.face_count ? -1 : 1;
-    if (a->c.vertex_count != b->c.vertex_count) return a->c.vertex_count > b->c.vertex_count ? -1 : 1;
+    if (a->c.vertex_count != b->c.vertex_count)
+        return a->c.vertex_count > b->c.vertex_count ? -1 : 1;
     return a->id < b->id ? -1 : a->id > b->id;
 }
 
@@ -519,9 +529,11 @@ static srm_status sort_components(analysis *a)
 {
     ranked_component *rank = srm_alloc_array(a->ncomp ? a->ncomp : 1, sizeof *rank);
     if (!rank) return SRM_ERR_NOMEM;
-    for (uint32_t c = 0; c < a->ncomp; c++) rank[c] = (ranked_component){a->comp[c], c};
+    for (uint32_t c = 0; c < a->ncomp; c++)
+        rank[c] = (ranked_component){a->comp[c], c};
     qsort(rank, a->ncomp, sizeof *rank, compare_components);
-    for (uint32_t c = 0; c < a->ncomp; c++) a->comp[c] = rank[c].c;
+    for (uint32_t c = 0; c < a->ncomp; c++)
+        a->comp[c] = rank[c].c;
     srm_free(rank);
     return SRM_OK;
 }
@@ -593,7 +605,8 @@ static srm_status allocate_analysis(analysis *a)
     if (!a->face_kind || !a->vflag || !a->vparent || !a->bparent || !a->comp_of ||
         !a->corner_parent || !a->fan_unions || !a->corners)
         return SRM_ERR_NOMEM;
-    for (uint32_t v = 0; v < a->nv; v++) a->bparent[v] = v;
+    for (uint32_t v = 0; v < a->nv; v++)
+        a->bparent[v] = v;
     return SRM_OK;
 }
 
@@ -607,8 +620,11 @@ srm_status srm_mesh_analyze(const srm_mesh *mesh, srm_mesh_report *report, srm_e
                         mesh->vertex_count, mesh->face_count);
     if ((mesh->vertex_count && !mesh->positions) || (mesh->face_count && !mesh->triangles))
         return srm_fail(err, SRM_ERR_INVALID, "mesh has counts but no arrays");
-    analysis a = {.r = report, .pos = mesh->positions, .tri = mesh->triangles,
-                  .nv = (uint32_t)mesh->vertex_count, .nf = (uint32_t)mesh->face_count};
+    analysis a = {.r = report,
+                  .pos = mesh->positions,
+                  .tri = mesh->triangles,
+                  .nv = (uint32_t)mesh->vertex_count,
+                  .nf = (uint32_t)mesh->face_count};
     report->vertex_count = mesh->vertex_count;
     report->face_count = mesh->face_count;
     srm_status st = allocate_analysis(&a);
@@ -646,10 +662,14 @@ void srm_mesh_report_free(srm_mesh_report *report)
 const char *srm_orientation_str(srm_orientation o)
 {
     switch (o) {
-    case SRM_ORIENTATION_OPEN: return "open";
-    case SRM_ORIENTATION_OUT: return "out";
-    case SRM_ORIENTATION_IN: return "in";
-    case SRM_ORIENTATION_UNKNOWN: return "unknown";
+    case SRM_ORIENTATION_OPEN:
+        return "open";
+    case SRM_ORIENTATION_OUT:
+        return "out";
+    case SRM_ORIENTATION_IN:
+        return "in";
+    case SRM_ORIENTATION_UNKNOWN:
+        return "unknown";
     }
     return "unknown";
 }

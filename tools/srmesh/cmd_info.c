@@ -10,20 +10,21 @@ static const char *const CMD = "info";
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: srmesh info MESH [--json] [--timing]\n\n"
-            "Reads MESH (OBJ, OFF, PLY, STL, or a built-in '@model', see 'srmesh --help') and prints\n"
-            "its counts, connected components, boundary loops, Euler characteristic V - E + F (used\n"
-            "vertices only), genus (for a single manifold component; per component otherwise),\n"
-            "orientation (signed volume; only indicative for open meshes), bounding box and every\n"
-            "validation finding: non-manifold edges and vertices, inconsistent orientation,\n"
-            "degenerate faces (repeated index, or height below 1e-12 of the longest edge), duplicate\n"
-            "faces, unreferenced and non-finite vertices, coincident positions. Nothing is changed.\n\n"
-            "options:\n"
-            "  --json        print the result as one JSON object\n"
-            "  --timing      print the read and analysis times on stderr\n"
-            "  -h, --help    this help\n\n"
-            "Exit codes: 0 success (whatever the findings), 1 the mesh cannot be read, 2 bad usage.\n");
+    fprintf(
+        f,
+        "usage: srmesh info MESH [--json] [--timing]\n\n"
+        "Reads MESH (OBJ, OFF, PLY, STL, or a built-in '@model', see 'srmesh --help') and prints\n"
+        "its counts, connected components, boundary loops, Euler characteristic V - E + F (used\n"
+        "vertices only), genus (for a single manifold component; per component otherwise),\n"
+        "orientation (signed volume; only indicative for open meshes), bounding box and every\n"
+        "validation finding: non-manifold edges and vertices, inconsistent orientation,\n"
+        "degenerate faces (repeated index, or height below 1e-12 of the longest edge), duplicate\n"
+        "faces, unreferenced and non-finite vertices, coincident positions. Nothing is changed.\n\n"
+        "options:\n"
+        "  --json        print the result as one JSON object\n"
+        "  --timing      print the read and analysis times on stderr\n"
+        "  -h, --help    this help\n\n"
+        "Exit codes: 0 success (whatever the findings), 1 the mesh cannot be read, 2 bad usage.\n");
 }
 
 static void json_double(double x)
@@ -60,9 +61,11 @@ static void json_components(const srm_mesh_report *r)
             printf("null");
     }
     printf("],\n  \"component_faces\": [");
-    for (size_t c = 0; c < r->component_count; c++) printf("%s%zu", c ? ", " : "", r->components[c].face_count);
+    for (size_t c = 0; c < r->component_count; c++)
+        printf("%s%zu", c ? ", " : "", r->components[c].face_count);
     printf("],\n  \"component_euler\": [");
-    for (size_t c = 0; c < r->component_count; c++) printf("%s%ld", c ? ", " : "", r->components[c].euler);
+    for (size_t c = 0; c < r->component_count; c++)
+        printf("%s%ld", c ? ", " : "", r->components[c].euler);
     printf("],\n  \"component_boundary_loops\": [");
     for (size_t c = 0; c < r->component_count; c++)
         printf("%s%zu", c ? ", " : "", r->components[c].boundary_loop_count);
@@ -79,17 +82,18 @@ static void print_json(const char *spec, const srm_read_report *rr, const srm_me
     printf("  \"vertices\": %zu,\n  \"used_vertices\": %zu,\n  \"faces\": %zu,\n  \"edges\": %zu,\n"
            "  \"boundary_edges\": %zu,\n  \"components\": %zu,\n  \"boundary_loops\": %zu,\n"
            "  \"euler\": %ld,\n  \"genus\": ",
-           r->vertex_count, r->used_vertex_count, r->face_count, r->edge_count, r->boundary_edge_count,
-           r->component_count, r->boundary_loop_count, r->euler);
+           r->vertex_count, r->used_vertex_count, r->face_count, r->edge_count,
+           r->boundary_edge_count, r->component_count, r->boundary_loop_count, r->euler);
     if (r->genus_defined)
         printf("%ld,\n", r->genus);
     else
         printf("null,\n");
     json_components(r);
-    printf("  \"manifold\": %s,\n  \"closed\": %s,\n  \"oriented\": %s,\n  \"orientation\": \"%s\",\n"
-           "  \"signed_volume\": ",
-           json_bool(r->manifold), json_bool(r->closed), json_bool(r->oriented),
-           srm_orientation_str(r->orientation));
+    printf(
+        "  \"manifold\": %s,\n  \"closed\": %s,\n  \"oriented\": %s,\n  \"orientation\": \"%s\",\n"
+        "  \"signed_volume\": ",
+        json_bool(r->manifold), json_bool(r->closed), json_bool(r->oriented),
+        srm_orientation_str(r->orientation));
     json_double(r->signed_volume);
     printf(",\n  \"non_manifold_edges\": %zu,\n  \"non_manifold_vertices\": %zu,\n"
            "  \"inconsistent_edges\": %zu,\n  \"degenerate_faces\": %zu,\n"
@@ -143,7 +147,8 @@ static void print_counts(const char *spec, const srm_read_report *rr, const srm_
                rr->binary ? " (binary)" : "");
     printf("vertices             %zu (%zu used)\n", r->vertex_count, r->used_vertex_count);
     printf("faces                %zu\n", r->face_count);
-    printf("edges                %zu (%zu on the boundary)\n", r->edge_count, r->boundary_edge_count);
+    printf("edges                %zu (%zu on the boundary)\n", r->edge_count,
+           r->boundary_edge_count);
     printf("components           %zu", r->component_count);
     if (r->component_count > 1)
         printf(" (largest: %zu vertices, %zu faces)", r->components[0].vertex_count,
@@ -155,7 +160,8 @@ static void print_counts(const char *spec, const srm_read_report *rr, const srm_
            r->signed_volume, r->orientation == SRM_ORIENTATION_OPEN ? ", only indicative" : "");
     printf("bounding box         [%.6g, %.6g, %.6g] - [%.6g, %.6g, %.6g]\n", r->bbox_min[0],
            r->bbox_min[1], r->bbox_min[2], r->bbox_max[0], r->bbox_max[1], r->bbox_max[2]);
-    printf("diagonal             %.6g (mean edge length %.6g)\n", r->bbox_diagonal, r->mean_edge_length);
+    printf("diagonal             %.6g (mean edge length %.6g)\n", r->bbox_diagonal,
+           r->mean_edge_length);
 }
 
 /* One line per finding; returns how many were printed. */
@@ -165,42 +171,53 @@ static int print_findings(const srm_read_report *rr, const srm_mesh_report *r)
     printf("findings:\n");
 #define FINDING(...) (n++, printf("  - " __VA_ARGS__), printf("\n"))
     if (r->invalid_face_count)
-        FINDING("%zu faces refer to a vertex index out of range (e.g. face %u)", r->invalid_face_count,
-                r->example_invalid_face);
+        FINDING("%zu faces refer to a vertex index out of range (e.g. face %u)",
+                r->invalid_face_count, r->example_invalid_face);
     if (r->non_manifold_edge_count)
-        FINDING("%zu non-manifold edges with more than 2 faces (e.g. edge %u-%u)", r->non_manifold_edge_count,
-                r->example_non_manifold_edge[0], r->example_non_manifold_edge[1]);
+        FINDING("%zu non-manifold edges with more than 2 faces (e.g. edge %u-%u)",
+                r->non_manifold_edge_count, r->example_non_manifold_edge[0],
+                r->example_non_manifold_edge[1]);
     if (r->non_manifold_vertex_count)
-        FINDING("%zu non-manifold (pinched) vertices whose faces form several fans (e.g. vertex %u)",
-                r->non_manifold_vertex_count, r->example_non_manifold_vertex);
+        FINDING(
+            "%zu non-manifold (pinched) vertices whose faces form several fans (e.g. vertex %u)",
+            r->non_manifold_vertex_count, r->example_non_manifold_vertex);
     if (r->inconsistent_edge_count)
-        FINDING("%zu edges with inconsistent orientation: both faces run them the same way (e.g. %u->%u)",
-                r->inconsistent_edge_count, r->example_inconsistent_edge[0], r->example_inconsistent_edge[1]);
+        FINDING("%zu edges with inconsistent orientation: both faces run them the same way (e.g. "
+                "%u->%u)",
+                r->inconsistent_edge_count, r->example_inconsistent_edge[0],
+                r->example_inconsistent_edge[1]);
     if (r->degenerate_face_count)
         FINDING("%zu degenerate faces: %zu repeat a vertex, %zu have zero area (e.g. face %u)",
                 r->degenerate_face_count, r->repeated_index_face_count,
-                r->degenerate_face_count - r->repeated_index_face_count, r->example_degenerate_face);
+                r->degenerate_face_count - r->repeated_index_face_count,
+                r->example_degenerate_face);
     if (r->duplicate_face_count)
-        FINDING("%zu duplicate faces with the vertices of an earlier face (e.g. face %u)", r->duplicate_face_count,
-                r->example_duplicate_face);
+        FINDING("%zu duplicate faces with the vertices of an earlier face (e.g. face %u)",
+                r->duplicate_face_count, r->example_duplicate_face);
     if (r->unreferenced_vertex_count)
-        FINDING("%zu unreferenced vertices, used by no face (e.g. vertex %u)", r->unreferenced_vertex_count,
-                r->example_unreferenced_vertex);
+        FINDING("%zu unreferenced vertices, used by no face (e.g. vertex %u)",
+                r->unreferenced_vertex_count, r->example_unreferenced_vertex);
     if (r->nonfinite_vertex_count)
-        FINDING("%zu vertices with a NaN or infinite coordinate (e.g. vertex %u)", r->nonfinite_vertex_count,
-                r->example_nonfinite_vertex);
+        FINDING("%zu vertices with a NaN or infinite coordinate (e.g. vertex %u)",
+                r->nonfinite_vertex_count, r->example_nonfinite_vertex);
     if (r->coincident_vertex_count)
-        FINDING("%zu vertices repeat the exact position of another vertex (vertices - distinct positions)",
+        FINDING("%zu vertices repeat the exact position of another vertex (vertices - distinct "
+                "positions)",
                 r->coincident_vertex_count);
     if (r->component_count > 1) FINDING("%zu connected components", r->component_count);
     if (r->orientation == SRM_ORIENTATION_IN)
         FINDING("closed and wound inward (negative signed volume); cleaning flips it outward");
-    if (rr->polygons_triangulated) FINDING("%zu polygons were fan-triangulated on reading", rr->polygons_triangulated);
-    if (rr->welded_vertices) FINDING("%zu STL corners were welded into shared vertices on reading", rr->welded_vertices);
+    if (rr->polygons_triangulated)
+        FINDING("%zu polygons were fan-triangulated on reading", rr->polygons_triangulated);
+    if (rr->welded_vertices)
+        FINDING("%zu STL corners were welded into shared vertices on reading", rr->welded_vertices);
     if (rr->texcoords_dropped)
-        FINDING("texture coordinates were not read (%zu vertices with several or missing vt)", rr->texcoords_dropped);
+        FINDING("texture coordinates were not read (%zu vertices with several or missing vt)",
+                rr->texcoords_dropped);
 #undef FINDING
-    if (!n) printf("  none: a manifold, consistently oriented mesh without degenerate or duplicate faces\n");
+    if (!n)
+        printf("  none: a manifold, consistently oriented mesh without degenerate or duplicate "
+               "faces\n");
     return n;
 }
 
