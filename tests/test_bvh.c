@@ -240,6 +240,34 @@ static void test_soup_brute_force(void **state)
     free(tri);
 }
 
+static void test_icosphere_brute_force(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    SRM_ASSERT_OK(srm_procedural("@icosphere:3", &m, NULL));
+    srm_bvh3 bvh;
+    SRM_ASSERT_OK(srm_bvh3_build(&bvh, m.positions, m.vertex_count, m.triangles, m.face_count, NULL,
+                                 0, NULL));
+    for (int i = 0; i < 1500; i++) {
+        /* directions on the sphere at radii from the centre to well outside */
+        double d[3] = {urange(-1, 1), urange(-1, 1), urange(-1, 1)};
+        double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) + 1e-300;
+        double r = i % 3 == 0 ? 1 + urange(-1e-3, 1e-3) : urange(0, 2);
+        double p[3] = {d[0] / len * r, d[1] / len * r, d[2] / len * r};
+        size_t bf;
+        double d2 = brute_closest(m.positions, m.triangles, m.face_count, p, &bf);
+        srm_bvh3_hit h;
+        assert_true(srm_bvh3_closest(&bvh, p, INFINITY, &h));
+        SRM_ASSERT_NEAR(h.dist2, d2, 1e-12);
+        assert_hit_consistent(m.positions, m.triangles, p, &h);
+        /* the polyhedron is inscribed in the unit sphere: no point is farther than |r - 1|
+         * from the sphere's surface plus the inradius gap */
+        assert_true(sqrt(h.dist2) <= fabs(r - 1) + 0.01);
+    }
+    srm_bvh3_free(&bvh);
+    srm_mesh_free(&m);
+}
+
 static void test_subset_bound_and_empty(void **state)
 {
     (void)state;
@@ -490,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_triangle_degenerate),
         cmocka_unit_test(test_cube_analytic),
         cmocka_unit_test(test_soup_brute_force),
+        cmocka_unit_test(test_icosphere_brute_force),
         cmocka_unit_test(test_subset_bound_and_empty),
         cmocka_unit_test(test_coincident_centroids),
         cmocka_unit_test(test_parallel_queries),
