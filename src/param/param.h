@@ -276,6 +276,180 @@ double srm_diamond_weight(const srm_diamond *d, unsigned k, const double y[2], d
 
 /* SRM_PARAM_SECTION_INIT */
 
+/* ------------------------------------------------------------------------------------------ */
+/* Global smoothness energy and its optimization (energy.c, opt_edge.c, opt_vertex.c,         */
+/* optimize.c; paper §4.2–4.3, Appendix A; DESIGN §5.5)                                       */
+/* ------------------------------------------------------------------------------------------ */
+
+/* J's terms centred at input vertex v:
+ *     σ(v) Σ_{b: v and its ring ⊂ u⁻¹(Ω_b)} w_b(u(v)) |R_b(u(v)) − Σ_{v'} a_{vv'} R_b(u(v'))|²,
+ * the charts b being the corners of v's face with a positive coordinate; 0 for vertices without
+ * an MVP row (surface boundary, unused). uv holds one srm_uv per input vertex. */
+double srm_energy_vertex(const srm_mvp *mvp, const srm_atlas *atlas, const srm_uv *uv,
+                         uint32_t v);
+/* J(u) over the whole mesh: a fixed partition into blocks summed in order, so the value is
+ * bit-identical for any thread count (threads ≤ 0: the OpenMP default). */
+double srm_energy(const srm_mvp *mvp, const srm_atlas *atlas, const srm_uv *uv, int threads);
+
+/* The exact change of J caused by moving a set of vertices, and the triangles it flips, for
+ * accepting or rejecting a region step. Begin with the old values in uv, write the new ones,
+ * then call _end. The affected terms of J are those centred at a moved vertex or at one of
+ * its ring neighbours; the checked triangles are those touching a moved vertex, in every chart
+ * R_b that holds their three vertices (a "new flip" is a non-positive signed area of the ρ_b
+ * image in a chart where the triangle had a positive one, or was not held before). */
+typedef struct srm_step_check {
+    const srm_topo *mesh_topo;
+    uint32_t centre_count;
+    uint32_t *centre; /* sorted, unique */
+    uint32_t face_count;
+    uint32_t *face;           /* sorted, unique input faces */
+    uint32_t (*chart)[3];     /* charts holding each face before (SRM_NONE: unused slot) */
+    uint8_t (*positive)[3];   /* its signed area there was positive */
+    double energy_before;     /* Σ srm_energy_vertex over the centres, before */
+} srm_step_check;
+
+srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo,
+                                const srm_mvp *mvp, const srm_atlas *atlas, const srm_uv *uv,
+                                const uint32_t *moved, uint32_t moved_count, srm_error *err);
+/* The affected part of J now (*energy_after) and the number of new flips. */
+uint32_t srm_step_check_end(const srm_step_check *c, const srm_mvp *mvp,
+                            const srm_atlas *atlas, const srm_uv *uv, double *energy_after);
+void srm_step_check_free(srm_step_check *c);
+
+/* Signed area of the triangle (v0, v1, v2) in chart b (R_b images; positive = CCW). Returns
+ * false when some vertex is not in Ω_b. */
+bool srm_chart_triangle_area(const srm_atlas *a, uint32_t b, const srm_uv *uv,
+                             const uint32_t v[3], double *area);
+/* Input triangles with a non-positive area in some chart that holds all three vertices (a
+ * flipped triangle of the parameterization), over the whole mesh. */
+uint32_t srm_count_chart_flips(const srm_topo *mesh_topo, const srm_atlas *atlas,
+                               const srm_uv *uv);
+
+/* What the region steps share: the problem, and the input vertices bucketed by the base face
+ * that stores their parameter (rebuilt by srm_opt_problem_index after vertices moved). */
+typedef struct srm_opt_problem {
+    const srm_topo *mesh_topo;
+    const srm_mvp *mvp;
+    const srm_atlas *atlas;
+    srm_uv *uv;
+    uint32_t *face_start;  /* base F + 1 */
+    uint32_t *face_vertex; /* vertices in face order, ascending within a face */
+} srm_opt_problem;
+
+srm_status srm_opt_problem_init(srm_opt_problem *p, const srm_topo *mesh_topo,
+                                const srm_mvp *mvp, const srm_atlas *atlas, srm_uv *uv,
+                                srm_error *err);
+void srm_opt_problem_index(srm_opt_problem *p);
+void srm_opt_problem_free(srm_opt_problem *p);
+
+/* Per-thread scratch: a vertex → region-local index map (all SRM_NONE between regions). */
+typedef struct srm_opt_workspace {
+    uint32_t *local; /* input V */
+} srm_opt_workspace;
+srm_status srm_opt_workspace_init(srm_opt_workspace *w, uint32_t vertex_count, srm_error *err);
+void srm_opt_workspace_free(srm_opt_workspace *w);
+
+/* What one region step did. */
+typedef struct srm_region_result {
+    uint32_t free_count;    /* vertices allowed to move */
+    bool improved;          /* the region's own energy went down (else nothing was written) */
+    bool accepted;          /* new values kept: J did not rise and nothing flipped */
+    uint32_t new_flips;     /* flips the rejected step would have made */
+    int iterations;         /* L-BFGS iterations (edge regions) */
+    int lbfgs_status;       /* liblbfgs' return code (edge regions) */
+    double energy_before;   /* affected part of J before and after (after = before when */
+    double energy_after;    /*   not improved or rejected) */
+} srm_region_result;
+
+/* Writes the new parameters s[i] of vertex[i] and keeps them when the exact change of J is ≤ 0
+ * and no triangle flipped (srm_step_check); otherwise restores the old ones. Fills the
+ * accepted / new_flips / energy_* fields of res. */
+srm_status srm_opt_apply_step(const srm_opt_problem *p, const uint32_t *vertex, const srm_uv *s,
+                              uint32_t count, srm_region_result *res, srm_error *err);
+
+/* The energy F of an edge-diamond region Λ_e as a function of the free vertices' y = ξ(u).
+ *
+ * Free vertices Λ̌_e: the vertices with an MVP row whose parameter and whole ring lie in the
+ * closed diamond. F is exactly the part of J that depends on them: every term of J centred at
+ * a free vertex or at a ring neighbour of one, in the charts of b1..b4 (no other chart holds a
+ * free vertex). So F = J − const and "F decreases ⇔ J decreases" up to rounding. Each term
+ * (centre c, corner k) is active when c and its whole ring lie in Ω_{b_k}; for free vertices
+ * this is srm_diamond_in_chart at the current y, for the fixed ones it is decided once.
+ * Fixed ring members may lie outside the diamond; their R_{b_k}(u) are constants. */
+typedef struct srm_edge_term {
+    uint32_t centre_var;    /* free variable of the centre, or SRM_NONE for a fixed centre */
+    uint8_t fixed_ok;       /* bit k: the fixed members (centre included) lie in Ω_{b_k} */
+    double sigma;           /* σ(c) */
+    double w[4];            /* fixed centre: w_{b_k}(u(c)) */
+    double zc[4][2];        /* fixed centre: R_{b_k}(u(c)) */
+    double fixed_sum[4][2]; /* Σ a_{cv'} R_{b_k}(u(v')) over the fixed ring members */
+    uint32_t ring_start, ring_end; /* free ring members in ring_var / ring_a */
+} srm_edge_term;
+
+typedef struct srm_edge_region {
+    srm_diamond d;
+    uint32_t free_count;
+    uint32_t *free_vertex; /* input vertex of each free variable (ascending) */
+    double *y0;            /* 2 per free variable: the starting y */
+    uint32_t term_count;
+    srm_edge_term *term;
+    uint32_t ring_count; /* entries used in ring_var / ring_a */
+    uint32_t *ring_var;
+    double *ring_a;
+    double scale; /* 1 / F(y0) (1 when F(y0) = 0): what L-BFGS sees is scale · F */
+    /* evaluation scratch (one region is evaluated by one thread) */
+    uint8_t *in_chart;   /* 4 per free variable */
+    double *zeta;        /* 8 per free variable */
+    double *jac;         /* 16 per free variable */
+} srm_edge_region;
+
+/* Collects the region of base edge e from the current uv (p's index must be current). */
+srm_status srm_edge_region_build(srm_edge_region *r, const srm_opt_problem *p, uint32_t edge,
+                                 srm_opt_workspace *ws, srm_error *err);
+void srm_edge_region_free(srm_edge_region *r);
+/* F(y) (unscaled) and, when grad is non-NULL, its gradient (2 per free variable). +INFINITY
+ * (gradient 0) when a free vertex lies outside the closed diamond. */
+double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad);
+
+/* L-BFGS settings of the edge regions. */
+#define SRM_OPT_LBFGS_MAX_ITERATIONS 100
+#define SRM_OPT_LBFGS_EPSILON 1e-5 /* |g| ≤ ε max(1, |y|), g of the scaled F */
+#define SRM_OPT_LBFGS_PAST 3       /* stop when the scaled F fell by less than */
+#define SRM_OPT_LBFGS_DELTA 1e-6   /*   δ (relative) over the last 3 iterations */
+
+/* One edge-region step: build, minimize F with L-BFGS keeping the free vertices in the closed
+ * diamond, map back to u (a vertex may change face), then keep the result only when the exact
+ * change of J is ≤ 0 and no triangle flipped. */
+srm_status srm_opt_edge_region(const srm_opt_problem *p, uint32_t edge, srm_opt_workspace *ws,
+                               srm_region_result *res, srm_error *err);
+
+/* One vertex-region step Λ'_b = {s : dist(s, b) < Δ0}: the vertices there whose ring lies
+ * there too solve the MVP system in the plane of R_b (KLU), the others are fixed; mapped back
+ * with R_b⁻¹ and accepted as the edge step. */
+srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws,
+                                 srm_region_result *res, srm_error *err);
+
+typedef struct srm_optimize_stats {
+    double energy_initial;     /* J before */
+    double energy_final;       /* J after */
+    uint32_t edge_regions;     /* edge-region steps run (regions with free vertices) */
+    uint32_t vertex_regions;   /* vertex-region steps run */
+    uint32_t rejected_regions; /* steps undone because J rose or a triangle flipped */
+    uint64_t lbfgs_iterations; /* over all edge regions */
+    double seconds_edge;       /* wall time of the edge regions */
+    double seconds_vertex;     /* and of the vertex regions */
+} srm_optimize_stats;
+
+/* Optimizes the parameterization uv (one srm_uv per input vertex of mesh_topo) for J:
+ * `passes` times all edge regions, then all vertex regions (paper §4.3; 0 passes = nothing,
+ * only J is reported). Regions are processed in a fixed colour order; regions of one colour
+ * touch disjoint data and run in parallel (threads ≤ 0: the OpenMP default) with results
+ * bit-identical for any thread count. stats is optional. On failure (SRM_ERR_NOMEM) uv is a
+ * valid, partly optimized parameterization. */
+srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp,
+                              const srm_atlas *atlas, srm_uv *uv, uint32_t passes, int threads,
+                              srm_optimize_stats *stats, srm_error *err);
+
 /* SRM_PARAM_SECTION_OPTIMIZE */
 
 #endif

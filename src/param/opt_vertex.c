@@ -1,0 +1,185 @@
+/* Vertex regions Λ'_b = {s : dist(s, b) < Δ0} (paper §4.3, DESIGN §5.5): inside Λ'_b the
+ * paper takes w_b = 1 and the other weights as 0, so minimizing J there is the linear
+ * mean-value system in the plane of R_b:
+ *     ρ(v) − Σ_{v' free} a_{vv'} ρ(v') = Σ_{v' fixed} a_{vv'} ρ_b(v')
+ * for the free vertices (in Λ'_b with their whole ring, not on the surface boundary), the rest
+ * of u⁻¹(Λ'_b) fixed. The matrix I − A_ff is a non-singular M-matrix whenever every
+ * connected group of free vertices touches a fixed one; it is solved by KLU (no BLAS, cheap
+ * for the many small systems). Since the image of Λ'_b in R_b is a disk (a half disk for a
+ * boundary b), which is convex, the convex-combination solution stays inside and R_b⁻¹ maps
+ * it back. The weights of the neighbouring charts are not exactly zero (DESIGN §5.2), so the
+ * step is checked against the exact J like every other. */
+#include "param.h"
+
+#include <klu.h>
+#include <string.h>
+
+/* Members: vertices of u⁻¹(Λ'_b), found in the buckets of b's fan; local ids in ws->local. */
+static uint32_t collect(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws, uint32_t *vertex)
+{
+    const srm_atlas *a = p->atlas;
+    uint32_t n = 0;
+    for (uint32_t i = a->fan_start[b]; i < a->fan_start[b + 1]; i++) {
+        uint32_t f = a->fan_he[i] / 3;
+        for (uint32_t j = p->face_start[f]; j < p->face_start[f + 1]; j++) {
+            uint32_t x = p->face_vertex[j];
+            if (srm_atlas_dist(a, &p->uv[x], b) < a->params.delta0) {
+                ws->local[x] = n;
+                vertex[n++] = x;
+            }
+        }
+    }
+    return n;
+}
+
+static uint32_t bucket_capacity(const srm_opt_problem *p, uint32_t b)
+{
+    const srm_atlas *a = p->atlas;
+    uint32_t cap = 0;
+    for (uint32_t i = a->fan_start[b]; i < a->fan_start[b + 1]; i++) {
+        uint32_t f = a->fan_he[i] / 3;
+        cap += p->face_start[f + 1] - p->face_start[f];
+    }
+    return cap;
+}
+
+typedef struct vsystem {
+    uint32_t n;      /* free vertices */
+    uint32_t *vertex; /* member vertices, then var[] maps members to unknowns */
+    uint32_t *var;
+    uint32_t *free_vertex;
+    int *rp, *ci;    /* CSR of I − A_ff = CSC of its transpose */
+    double *val;
+    double *rhs;     /* 2 columns of n */
+} vsystem;
+
+static void vsystem_free(vsystem *s)
+{
+    srm_free(s->vertex);
+    srm_free(s->var);
+    srm_free(s->free_vertex);
+    srm_free(s->rp);
+    srm_free(s->ci);
+    srm_free(s->val);
+    srm_free(s->rhs);
+}
+
+static uint32_t mark_free(const srm_opt_problem *p, const srm_opt_workspace *ws, vsystem *s,
+                          uint32_t count, size_t *nnz)
+{
+    const srm_mvp *mvp = p->mvp;
+    uint32_t n = 0;
+    *nnz = 0;
+    for (uint32_t i = 0; i < count; i++) {
+        uint32_t v = s->vertex[i], st = mvp->start[v], en = mvp->start[v + 1];
+        bool free_v = st < en;
+        for (uint32_t j = st; j < en && free_v; j++)
+            free_v = ws->local[mvp->nbr[j]] != SRM_NONE;
+        s->var[i] = SRM_NONE;
+        if (!free_v) continue;
+        s->var[i] = n;
+        s->free_vertex[n++] = v;
+        *nnz += 1 + en - st;
+    }
+    return n;
+}
+
+/* Fills the rows; fixed neighbours go to the right-hand side. */
+static void fill_system(const srm_opt_problem *p, uint32_t b, const srm_opt_workspace *ws, vsystem *s)
+{
+    const srm_mvp *mvp = p->mvp;
+    uint32_t n = s->n, k = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t v = s->free_vertex[i];
+        s->rp[i] = (int)k;
+        s->ci[k] = (int)i;
+        s->val[k++] = 1.0;
+        s->rhs[i] = s->rhs[n + i] = 0.0;
+        for (uint32_t j = mvp->start[v]; j < mvp->start[v + 1]; j++) {
+            uint32_t x = mvp->nbr[j], l = s->var[ws->local[x]];
+            if (l != SRM_NONE) {
+                s->ci[k] = (int)l;
+                s->val[k++] = -mvp->weight[j];
+                continue;
+            }
+            double r[2] = {0.0, 0.0};
+            srm_chart_map(p->atlas, b, &p->uv[x], r); /* x ∈ Λ'_b ⊂ Ω_b */
+            s->rhs[i] += mvp->weight[j] * r[0];
+            s->rhs[n + i] += mvp->weight[j] * r[1];
+        }
+    }
+    s->rp[n] = (int)k;
+}
+
+/* Solves (I − A_ff) ρ = rhs in place; false when KLU fails (singular or out of memory). */
+static bool solve(vsystem *s)
+{
+    klu_common common;
+    klu_defaults(&common);
+    klu_symbolic *sym = klu_analyze((int)s->n, s->rp, s->ci, &common);
+    if (!sym) return false;
+    klu_numeric *num = klu_factor(s->rp, s->ci, s->val, sym, &common);
+    bool ok = num && klu_tsolve(sym, num, (int)s->n, 2, s->rhs, &common);
+    if (num) klu_free_numeric(&num, &common);
+    klu_free_symbolic(&sym, &common);
+    return ok && common.status == KLU_OK;
+}
+
+static srm_status apply_solution(const srm_opt_problem *p, uint32_t b, const vsystem *s,
+                                 srm_region_result *res, srm_error *err)
+{
+    srm_uv *nu = srm_alloc_array(s->n, sizeof *nu);
+    if (!nu) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
+    for (uint32_t i = 0; i < s->n; i++) {
+        double r[2] = {s->rhs[i], s->rhs[s->n + i]};
+        srm_chart_unmap(p->atlas, b, r, &nu[i]);
+        srm_uv_normalize(&nu[i]);
+    }
+    srm_status st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, err);
+    srm_free(nu);
+    return st;
+}
+
+srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws,
+                                 srm_region_result *res, srm_error *err)
+{
+    memset(res, 0, sizeof *res);
+    if (b >= p->atlas->vertex_count || srm_atlas_fan_size(p->atlas, b) == 0) return SRM_OK;
+    vsystem s;
+    memset(&s, 0, sizeof s);
+    uint32_t cap = bucket_capacity(p, b), count = 0;
+    s.vertex = srm_alloc_array(cap, sizeof *s.vertex);
+    s.var = srm_alloc_array(cap, sizeof *s.var);
+    s.free_vertex = srm_alloc_array(cap, sizeof *s.free_vertex);
+    srm_status st = SRM_OK;
+    if (!s.vertex || !s.var || !s.free_vertex) goto nomem;
+    count = collect(p, b, ws, s.vertex);
+    size_t nnz;
+    s.n = mark_free(p, ws, &s, count, &nnz);
+    res->free_count = s.n;
+    if (s.n > 0) {
+        s.rp = srm_alloc_array((size_t)s.n + 1, sizeof *s.rp);
+        s.ci = srm_alloc_array(nnz, sizeof *s.ci);
+        s.val = srm_alloc_array(nnz, sizeof *s.val);
+        s.rhs = srm_alloc_array(s.n, 2 * sizeof *s.rhs);
+        if (!s.rp || !s.ci || !s.val || !s.rhs) goto nomem;
+        fill_system(p, b, ws, &s);
+    }
+    for (uint32_t i = 0; i < count; i++)
+        ws->local[s.vertex[i]] = SRM_NONE;
+    count = 0;
+    if (s.n > 0 && solve(&s)) {
+        res->improved = true;
+        st = apply_solution(p, b, &s, res, err);
+    } else if (s.n > 0) {
+        res->improved = true; /* a step was due but could not be made: count it as rejected */
+        res->accepted = false;
+    }
+    vsystem_free(&s);
+    return st;
+nomem:
+    for (uint32_t i = 0; i < count; i++)
+        ws->local[s.vertex[i]] = SRM_NONE;
+    vsystem_free(&s);
+    return srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
+}

@@ -1,0 +1,228 @@
+/* Edge-diamond regions (paper §4.3, Appendix A; DESIGN §5.5): the analytic gradient of F
+ * against central finite differences for h = 0, 0.5, 1 on base meshes of valence 4, 5 and with
+ * boundary edges; F is exactly the part of J that depends on the free vertices; F is +∞ outside
+ * the diamond; a region step never raises F or J and never flips; on the flat torus with
+ * uniform weights a perturbed diamond is restored to the exact parameterization. */
+#include "test_opt_fixture.h"
+
+typedef struct region_env {
+    srm_opt_problem p;
+    srm_opt_workspace ws;
+} region_env;
+
+static void env_init(region_env *e, opt_fixture *fx)
+{
+    SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
+    SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
+}
+
+static void env_free(region_env *e)
+{
+    srm_opt_workspace_free(&e->ws);
+    srm_opt_problem_free(&e->p);
+}
+
+/* max_i |g_i − fd_i| / max_i |g_i| over a random point near y0. */
+static double gradient_error(srm_edge_region *r, double amp)
+{
+    uint32_t n = 2 * r->free_count;
+    double *y = malloc(n * sizeof *y), *g = malloc(n * sizeof *g);
+    for (uint32_t i = 0; i < n; i++) y[i] = r->y0[i];
+    /* a random point near y0, kept in the diamond */
+    for (uint32_t i = 0; i < r->free_count; i++) {
+        double t[2] = {y[2 * i] + amp * (2 * fx_rnd() - 1), y[2 * i + 1] + amp * (2 * fx_rnd() - 1)};
+        if (srm_diamond_contains(&r->d, t, -1e-3)) y[2 * i] = t[0], y[2 * i + 1] = t[1];
+    }
+    double f = srm_edge_region_energy(r, y, g);
+    assert_true(isfinite(f) && f > 0.0);
+    double gmax = 0.0, emax = 0.0;
+    for (uint32_t i = 0; i < n; i++) gmax = fmax(gmax, fabs(g[i]));
+    const double step = 1e-6;
+    for (uint32_t i = 0; i < n; i++) {
+        double yi = y[i];
+        y[i] = yi + step;
+        double fp = srm_edge_region_energy(r, y, NULL);
+        y[i] = yi - step;
+        double fm = srm_edge_region_energy(r, y, NULL);
+        y[i] = yi;
+        emax = fmax(emax, fabs((fp - fm) / (2 * step) - g[i]));
+    }
+    free(y);
+    free(g);
+    return emax / gmax;
+}
+
+static void test_gradient_matches_finite_differences(void **state)
+{
+    (void)state;
+    const fx_kind kinds[] = {FX_OCTA, FX_ICOSA, FX_PYRAMID};
+    const double hs[] = {0.0, 0.5, 1.0};
+    for (int ki = 0; ki < 3; ki++)
+        for (int hi = 0; hi < 3; hi++) {
+            opt_fixture fx;
+            fx_build(&fx, kinds[ki], 3, hs[hi]);
+            fx_perturb_all(&fx, 0.3);
+            region_env env;
+            env_init(&env, &fx);
+            uint32_t boundary_seen = 0;
+            for (uint32_t e = 0; e < fx.base_topo.edge_count; e++) {
+                srm_edge_region r;
+                SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, e, &env.ws, NULL));
+                assert_true(r.free_count > 0);
+                boundary_seen += srm_diamond_is_boundary(&r.d);
+                double err = gradient_error(&r, 0.2 / fx.ref.n);
+                if (!(err < 1e-6))
+                    fail_msg("kind %d h %g edge %u: relative gradient error %g", ki, hs[hi], e, err);
+                srm_edge_region_free(&r);
+            }
+            if (kinds[ki] == FX_PYRAMID) assert_true(boundary_seen > 0);
+            env_free(&env);
+            fx_free(&fx);
+        }
+}
+
+/* F(y) − F(y0) equals the change of the whole J when the free vertices are moved to y. */
+static void test_energy_is_the_dependent_part_of_J(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_ICOSA, 3, 1.0);
+    fx_perturb_all(&fx, 0.3);
+    region_env env;
+    env_init(&env, &fx);
+    for (uint32_t e = 0; e < fx.base_topo.edge_count; e += 7) {
+        srm_edge_region r;
+        SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, e, &env.ws, NULL));
+        uint32_t n = r.free_count;
+        double *y = malloc(2 * n * sizeof *y);
+        srm_uv *old = malloc(n * sizeof *old);
+        for (uint32_t i = 0; i < n; i++) {
+            y[2 * i] = r.y0[2 * i] + 0.1 / fx.ref.n * (2 * fx_rnd() - 1);
+            y[2 * i + 1] = r.y0[2 * i + 1] + 0.1 / fx.ref.n * (2 * fx_rnd() - 1);
+            if (!srm_diamond_contains(&r.d, y + 2 * i, -1e-3)) y[2 * i] = r.y0[2 * i], y[2 * i + 1] = r.y0[2 * i + 1];
+        }
+        double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+        double f0 = srm_edge_region_energy(&r, r.y0, NULL), f1 = srm_edge_region_energy(&r, y, NULL);
+        for (uint32_t i = 0; i < n; i++) {
+            old[i] = fx.uv[r.free_vertex[i]];
+            assert_true(srm_diamond_from_y(&r.d, y + 2 * i, &fx.uv[r.free_vertex[i]]));
+        }
+        double j1 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+        SRM_ASSERT_NEAR(f1 - f0, j1 - j0, 1e-10 * j0);
+        assert_true(f1 != f0);
+        for (uint32_t i = 0; i < n; i++) fx.uv[r.free_vertex[i]] = old[i];
+        free(y);
+        free(old);
+        srm_edge_region_free(&r);
+    }
+    env_free(&env);
+    fx_free(&fx);
+}
+
+static void test_outside_is_infinite(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_OCTA, 3, 1.0);
+    region_env env;
+    env_init(&env, &fx);
+    srm_edge_region r;
+    SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, 0, &env.ws, NULL));
+    double *y = malloc(2 * r.free_count * sizeof *y);
+    memcpy(y, r.y0, 2 * r.free_count * sizeof *y);
+    assert_true(isfinite(srm_edge_region_energy(&r, y, NULL)));
+    y[0] = 0.8; /* beyond |y1| + |y2|/√3 ≤ ½ */
+    y[1] = 0.0;
+    assert_true(srm_edge_region_energy(&r, y, NULL) == INFINITY);
+    free(y);
+    srm_edge_region_free(&r);
+    env_free(&env);
+    fx_free(&fx);
+}
+
+/* Every region step: F and J never rise, nothing flips, vertices stay valid. */
+static void test_steps_never_raise_energy(void **state)
+{
+    (void)state;
+    const fx_kind kinds[] = {FX_OCTA, FX_PYRAMID};
+    for (int ki = 0; ki < 2; ki++) {
+        opt_fixture fx;
+        fx_build(&fx, kinds[ki], 3, 1.0);
+        fx_perturb_all(&fx, 0.3);
+        assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
+        region_env env;
+        env_init(&env, &fx);
+        uint32_t improved = 0;
+        for (uint32_t e = 0; e < fx.base_topo.edge_count; e++) {
+            double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+            srm_region_result res;
+            SRM_ASSERT_OK(srm_opt_edge_region(&env.p, e, &env.ws, &res, NULL));
+            double j1 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+            assert_true(j1 <= j0 * (1 + 1e-12));
+            assert_true(res.energy_after <= res.energy_before);
+            improved += res.accepted;
+            assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
+            srm_opt_problem_index(&env.p);
+        }
+        assert_true(improved > 0);
+        for (uint32_t v = 0; v < fx.topo.vertex_count; v++) assert_int_equal(env.ws.local[v], SRM_NONE);
+        env_free(&env);
+        fx_free(&fx);
+    }
+}
+
+/* Flat torus, uniform weights: the exact parameterization is the unique minimizer of every
+ * region (its fixed vertices pin it), so a perturbed diamond comes back to it. */
+static void test_flat_torus_diamond_restored(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_TORUS, 3, 1.0);
+    region_env env;
+    env_init(&env, &fx);
+    srm_edge_region r;
+    SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, 3, &env.ws, NULL));
+    for (uint32_t i = 0; i < r.free_count; i++) fx_perturb_vertex(&fx.uv[r.free_vertex[i]], 0.3 / fx.ref.n);
+    srm_edge_region_free(&r);
+    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+    assert_true(fx_max_error(&fx) > 0.02 / fx.ref.n);
+    srm_region_result res;
+    SRM_ASSERT_OK(srm_opt_edge_region(&env.p, 3, &env.ws, &res, NULL));
+    assert_true(res.accepted);
+    double j1 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+    assert_true(j1 < 1e-6 * j0);
+    double err = fx_max_error(&fx);
+    if (!(err < 1e-3 / fx.ref.n)) fail_msg("distance to the exact parameterization %g", err);
+    env_free(&env);
+    fx_free(&fx);
+}
+
+/* The exact flat torus is a minimum already: a step changes nothing. */
+static void test_flat_torus_exact_stays(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_TORUS, 3, 0.5);
+    region_env env;
+    env_init(&env, &fx);
+    for (uint32_t e = 0; e < fx.base_topo.edge_count; e++) {
+        srm_region_result res;
+        SRM_ASSERT_OK(srm_opt_edge_region(&env.p, e, &env.ws, &res, NULL));
+    }
+    assert_true(fx_max_error(&fx) < 1e-12);
+    env_free(&env);
+    fx_free(&fx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gradient_matches_finite_differences),
+        cmocka_unit_test(test_energy_is_the_dependent_part_of_J),
+        cmocka_unit_test(test_outside_is_infinite),
+        cmocka_unit_test(test_steps_never_raise_energy),
+        cmocka_unit_test(test_flat_torus_diamond_restored),
+        cmocka_unit_test(test_flat_torus_exact_stays),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
