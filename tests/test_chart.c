@@ -189,6 +189,43 @@ static void test_repair_torus_two_seeds(void **state)
     srm_mesh_free(&m);
 }
 
+/* One seed on a torus: the tile is the whole torus, genus 1 (NZ). */
+static void test_repair_torus_one_seed(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@torus:1,0.4,48,24", &m);
+    uint32_t seed = closest_vertex(&m, 1.4, 0, 0);
+    srm_chart_check k = first_check(&m, &seed, 1, 0);
+    assert_int_equal(k.failures[SRM_CHART_NZ], 1);
+    assert_non_null(strstr(k.first_failure, "genus 1"));
+    srm_chart_check_free(&k);
+    srm_chart_stats st = tile_from(&m, &seed, 1, 0);
+    assert_true(st.seeds_added[SRM_CHART_NZ] > 0);
+    assert_true(st.tiles >= 7);
+    srm_mesh_free(&m);
+}
+
+/* Three seeds on the bottom rim of a cylinder: each tile is a strip from rim to rim, touching
+ * the surface boundary along two runs (MB), although its seed is on the boundary (EB holds). */
+static void test_repair_cylinder_strips(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@cylinder:2,48,18", &m);
+    double zmin = INFINITY;
+    for (size_t v = 0; v < m.vertex_count; v++) zmin = fmin(zmin, m.positions[3 * v + 2]);
+    uint32_t seeds[3] = {closest_vertex(&m, 1, 0, zmin), closest_vertex(&m, -0.5, 0.866, zmin),
+                         closest_vertex(&m, -0.5, -0.866, zmin)};
+    srm_chart_check k = first_check(&m, seeds, 3, 0);
+    assert_int_equal(k.failures[SRM_CHART_EB], 0);
+    assert_int_equal(k.failures[SRM_CHART_MB], 3);
+    srm_chart_check_free(&k);
+    srm_chart_stats st = tile_from(&m, seeds, 3, 0);
+    assert_true(st.seeds_added[SRM_CHART_MB] > 0);
+    srm_mesh_free(&m);
+}
+
 /* A disk with interior seeds only: their tiles touch the boundary (EB). */
 static void test_repair_disk_interior_seeds(void **state)
 {
@@ -399,6 +436,8 @@ int main(void)
         cmocka_unit_test(test_flood_matches_dijkstra),
         cmocka_unit_test(test_normal_error_closed_form),
         cmocka_unit_test(test_repair_torus_two_seeds),
+        cmocka_unit_test(test_repair_torus_one_seed),
+        cmocka_unit_test(test_repair_cylinder_strips),
         cmocka_unit_test(test_repair_disk_interior_seeds),
         cmocka_unit_test(test_repair_sphere_two_seeds),
         cmocka_unit_test(test_repair_sphere_three_lunes),
