@@ -420,6 +420,26 @@ static void test_bad_options(void **state)
     srm_chart_options_default(&o);
     o.normal_eps = -1;
     assert_int_equal(srm_chartify(&m, &o, &base, NULL, NULL, &err), SRM_ERR_INVALID);
+    /* explicit seeds that leave a connected component without a seed are refused */
+    {
+        srm_mesh two;
+        SRM_ASSERT_OK(srm_mesh_init(&two, 2 * m.vertex_count, 2 * m.face_count));
+        memcpy(two.positions, m.positions, 3 * m.vertex_count * sizeof(double));
+        memcpy(two.positions + 3 * m.vertex_count, m.positions, 3 * m.vertex_count * sizeof(double));
+        for (size_t i = 0; i < 3 * m.face_count; i++) {
+            two.triangles[i] = m.triangles[i];
+            two.triangles[i + 3 * m.face_count] = m.triangles[i] + (uint32_t)m.vertex_count;
+        }
+        srm_topo topo;
+        SRM_ASSERT_OK(srm_topo_build(&topo, two.triangles, two.face_count, two.vertex_count, NULL));
+        uint32_t seeds[4] = {0, 5, 9, 20};
+        srm_tiling t;
+        srm_chart_options_default(&o);
+        assert_int_equal(srm_chart_tile_seeded(&topo, two.positions, &o, seeds, 4, &t, NULL, &err), SRM_ERR_INVALID);
+        assert_non_null(strstr(err.message, "no initial seed"));
+        srm_topo_free(&topo);
+        srm_mesh_free(&two);
+    }
     /* a non-manifold input is refused with a message */
     m.triangles[3] = m.triangles[0];
     m.triangles[4] = m.triangles[1];

@@ -219,6 +219,16 @@ srm_status srm_base_build(const srm_mesh *mesh, const srm_topo *topo, const srm_
                           srm_error *err)
 {
     memset(b, 0, sizeof *b);
+    if (t->vertex_count != topo->vertex_count || t->tile_count == 0)
+        return srm_fail(err, SRM_ERR_INVALID, "srm_base_build: the tiling (%u vertices, %u tiles) does not fit the mesh (%u vertices)",
+                        t->vertex_count, t->tile_count, topo->vertex_count);
+    for (uint32_t v = 0; v < topo->vertex_count; v++)
+        if (topo->out[v] != SRM_NONE && t->label[v] >= t->tile_count)
+            return srm_fail(err, SRM_ERR_INVALID, "srm_base_build: vertex %u has no tile (label %u of %u tiles)", v,
+                            t->label[v], t->tile_count);
+    for (uint32_t T = 0; T < t->tile_count; T++)
+        if (t->seed[T] >= topo->vertex_count || t->label[t->seed[T]] != T)
+            return srm_fail(err, SRM_ERR_INVALID, "srm_base_build: the seed of tile %u is not in the tile", T);
     srm_tile_curves curves;
     memset(&curves, 0, sizeof curves);
     uint32_t *face_to_corner = srm_alloc_array((size_t)topo->face_count + 1, sizeof *face_to_corner);

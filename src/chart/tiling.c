@@ -139,12 +139,21 @@ static uint32_t total_failures(const srm_chart_check *k)
 
 /* One round: flood, trace, check; records the tiling when it passes; adds repair seeds and moves
  * the old ones. *done is set when nothing changed. */
+/* Explicit initial seeds may leave a connected component without a seed. */
+static uint32_t first_unlabelled(const driver *d)
+{
+    for (uint32_t v = 0; v < d->tiling.vertex_count; v++)
+        if (d->topo->out[v] != SRM_NONE && d->tiling.label[v] == SRM_NONE) return v;
+    return SRM_NONE;
+}
+
 static srm_status round_once(driver *d, const srm_chart_options *opt, uint32_t iteration,
                              srm_chart_stats *stats, bool *done, bool *stuck)
 {
     srm_tile_curves curves;
     srm_status st = reflood_and_index(d);
     if (st != SRM_OK) return st;
+    if (iteration == 1 && first_unlabelled(d) != SRM_NONE) return SRM_ERR_INVALID;
     st = srm_tile_curves_build(d->topo, d->p, d->tiling.label, d->tiling.tile_count, &curves);
     if (st != SRM_OK) return st;
     st = srm_chart_check_run(d->topo, &d->graph, d->p, &d->tiling, &curves, opt->normal_eps, d->total_area,
@@ -319,8 +328,12 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, 
     while (it < opt->max_iterations && !converged && !stuck) {
         it++;
         if ((st = round_once(&d, opt, it, stats, &converged, &stuck)) != SRM_OK) {
-            st = srm_fail(err, st, st == SRM_ERR_INTERNAL ? "internal error tracing the tile boundaries (iteration %u)"
-                                                            : "out of memory in chartification (iteration %u)", it);
+            if (st == SRM_ERR_INVALID)
+                st = srm_fail(err, st, "vertex %u is reached by no seed: its connected component has no initial seed",
+                              first_unlabelled(&d));
+            else
+                st = srm_fail(err, st, st == SRM_ERR_INTERNAL ? "internal error tracing the tile boundaries (iteration %u)"
+                                                                : "out of memory in chartification (iteration %u)", it);
             goto done;
         }
     }
