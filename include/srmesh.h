@@ -577,63 +577,6 @@ typedef struct srm_chart_stats {
 srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt, srm_mesh *base,
                         uint32_t *tile_of_vertex, srm_chart_stats *stats, srm_error *err);
 
-/* ---- Anisotropy: mean-curvature flow and exaggerated positions (paper §5, DESIGN §6) ---- */
-
-/* Implicit mean-curvature flow (Desbrun et al. 1999): each step solves (M - dt L) X' = M X
- * with the cotangent Laplacian L and the lumped mixed-Voronoi mass M of the current positions,
- * by a sparse Cholesky factorization (CHOLMOD: one symbolic analysis, one numeric factorization
- * per step). Time is measured on the mesh scaled to unit bounding-box diagonal, so results do
- * not depend on the mesh's size: a round sphere of normalized radius r has r(t)^2 = r^2 - 4t. */
-typedef struct srm_flow_options {
-    uint32_t steps;          /* implicit Euler steps of equal length time/steps; default 0 =
-                              * SRM_FLOW_DEFAULT_STEPS whatever the time (see flow.c: K steps
-                              * damp every curvature mode within ~0.18/K of the exact flow) */
-    double max_cot_weight;   /* a sliver (a corner with |cot| >= this, i.e. an angle below
-                              * ~0.006 or above ~179.994 degrees at the default, or a zero-length
-                              * side) has its cotangents clamped to [0, this]; default 1e4 */
-    int preserve_volume;     /* 1: after each step rescale a closed mesh about its centroid to
-                              * its initial enclosed volume (Desbrun et al. §5); ignored (and
-                              * reported) on meshes with boundary. Default 0 */
-    double time_scale;       /* srm_exaggerate only: X_a is the flow to time a * time_scale.
-                              * Default 1 (t = a, as in the paper and DESIGN §6) */
-} srm_flow_options;
-#define SRM_FLOW_DEFAULT_STEPS 20
-void srm_flow_options_default(srm_flow_options *opt);
-
-typedef struct srm_flow_report {
-    uint32_t steps;                /* steps completed (0 when nothing had to move) */
-    uint32_t steps_planned;        /* steps of the schedule */
-    double step_time;              /* dt of each step, normalized units */
-    double bbox_diagonal;          /* the scale the time was measured in */
-    size_t free_vertex_count;      /* vertices that moved: used and not on the boundary */
-    size_t fixed_vertex_count;     /* surface-boundary vertices: kept exactly in place */
-    size_t clamped_edge_count;     /* edges of slivers whose cotangents were clamped, in at
-                                    * least one step */
-    size_t clamped_edge_max;       /* largest number of clamped edges in one step */
-    int volume_preserved;          /* 1 when the volume rescaling was applied */
-    double seconds;                /* wall time of the whole flow */
-} srm_flow_report;
-
-/* Flows the mesh to `time` (normalized units, >= 0) and writes 3 * vertex_count doubles to
- * out_positions (which must not alias mesh->positions). Surface-boundary vertices are kept
- * fixed, so they stay exactly on the boundary curve; vertices used by no face keep their
- * positions. time 0 copies the positions exactly. Needs a manifold, consistently oriented
- * mesh (SRM_ERR_TOPOLOGY otherwise); SRM_ERR_NUMERIC when a factorization fails. */
-srm_status srm_mean_curvature_flow(const srm_mesh *mesh, double time,
-                                   const srm_flow_options *opt /*nullable*/,
-                                   double *out_positions, srm_flow_report *report /*nullable*/,
-                                   srm_error *err);
-
-/* Exaggerated positions X~ = (1 + a) X - a X_a (computed as X + a (X - X_a)), where X_a is the
- * mean-curvature flow of the mesh to time t = a * opt->time_scale (normalized units; opt as
- * above, NULL for the defaults). a = 0 copies the positions bit for bit without running the
- * flow. Use X~ for chartification and the MVP weights; resample from the original positions.
- * Note: on the unit-diagonal scale a round sphere collapses at t = 1/48 and thin parts (legs,
- * ears) much earlier, so with time_scale 1 only small a keep the smoothed shape meaningful. */
-srm_status srm_exaggerate(const srm_mesh *mesh, double a, const srm_flow_options *opt /*nullable*/,
-                          double *out_positions, srm_flow_report *report /*nullable*/,
-                          srm_error *err);
-
 /* SRM_SECTION_REMESH */
 
 /* ------------------------------------------------------------------------------------------ */

@@ -22,6 +22,10 @@ int cmd_render(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_quality(int argc, char **argv);
 int cmd_info(int argc, char **argv);
+int cmd_smooth(int argc, char **argv);
+int cmd_exaggerate(int argc, char **argv);
+int cmd_chartify(int argc, char **argv);
+int cmd_remesh(int argc, char **argv);
 /* CLI_COMMAND_DECLARATIONS */
 
 /* "srmesh CMD: message" on stderr. */

@@ -11,6 +11,10 @@ static const cli_command commands[] = {
     {"compare", "surface distance between two meshes (Metro-style)", cmd_compare},
     {"quality", "triangle roundness, area and valence statistics", cmd_quality},
     {"info", "counts, topology, orientation and validation findings of a mesh", cmd_info},
+    {"smooth", "implicit mean-curvature flow of a mesh (unit-diagonal time)", cmd_smooth},
+    {"exaggerate", "exaggerated mesh (1 + a) X - a X_a of the anisotropic extension", cmd_exaggerate},
+    {"chartify", "Voronoi tiles and the base mesh dual to them (paper §2)", cmd_chartify},
+    {"remesh", "turn a mesh into a semi-regular mesh (the whole pipeline)", cmd_remesh},
     /* CLI_COMMAND_TABLE */
 };
 static const size_t command_count = sizeof commands / sizeof commands[0];

@@ -1,0 +1,278 @@
+/* srm_remesh: the whole pipeline, read as the paper's overview (§1.1): chartification (§2),
+ * initial parameterization (§4.1), global optimization (§4.2–4.3), resampling (§3.4), with the
+ * anisotropic extension (§5) feeding exaggerated positions to the first three. Every stage is
+ * timed; every stage's scratch memory is freed here. */
+#include "srmesh.h"
+
+#include "base/base.h"
+#include "core/core.h"
+#include "core/topo.h"
+#include "param/param.h"
+#include "sample/refine.h"
+#include "sample/resample.h"
+
+#include <omp.h>
+#include <string.h>
+
+void srm_options_default(srm_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    srm_chart_options_default(&opt->chart);
+    srm_chart_params params;
+    srm_chart_params_default(&params);
+    opt->level = 4;
+    opt->h = params.h;
+    opt->delta0 = params.delta0;
+    opt->delta1 = params.delta1;
+    opt->passes = 1;
+    opt->aniso = 0.0;
+    opt->threads = 0;
+}
+
+void srm_result_free(srm_result *r)
+{
+    if (!r) return;
+    srm_mesh_free(&r->mesh);
+    srm_mesh_free(&r->base);
+    srm_free(r->tile_of_vertex);
+    srm_free(r);
+}
+
+/* Everything the stages hand to each other. */
+typedef struct pipeline {
+    const srm_mesh *in;
+    const srm_options *opt;
+    srm_topo topo;            /* input half-edges */
+    double *shape;            /* positions for chartification and MVP weights (exaggerated) */
+    srm_tiling tiling;
+    srm_base base;
+    srm_atlas atlas;
+    srm_mvp mvp;
+    srm_uv *uv;               /* the parameterization, per input vertex */
+    srm_refinement ref;
+    srm_chart_images charts;
+    srm_result *result;
+} pipeline;
+
+static void pipeline_free(pipeline *p)
+{
+    srm_chart_images_free(&p->charts);
+    srm_refine_free(&p->ref);
+    srm_free(p->uv);
+    srm_mvp_free(&p->mvp);
+    srm_atlas_free(&p->atlas);
+    srm_base_free(&p->base);
+    srm_tiling_free(&p->tiling);
+    if (p->shape != p->in->positions) srm_free(p->shape);
+    srm_topo_free(&p->topo);
+}
+
+static void progress(const pipeline *p, const char *stage, double fraction)
+{
+    if (p->opt->progress) p->opt->progress(stage, fraction, p->opt->progress_user);
+}
+
+static srm_status check_options(const srm_options *opt, srm_error *err)
+{
+    if (opt->level > SRM_MAX_LEVELS)
+        return srm_fail(err, SRM_ERR_INVALID, "level %u is above the maximum %d", opt->level, SRM_MAX_LEVELS);
+    if (!(opt->aniso >= 0.0) || opt->aniso > 100.0)
+        return srm_fail(err, SRM_ERR_INVALID, "anisotropy %g is out of range: it must lie in [0, 100]", opt->aniso);
+    if (opt->threads < 0)
+        return srm_fail(err, SRM_ERR_INVALID, "thread count %d is negative", opt->threads);
+    srm_chart_params params = {opt->h, opt->delta0, opt->delta1};
+    return srm_chart_params_check(&params, err);
+}
+
+static srm_status stage_input(pipeline *p, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    srm_mesh_report rep;
+    srm_status st = srm_mesh_analyze(p->in, &rep, err);
+    if (st != SRM_OK) return st;
+    s->input.vertices = rep.used_vertex_count;
+    s->input.faces = rep.face_count;
+    s->input.components = rep.component_count;
+    s->input.boundary_loops = rep.boundary_loop_count;
+    s->input.genus = rep.genus_defined ? rep.genus : -1;
+    s->input.euler = rep.euler;
+    s->input.bbox_diagonal = rep.bbox_diagonal;
+    srm_mesh_report_free(&rep);
+    srm_error sub;
+    srm_error_clear(&sub);
+    st = srm_topo_build(&p->topo, p->in->triangles, p->in->face_count, p->in->vertex_count, &sub);
+    if (st != SRM_OK)
+        return srm_fail(err, st, "cannot remesh: the input must be a manifold, consistently oriented "
+                        "triangle mesh (srmesh info lists its defects): %s", sub.message);
+    if (p->opt->aniso == 0.0) {
+        p->shape = p->in->positions;
+        return SRM_OK;
+    }
+    p->shape = srm_alloc_array(p->in->vertex_count, 3 * sizeof(double));
+    if (!p->shape) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the exaggerated mesh");
+    return srm_exaggerate(p->in, p->opt->aniso, NULL, p->shape, NULL, err);
+}
+
+static srm_status stage_chartify(pipeline *p, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    double t0 = srm_now();
+    progress(p, "chartify", 0.0);
+    srm_status st = srm_chart_tile(&p->topo, p->shape, &p->opt->chart, &p->tiling, &s->chart, err);
+    if (st == SRM_OK) st = srm_base_build(p->in, &p->topo, &p->tiling, &p->base, err);
+    if (st != SRM_OK) return st;
+    s->base.vertices = p->base.topo.vertex_count;
+    s->base.edges = p->base.topo.edge_count;
+    s->base.faces = p->base.topo.face_count;
+    s->chart.base_vertices = s->base.vertices;
+    s->chart.base_edges = s->base.edges;
+    s->chart.base_faces = s->base.faces;
+    s->chart.base_boundary_loops = p->base.boundary_loop_count;
+    s->chart.euler = p->base.euler;
+    s->seconds.chartify = s->chart.seconds = srm_now() - t0;
+    progress(p, "chartify", 1.0);
+    return SRM_OK;
+}
+
+static srm_status stage_parameterize(pipeline *p, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    double t0 = srm_now();
+    progress(p, "param_init", 0.0);
+    srm_chart_params params = {p->opt->h, p->opt->delta0, p->opt->delta1};
+    srm_status st = srm_atlas_build(&p->atlas, &p->base.topo, &params, err);
+    if (st == SRM_OK) st = srm_mvp_build(&p->mvp, &p->topo, p->shape, err);
+    if (st != SRM_OK) return st;
+    p->uv = srm_alloc_array(p->in->vertex_count, sizeof *p->uv);
+    if (!p->uv) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the parameterization");
+    srm_param_init_stats is;
+    st = srm_param_init(&p->topo, p->shape, &p->mvp, &p->tiling, &p->base, &p->atlas, p->uv, &is, err);
+    if (st != SRM_OK) return st;
+    s->seconds.param_init = srm_now() - t0;
+    progress(p, "param_init", 1.0);
+
+    t0 = srm_now();
+    progress(p, "optimize", 0.0);
+    srm_optimize_stats os;
+    st = srm_param_optimize(&p->topo, &p->mvp, &p->atlas, p->uv, p->opt->passes, p->opt->threads,
+                            &os, err);
+    if (st != SRM_OK) return st;
+    s->param.energy_initial = os.energy_initial;
+    s->param.energy_final = os.energy_final;
+    s->param.rejected_regions = os.rejected_regions;
+    srm_flip_count flips;
+    srm_param_count_flips(&p->topo, &p->atlas, p->uv, NULL, &flips, NULL, NULL);
+    s->param.flipped_triangles = (uint32_t)flips.flipped;
+    s->param.degenerate_triangles = (uint32_t)flips.degenerate;
+    s->seconds.optimize = srm_now() - t0;
+    progress(p, "optimize", 1.0);
+    return SRM_OK;
+}
+
+static srm_status stage_resample(pipeline *p, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    srm_result *r = p->result;
+    double t0 = srm_now();
+    progress(p, "resample", 0.0);
+    srm_status st = srm_refine_build(&p->ref, &p->base.topo, p->opt->level, err);
+    if (st == SRM_OK) st = srm_chart_images_build(&p->charts, &p->topo, &p->atlas, p->uv, err);
+    if (st == SRM_OK)
+        st = srm_mesh_init(&r->mesh, p->ref.vertex_count, srm_refine_face_count(&p->ref, p->opt->level));
+    if (st != SRM_OK) return st == SRM_ERR_NOMEM ? srm_fail(err, st, "out of memory for the output mesh") : st;
+    srm_refine_faces(&p->ref, p->opt->level, r->mesh.triangles);
+    srm_resample_stats rs;
+    st = srm_resample(&p->charts, &p->atlas, p->in->positions, p->in->triangles, &p->ref,
+                      r->mesh.positions, &rs, err);
+    if (st != SRM_OK) return st;
+    r->level = p->opt->level;
+    memcpy(r->level_vertex_count, p->ref.level_vertex_count, sizeof r->level_vertex_count);
+    s->param.uncovered_samples = rs.uncovered_samples;
+    s->output.level = r->level;
+    s->output.vertices = (uint32_t)r->mesh.vertex_count;
+    s->output.faces = (uint32_t)r->mesh.face_count;
+    s->seconds.resample = srm_now() - t0;
+    progress(p, "resample", 1.0);
+    return SRM_OK;
+}
+
+/* Vertices whose valence is not the regular one (6 inside, 4 on the boundary). */
+static srm_status count_irregular(const srm_mesh *m, uint32_t *count, srm_error *err)
+{
+    srm_topo t;
+    srm_status st = srm_topo_build(&t, m->triangles, m->face_count, m->vertex_count, err);
+    if (st != SRM_OK) return srm_fail(err, SRM_ERR_INTERNAL, "the output mesh is not manifold: %s", err ? err->message : "");
+    uint32_t n = 0;
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        n += srm_topo_valence(&t, v) != (srm_topo_is_boundary_vertex(&t, v) ? 4u : 6u);
+    srm_topo_free(&t);
+    *count = n;
+    return SRM_OK;
+}
+
+static srm_status finish(pipeline *p, srm_error *err)
+{
+    srm_result *r = p->result;
+    srm_status st = srm_mesh_copy(&r->base, &p->base.mesh);
+    r->tile_of_vertex = srm_alloc_array(p->in->vertex_count, sizeof *r->tile_of_vertex);
+    if (st != SRM_OK || !r->tile_of_vertex) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the result");
+    memcpy(r->tile_of_vertex, p->tiling.label, p->in->vertex_count * sizeof *r->tile_of_vertex);
+    return count_irregular(&r->mesh, &r->stats.output.irregular_vertices, err);
+}
+
+srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result **out, srm_error *err)
+{
+    double t0 = srm_now();
+    srm_options opt;
+    if (opt_in)
+        opt = *opt_in;
+    else
+        srm_options_default(&opt);
+    if (!in || !out) return srm_fail(err, SRM_ERR_INVALID, "srm_remesh: mesh and result must not be NULL");
+    *out = NULL;
+    srm_status st = check_options(&opt, err);
+    if (st != SRM_OK) return st;
+    pipeline p;
+    memset(&p, 0, sizeof p);
+    p.in = in;
+    p.opt = &opt;
+    p.result = srm_calloc(1, sizeof *p.result);
+    if (!p.result) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
+    int saved_threads = omp_get_max_threads();
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    st = stage_input(&p, err);
+    if (st == SRM_OK) st = stage_chartify(&p, err);
+    if (st == SRM_OK) st = stage_parameterize(&p, err);
+    if (st == SRM_OK) st = stage_resample(&p, err);
+    if (st == SRM_OK) st = finish(&p, err);
+    if (opt.threads > 0) omp_set_num_threads(saved_threads);
+    pipeline_free(&p);
+    if (st != SRM_OK) {
+        srm_result_free(p.result);
+        return st;
+    }
+    p.result->stats.seconds.total = srm_now() - t0;
+    *out = p.result;
+    return SRM_OK;
+}
+
+/* Face i of level l covers the leaves [i 4^d, (i+1) 4^d) of level L = l + d; following child 0
+ * (1, 2) of the recursive split d times reaches the leaf holding its corner 0 (1, 2) at the same
+ * position (refine.h). */
+srm_status srm_result_level(const srm_result *r, uint32_t level, srm_mesh *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!r || level > r->level) return SRM_ERR_INVALID;
+    const uint32_t d = r->level - level;
+    const size_t block = (size_t)1 << (2 * d), faces = r->mesh.face_count / block;
+    size_t offset[3] = {0, 0, 0};
+    for (uint32_t k = 0; k < d; k++)
+        for (size_t c = 1; c < 3; c++) offset[c] += c << (2 * k);
+    srm_status st = srm_mesh_init(out, r->level_vertex_count[level], faces);
+    if (st != SRM_OK) return st;
+    memcpy(out->positions, r->mesh.positions, out->vertex_count * 3 * sizeof(double));
+    for (size_t f = 0; f < faces; f++)
+        for (size_t c = 0; c < 3; c++)
+            out->triangles[3 * f + c] = r->mesh.triangles[3 * (f * block + offset[c]) + c];
+    return SRM_OK;
+}

@@ -1,0 +1,337 @@
+/* srmesh remesh IN -o OUT [options]: the whole remesher (srm_remesh) with its outputs: the
+ * finest level, optionally every level, the base mesh, the tiles and a statistics JSON. */
+#include "cli.h"
+
+#include "core/atomic.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+
+static const char *const CMD = "remesh";
+
+typedef struct remesh_args {
+    const char *input, *output, *save_base, *save_tiles, *stats;
+    bool all_levels, quiet, json;
+    srm_options opt;
+} remesh_args;
+
+static void usage(FILE *f)
+{
+    srm_options d;
+    srm_options_default(&d);
+    fprintf(f,
+            "usage: srmesh remesh IN -o OUT [options]\n\n"
+            "Turns the triangle mesh IN (a file or a built-in '@model') into a semi-regular mesh:\n"
+            "a base mesh of about --base vertices refined 1-to-4 --level times, every vertex but\n"
+            "the base vertices of valence 6. The mesh is cleaned first (unreferenced vertices and\n"
+            "duplicate faces dropped, a closed mesh wound inward flipped). OUT holds level L with\n"
+            "its vertices in hierarchical order: level l is the first V_l vertices (see README).\n\n"
+            "options:\n"
+            "  -o, --output FILE      the finest level (.obj .off .ply .stl) (required)\n"
+            "  --base N               initial number of base vertices (default %u)\n"
+            "  --level L              refinement level, 0..%d (default %u)\n"
+            "  --h H                  chart shape near base vertices, 0 (polar map) .. 1 (default %g)\n"
+            "  --delta0 D             blending weight is 1 up to this base distance (default %g)\n"
+            "  --delta1 D             blending weight is 0 beyond this base distance (default %g)\n"
+            "  --normal-eps E         normal-error threshold of a tile, 0 = off (default %g)\n"
+            "  --passes P             global optimization passes, 0 = none (default %u)\n"
+            "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
+            "  --seed S               random seed of the chartification (default %llu)\n"
+            "  --threads T            worker threads, 0 = all cores (default %d)\n"
+            "  --all-levels           also write level l as OUT-NAME.l.EXT for l = 0..L\n"
+            "  --save-base FILE       write the base mesh (vertices at the tile seeds)\n"
+            "  --save-tiles FILE.ply  write the input with one colour per tile\n"
+            "  --stats FILE.json      write the statistics as JSON\n"
+            "  --json                 print the statistics as JSON on stdout\n"
+            "  -q, --quiet            no progress display, no warnings\n"
+            "  -h, --help             this help\n\n"
+            "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
+            d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1,
+            d.chart.normal_eps, d.passes, d.aniso, (unsigned long long)d.chart.seed, d.threads);
+}
+
+/* Value of option argv[*i] (advancing *i); NULL and a usage error when it is missing. */
+static const char *option_value(int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        cli_usage_error(CMD, "%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+static int parse_number(const char *name, const char *text, double min, double max, double *out)
+{
+    if (!cli_parse_double(text, out) || *out < min || *out > max)
+        return cli_usage_error(CMD, "%s: '%s' is not a number in [%g, %g]", name, text, min, max);
+    return 0;
+}
+
+static int parse_count(const char *name, const char *text, long min, long max, long *out)
+{
+    if (!cli_parse_long(text, min, max, out))
+        return cli_usage_error(CMD, "%s: '%s' is not an integer in [%ld, %ld]", name, text, min, max);
+    return 0;
+}
+
+static int parse_option(remesh_args *a, int argc, char **argv, int *i)
+{
+    const char *name = argv[*i];
+    const char **path = !strcmp(name, "-o") || !strcmp(name, "--output") ? &a->output
+                        : !strcmp(name, "--save-base")                    ? &a->save_base
+                        : !strcmp(name, "--save-tiles")                   ? &a->save_tiles
+                        : !strcmp(name, "--stats")                        ? &a->stats
+                                                                          : NULL;
+    struct { const char *name; double min, max, *dst; } reals[] = {
+        {"--h", 0, 1, &a->opt.h},
+        {"--delta0", 0, 1, &a->opt.delta0},
+        {"--delta1", 0, 1, &a->opt.delta1},
+        {"--normal-eps", 0, 1e6, &a->opt.chart.normal_eps},
+        {"--aniso", 0, 100, &a->opt.aniso},
+    };
+    const char *v;
+    long n;
+    if (path) {
+        if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
+        *path = v;
+        return 0;
+    }
+    for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
+        if (!strcmp(name, reals[k].name)) {
+            if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
+            return parse_number(name, v, reals[k].min, reals[k].max, reals[k].dst);
+        }
+    if (!strcmp(name, "--base") || !strcmp(name, "--level") || !strcmp(name, "--passes") ||
+        !strcmp(name, "--seed") || !strcmp(name, "--threads")) {
+        if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
+        long max = !strcmp(name, "--level") ? SRM_MAX_LEVELS : !strcmp(name, "--threads") ? 1024
+                   : !strcmp(name, "--passes") ? 100 : 0x7fffffffL;
+        long min = !strcmp(name, "--base") ? 1 : 0;
+        if (parse_count(name, v, min, max, &n)) return EXIT_USAGE;
+        if (!strcmp(name, "--base")) a->opt.chart.base_vertices = (uint32_t)n;
+        if (!strcmp(name, "--level")) a->opt.level = (uint32_t)n;
+        if (!strcmp(name, "--passes")) a->opt.passes = (uint32_t)n;
+        if (!strcmp(name, "--seed")) a->opt.chart.seed = (uint64_t)n;
+        if (!strcmp(name, "--threads")) a->opt.threads = (int)n;
+        return 0;
+    }
+    if (!strcmp(name, "--all-levels")) a->all_levels = true;
+    else if (!strcmp(name, "--json")) a->json = true;
+    else if (!strcmp(name, "--quiet") || !strcmp(name, "-q")) a->quiet = true;
+    else return cli_usage_error(CMD, "unknown option '%s'", name);
+    return 0;
+}
+
+/* 0 to go on, -1 after --help, EXIT_USAGE on a usage error. */
+static int parse_args(int argc, char **argv, remesh_args *a)
+{
+    memset(a, 0, sizeof *a);
+    srm_options_default(&a->opt);
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            usage(stdout);
+            return -1;
+        }
+        if (argv[i][0] == '-' && argv[i][1]) {
+            int r = parse_option(a, argc, argv, &i);
+            if (r) return r;
+        } else if (!a->input) {
+            a->input = argv[i];
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", argv[i]);
+        }
+    }
+    if (!a->input) return cli_usage_error(CMD, "no input mesh given");
+    if (!a->output) return cli_usage_error(CMD, "no output file given (-o OUT)");
+    if (!(a->opt.delta0 < a->opt.delta1))
+        return cli_usage_error(CMD, "--delta0 (%g) must be smaller than --delta1 (%g)", a->opt.delta0, a->opt.delta1);
+    return 0;
+}
+
+static void show_progress(const char *stage, double fraction, void *user)
+{
+    (void)user;
+    fprintf(stderr, "\rsrmesh remesh: %-10s %3.0f%%", stage, 100.0 * fraction);
+    if (fraction >= 1.0) fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static double peak_rss_mb(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? (double)ru.ru_maxrss / 1024.0 : 0.0;
+}
+
+static void json_real(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.9g", x);
+    else
+        fputs("null", f);
+}
+
+static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_stats *s,
+                             double read_s, double write_s, double total_s)
+{
+    fprintf(f, "{\n  \"input\": {\"file\": ");
+    cli_json_string(f, a->input);
+    fprintf(f, ", \"vertices\": %zu, \"faces\": %zu, \"components\": %zu, \"genus\": ",
+            s->input.vertices, s->input.faces, s->input.components);
+    if (s->input.genus >= 0) fprintf(f, "%ld", s->input.genus);
+    else fputs("null", f);
+    fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"bbox_diagonal\": ", s->input.euler,
+            s->input.boundary_loops);
+    json_real(f, s->input.bbox_diagonal);
+    fprintf(f, "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
+               "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"aniso\": %g, \"seed\": %llu},\n",
+            a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
+            a->opt.chart.normal_eps, a->opt.passes, a->opt.aniso, (unsigned long long)a->opt.chart.seed);
+    fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
+            s->base.edges, s->base.faces);
+    fprintf(f, "  \"chart\": {\"iterations\": %u, \"converged\": %s, \"seeds_added\": {",
+            s->chart.iterations, s->chart.converged ? "true" : "false");
+    for (int c = 0; c < SRM_CHART_CONDITIONS; c++)
+        fprintf(f, "%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
+                s->chart.seeds_added[c]);
+    fprintf(f, "}},\n  \"output\": {\"level\": %u, \"vertices\": %u, \"faces\": %u, "
+               "\"irregular_vertices\": %u},\n",
+            s->output.level, s->output.vertices, s->output.faces, s->output.irregular_vertices);
+    fprintf(f, "  \"param\": {\"energy_initial\": ");
+    json_real(f, s->param.energy_initial);
+    fprintf(f, ", \"energy_final\": ");
+    json_real(f, s->param.energy_final);
+    fprintf(f, ", \"flipped_triangles\": %u, \"degenerate_triangles\": %u, \"uncovered_samples\": %u, "
+               "\"rejected_regions\": %u},\n",
+            s->param.flipped_triangles, s->param.degenerate_triangles, s->param.uncovered_samples,
+            s->param.rejected_regions);
+    fprintf(f, "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
+               "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f},\n",
+            read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
+            s->seconds.resample, write_s, total_s);
+    fprintf(f, "  \"peak_rss_mb\": %.1f\n}\n", peak_rss_mb());
+}
+
+/* OUT.EXT → OUT.l.EXT (or OUT.l when there is no extension). */
+static void level_path(const char *out, uint32_t level, char *buf, size_t size)
+{
+    const char *dot = strrchr(out, '.'), *slash = strrchr(out, '/');
+    if (!dot || (slash && dot < slash)) {
+        snprintf(buf, size, "%s.%u", out, level);
+        return;
+    }
+    snprintf(buf, size, "%.*s.%u%s", (int)(dot - out), out, level, dot);
+}
+
+static srm_status write_levels(const remesh_args *a, const srm_result *r, srm_error *err)
+{
+    srm_status st = srm_write_mesh(a->output, &r->mesh, NULL, err);
+    for (uint32_t l = 0; st == SRM_OK && a->all_levels && l <= r->level; l++) {
+        char path[4096];
+        srm_mesh m;
+        level_path(a->output, l, path, sizeof path);
+        st = srm_result_level(r, l, &m);
+        if (st == SRM_OK) st = srm_write_mesh(path, &m, NULL, err);
+        srm_mesh_free(&m);
+    }
+    return st;
+}
+
+/* Deterministic, well separated tile colours (golden-ratio hue walk). */
+static void tile_color(uint32_t tile, uint8_t rgb[3])
+{
+    double h = fmod(0.61803398875 * (double)tile, 1.0) * 6.0, s = 0.65, v = 0.95 - 0.25 * (tile % 3) / 2.0;
+    int i = (int)h;
+    double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    double c[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+    for (int k = 0; k < 3; k++) rgb[k] = (uint8_t)lround(255.0 * c[i % 6][k]);
+}
+
+static srm_status write_tiles(const char *path, const srm_mesh *in, const srm_result *r, srm_error *err)
+{
+    srm_mesh m = *in;
+    m.texcoords = NULL;
+    m.colors = malloc(3 * in->vertex_count + 1);
+    if (!m.colors) return SRM_ERR_NOMEM;
+    for (size_t v = 0; v < in->vertex_count; v++) {
+        uint8_t c[3] = {128, 128, 128};
+        if (r->tile_of_vertex[v] != UINT32_MAX) tile_color(r->tile_of_vertex[v], c);
+        memcpy(m.colors + 3 * v, c, 3);
+    }
+    srm_status st = srm_write_mesh(path, &m, NULL, err);
+    free(m.colors);
+    return st;
+}
+
+static srm_status write_stats_file(const remesh_args *a, const srm_remesh_stats *s, double read_s,
+                                   double write_s, double total_s, srm_error *err)
+{
+    srm_atomic_file af;
+    srm_status st = srm_atomic_begin(&af, a->stats, err);
+    if (st != SRM_OK) return st;
+    write_stats_json(af.fp, a, s, read_s, write_s, total_s);
+    return srm_atomic_commit(&af, err);
+}
+
+static int load_input(const remesh_args *a, srm_mesh *mesh)
+{
+    srm_error err;
+    srm_error_clear(&err);
+    srm_status st = srm_load_mesh(a->input, mesh, NULL, &err);
+    if (st != SRM_OK) {
+        cli_report(CMD, st, &err);
+        return EXIT_FAILURE_INPUT;
+    }
+    srm_clean_report cr;
+    st = srm_mesh_clean(mesh, NULL, &cr, &err);
+    if (st != SRM_OK) {
+        cli_report(CMD, st, &err);
+        srm_mesh_free(mesh);
+        return EXIT_FAILURE_INPUT;
+    }
+    if (!a->quiet) {
+        if (cr.removed_unreferenced_vertices)
+            cli_error(CMD, "warning: %s: dropped %zu vertices no face uses", a->input, cr.removed_unreferenced_vertices);
+        if (cr.removed_duplicate_faces)
+            cli_error(CMD, "warning: %s: dropped %zu duplicate faces", a->input, cr.removed_duplicate_faces);
+        if (cr.flipped)
+            cli_error(CMD, "warning: %s: the closed mesh faced inward; its faces were flipped", a->input);
+    }
+    return 0;
+}
+
+int cmd_remesh(int argc, char **argv)
+{
+    remesh_args a;
+    int r = parse_args(argc, argv, &a);
+    if (r) return r < 0 ? EXIT_OK : r;
+    if (!a.quiet && cli_stderr_is_tty()) a.opt.progress = show_progress;
+    double t0 = srm_now();
+    srm_mesh mesh;
+    if ((r = load_input(&a, &mesh))) return r;
+    double read_s = srm_now() - t0;
+    srm_result *res = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    srm_status st = srm_remesh(&mesh, &a.opt, &res, &err);
+    if (st != SRM_OK) {
+        cli_error(CMD, "%s: %s", a.input, err.message[0] ? err.message : srm_status_str(st));
+        srm_mesh_free(&mesh);
+        return EXIT_FAILURE_INPUT;
+    }
+    double t1 = srm_now();
+    st = write_levels(&a, res, &err);
+    if (st == SRM_OK && a.save_base) st = srm_write_mesh(a.save_base, &res->base, NULL, &err);
+    if (st == SRM_OK && a.save_tiles) st = write_tiles(a.save_tiles, &mesh, res, &err);
+    double write_s = srm_now() - t1, total_s = srm_now() - t0;
+    if (st == SRM_OK && a.stats) st = write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err);
+    if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
+    if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
+        cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
+                  res->stats.param.uncovered_samples);
+    if (st != SRM_OK) cli_report(CMD, st, &err);
+    srm_result_free(res);
+    srm_mesh_free(&mesh);
+    return st == SRM_OK ? EXIT_OK : EXIT_FAILURE_INPUT;
+}
