@@ -1,9 +1,9 @@
 /* Exaggerated positions for the anisotropic extension (paper §5, DESIGN §6):
- * X~ = (1 + a) X - a X_a, where X_a is the mean-curvature flow (flow.c) to time t = a on the
- * mesh scaled to unit bounding-box diagonal. Extrapolating from the smoothed surface through the
- * original one enlarges the high-curvature features, so that chartification (edge lengths,
- * normals) and the MVP weights of the parameterization see them stretched; resampling still
- * uses the original X.
+ * X~ = (1 + a) X - a X_a, where X_a is the mean-curvature flow (flow.c) to time t = a (times
+ * opt->time_scale, default 1) on the mesh scaled to unit bounding-box diagonal. Extrapolating
+ * from the smoothed surface through the original one enlarges the high-curvature features, so
+ * that chartification (edge lengths, normals) and the MVP weights of the parameterization see
+ * them stretched; resampling still uses the original X.
  *
  * It is computed as X + a (X - X_a): where X_a == X (fixed boundary and unused vertices) the
  * result is X bit for bit, and a = 0 copies X without running the flow, so that the anisotropic
@@ -31,6 +31,8 @@ srm_status srm_exaggerate(const srm_mesh *mesh, double a, const srm_flow_options
     srm_flow_options defaults;
     srm_flow_options_default(&defaults);
     if (!opt) opt = &defaults;
+    if (!(opt->time_scale > 0) || !isfinite(opt->time_scale))
+        return srm_fail(err, SRM_ERR_INVALID, "exaggeration: time_scale %g is not a finite number > 0", opt->time_scale);
     double time = a * opt->time_scale;
     if (!isfinite(time))
         return srm_fail(err, SRM_ERR_INVALID, "exaggeration: flow time %g * %g is not finite", a, opt->time_scale);
