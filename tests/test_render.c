@@ -160,19 +160,22 @@ static void test_views_of_cube_are_squares(void **state)
     srm_mesh_free(&m);
 }
 
-/* A red triangle at z = 1 in front of a larger blue one at z = 0, in either face order. */
+/* A red triangle at z = 1 in front of a larger blue one at z = 0, in either face order, also
+ * far from the origin (where float depths relative to the origin could not tell them apart). */
 static void test_hidden_triangle(void **state)
 {
     (void)state;
-    for (int order = 0; order < 2; order++) {
+    for (int order = 0; order < 4; order++) {
         srm_mesh m = {0};
         SRM_ASSERT_OK(srm_mesh_init(&m, 6, 2));
         const double p[6][3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0},
                                 {-0.3, -0.3, 1}, {0.3, -0.3, 1}, {0, 0.3, 1}};
         memcpy(m.positions, p, sizeof p);
+        if (order >= 2)
+            for (int i = 0; i < 18; i++) m.positions[i] += 1e8; /* float spacing 8 there */
         uint32_t back[3] = {0, 1, 2}, front[3] = {3, 4, 5};
-        memcpy(m.triangles + (order ? 3 : 0), back, sizeof back);
-        memcpy(m.triangles + (order ? 0 : 3), front, sizeof front);
+        memcpy(m.triangles + (order % 2 ? 3 : 0), back, sizeof back);
+        memcpy(m.triangles + (order % 2 ? 0 : 3), front, sizeof front);
         set_colors(&m, 0, 0, 255);
         for (int v = 3; v < 6; v++) m.colors[3 * v] = 255, m.colors[3 * v + 2] = 0;
         srm_render_options o;

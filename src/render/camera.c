@@ -53,15 +53,18 @@ void srm_view_setup(srm_view *view, double azimuth, double elevation, const srm_
     /* the bounding box of the projected surface (corners of faces only: stray unreferenced
      * vertices do not shrink the picture) */
     double rmin = INFINITY, rmax = -INFINITY, umin = INFINITY, umax = -INFINITY;
+    double dmin = INFINITY, dmax = -INFINITY;
     for (size_t i = 0; i < 3 * mesh->face_count; i++) {
         const double *p = mesh->positions + 3 * (size_t)mesh->triangles[i];
-        double r = dot3(p, view->right), u = dot3(p, view->up);
+        double r = dot3(p, view->right), u = dot3(p, view->up), d = dot3(p, view->dir);
         rmin = fmin(rmin, r);
         rmax = fmax(rmax, r);
         umin = fmin(umin, u);
         umax = fmax(umax, u);
+        dmin = fmin(dmin, d);
+        dmax = fmax(dmax, d);
     }
-    if (!(rmin <= rmax)) rmin = rmax = umin = umax = 0; /* no faces */
+    if (!(rmin <= rmax)) rmin = rmax = umin = umax = dmin = dmax = 0; /* no faces */
     double extent_r = rmax - rmin, extent_u = umax - umin;
     double sx = extent_r > 0 ? width / extent_r : INFINITY;
     double sy = extent_u > 0 ? height / extent_u : INFINITY;
@@ -70,6 +73,7 @@ void srm_view_setup(srm_view *view, double azimuth, double elevation, const srm_
     view->scale = SRM_RENDER_FILL * s;
     view->center_r = 0.5 * (rmin + rmax);
     view->center_u = 0.5 * (umin + umax);
+    view->center_d = 0.5 * (dmin + dmax);
     view->half_w = 0.5 * width;
     view->half_h = 0.5 * height;
 }
@@ -78,5 +82,5 @@ void srm_view_project(const srm_view *view, const double p[3], double out[3])
 {
     out[0] = view->half_w + view->scale * (dot3(p, view->right) - view->center_r);
     out[1] = view->half_h - view->scale * (dot3(p, view->up) - view->center_u);
-    out[2] = dot3(p, view->dir);
+    out[2] = dot3(p, view->dir) - view->center_d;
 }

@@ -5,6 +5,17 @@
 
 #include <math.h>
 
+/* min/max of finite values, inlined (fmin/fmax are library calls that handle NaN) */
+static inline double min2(double a, double b)
+{
+    return a < b ? a : b;
+}
+
+static inline double max2(double a, double b)
+{
+    return a > b ? a : b;
+}
+
 srm_status srm_samples_init(srm_samples *s, int width, int height, srm_error *err)
 {
     size_t n = (size_t)width * (size_t)height;
@@ -64,9 +75,9 @@ static void raster_face(srm_samples *s, const double *a, const double *b, const 
         area = -area;
     }
     int x0, x1, y0, y1;
-    if (!span(fmin(a[0], fmin(b[0], c[0])), fmax(a[0], fmax(b[0], c[0])), s->width, &x0, &x1))
+    if (!span(min2(a[0], min2(b[0], c[0])), max2(a[0], max2(b[0], c[0])), s->width, &x0, &x1))
         return;
-    if (!span(fmax(fmin(a[1], fmin(b[1], c[1])), row0), fmin(fmax(a[1], fmax(b[1], c[1])), row1),
+    if (!span(max2(min2(a[1], min2(b[1], c[1])), row0), min2(max2(a[1], max2(b[1], c[1])), row1),
               s->height, &y0, &y1))
         return;
     if (y0 < row0) y0 = row0;
@@ -97,7 +108,7 @@ void srm_raster_faces(srm_samples *s, const double *screen, const uint32_t *tria
         const double *a = screen + 3 * (size_t)t[0], *b = screen + 3 * (size_t)t[1];
         const double *c = screen + 3 * (size_t)t[2];
         /* cheap reject of faces outside the band before the full setup */
-        double ymin = fmin(a[1], fmin(b[1], c[1])), ymax = fmax(a[1], fmax(b[1], c[1]));
+        double ymin = min2(a[1], min2(b[1], c[1])), ymax = max2(a[1], max2(b[1], c[1]));
         if (ymax < row0 || ymin > row1) continue;
         raster_face(s, a, b, c, (uint32_t)f, row0, row1);
     }
@@ -111,56 +122,58 @@ typedef struct edge_job {
     int row0, row1;
 } edge_job;
 
-static void mark_sample(const edge_job *job, int x, int y, const double *p, const double *q,
-                        double len2)
+/* A segment prepared for the per-sample distance test. */
+typedef struct segment {
+    double px, py, pz, dx, dy, dz, inv_len2, hw2;
+} segment;
+
+static void mark_sample(const edge_job *job, const segment *g, int x, int y)
 {
-    double px = x + 0.5 - p[0], py = y + 0.5 - p[1];
-    double dx = q[0] - p[0], dy = q[1] - p[1];
-    double t = len2 > 0 ? (px * dx + py * dy) / len2 : 0;
+    double px = x + 0.5 - g->px, py = y + 0.5 - g->py;
+    double t = (px * g->dx + py * g->dy) * g->inv_len2;
     t = t < 0 ? 0 : t > 1 ? 1 : t;
-    double ex = px - t * dx, ey = py - t * dy;
-    if (ex * ex + ey * ey > job->half_width * job->half_width) return;
+    double ex = px - t * g->dx, ey = py - t * g->dy;
+    if (ex * ex + ey * ey > g->hw2) return;
     size_t i = (size_t)y * (size_t)job->s->width + (size_t)x;
-    double z = p[2] + t * (q[2] - p[2]);
     uint32_t f = job->s->face[i];
     if (f == SRM_NONE || (job->face != SRM_NONE && f == job->face) ||
-        z + job->bias >= job->s->depth[i])
+        g->pz + t * g->dz + job->bias >= job->s->depth[i])
         job->s->wire[i] = job->mark;
 }
 
 /* Visits, column by column along the segment's major axis, the samples that can lie within
- * half_width of it: the capsule's cross-section is at most half_width * (len/|major| + 1). */
+ * half_width of it: within half_width * len/|major| (the strip around the line, cut by the
+ * column) of the line's point in that column, clamped to the segment (the end caps). */
 static void raster_segment(const edge_job *job, const double *p, const double *q)
 {
     double dx = q[0] - p[0], dy = q[1] - p[1], len2 = dx * dx + dy * dy, hw = job->half_width;
+    segment g = {p[0], p[1], p[2], dx, dy, q[2] - p[2], len2 > 0 ? 1.0 / len2 : 0, hw * hw};
     int along_x = fabs(dx) >= fabs(dy);
-    double major = along_x ? dx : dy;
+    double major = along_x ? dx : dy, major_p = along_x ? p[0] : p[1];
+    double major_q = along_x ? q[0] : q[1];
     int first, last;
-    int limit = along_x ? job->s->width : job->row1;
-    double lo = fmin(along_x ? p[0] : p[1], along_x ? q[0] : q[1]) - hw;
-    double hi = fmax(along_x ? p[0] : p[1], along_x ? q[0] : q[1]) + hw;
-    if (!along_x) lo = fmax(lo, job->row0);
-    if (!span(lo, hi, limit, &first, &last)) return;
-    double len = sqrt(len2);
-    double reach = fabs(major) > 0 ? hw * (len / fabs(major) + 1.0) + 1.0 : hw + 1.0;
+    double lo = min2(major_p, major_q) - hw, hi = max2(major_p, major_q) + hw;
+    if (!along_x) {
+        lo = max2(lo, job->row0);
+        hi = min2(hi, job->row1);
+    }
+    if (!span(lo, hi, along_x ? job->s->width : job->row1, &first, &last)) return;
+    double reach = (major != 0 ? hw * sqrt(len2) / fabs(major) : hw) * (1 + 1e-9) + 1e-9;
+    double inv_major = major != 0 ? 1.0 / major : 0;
     for (int i = first; i <= last; i++) {
-        double c = i + 0.5;
-        double t = fabs(major) > 0 ? (c - (along_x ? p[0] : p[1])) / major : 0;
+        double t = (i + 0.5 - major_p) * inv_major;
         t = t < 0 ? 0 : t > 1 ? 1 : t;
         double m = along_x ? p[1] + t * dy : p[0] + t * dx;
-        int j0, j1;
         double mlo = m - reach, mhi = m + reach;
+        int j0, j1;
         if (along_x) {
-            mlo = fmax(mlo, job->row0);
-            mhi = fmin(mhi, job->row1);
-        }
-        if (!span(mlo, mhi, along_x ? job->row1 : job->s->width, &j0, &j1)) continue;
-        for (int j = j0; j <= j1; j++) {
-            if (along_x) {
-                if (j >= job->row0) mark_sample(job, i, j, p, q, len2);
-            } else {
-                mark_sample(job, j, i, p, q, len2);
-            }
+            mlo = max2(mlo, job->row0);
+            mhi = min2(mhi, job->row1);
+            if (!span(mlo, mhi, job->row1, &j0, &j1)) continue;
+            for (int j = j0; j <= j1; j++) mark_sample(job, &g, i, j);
+        } else {
+            if (!span(mlo, mhi, job->s->width, &j0, &j1)) continue;
+            for (int j = j0; j <= j1; j++) mark_sample(job, &g, j, i);
         }
     }
 }
@@ -174,8 +187,8 @@ void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *tria
         const uint32_t *t = triangles + 3 * f;
         const double *v[3] = {screen + 3 * (size_t)t[0], screen + 3 * (size_t)t[1],
                               screen + 3 * (size_t)t[2]};
-        double ymin = fmin(v[0][1], fmin(v[1][1], v[2][1])) - half_width;
-        double ymax = fmax(v[0][1], fmax(v[1][1], v[2][1])) + half_width;
+        double ymin = min2(v[0][1], min2(v[1][1], v[2][1])) - half_width;
+        double ymax = max2(v[0][1], max2(v[1][1], v[2][1])) + half_width;
         if (ymax < row0 || ymin > row1) continue;
         job.face = use_face_ids ? (uint32_t)f : SRM_NONE;
         for (int k = 0; k < 3; k++) raster_segment(&job, v[k], v[(k + 1) % 3]);
@@ -190,7 +203,7 @@ void srm_raster_segments(srm_samples *s, const double *screen, const uint32_t *s
     for (size_t i = 0; i < segment_count; i++) {
         const double *p = screen + 3 * (size_t)segments[2 * i];
         const double *q = screen + 3 * (size_t)segments[2 * i + 1];
-        if (fmax(p[1], q[1]) + half_width < row0 || fmin(p[1], q[1]) - half_width > row1)
+        if (max2(p[1], q[1]) + half_width < row0 || min2(p[1], q[1]) - half_width > row1)
             continue;
         raster_segment(&job, p, q);
     }

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/font.h"
 #include "core/png.h"
 
 #ifdef _OPENMP
@@ -14,6 +15,7 @@
 #endif
 
 #define MAX_SIDE 16384
+#define MAX_SAMPLES 268435456.0 /* 2^28 samples: 2.4 GB of sample buffers */
 #define WIRE_BIAS 1e-3 /* own-edge depth tolerance, relative to the bounding-box diagonal */
 #define OVERLAY_PIECES 256.0 /* snapped overlay edges: pieces at most diagonal / this long */
 
@@ -93,6 +95,12 @@ static srm_status check_options(const srm_mesh *m, const srm_render_options *o, 
         return srm_fail(err, SRM_ERR_INVALID, "a grid of views needs at least 2x2 pixels");
     if (o->supersample < 1 || o->supersample > 4)
         return srm_fail(err, SRM_ERR_INVALID, "supersampling %d is outside 1..4", o->supersample);
+    double samples = (double)o->width * o->height * o->supersample * o->supersample;
+    if (samples > MAX_SAMPLES)
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "%dx%d pixels with %dx%d supersampling is more than %.0f samples; "
+                        "lower the size or the supersampling",
+                        o->width, o->height, o->supersample, o->supersample, MAX_SAMPLES);
     if (!(o->line_width > 0 && o->line_width <= 100))
         return srm_fail(err, SRM_ERR_INVALID, "line width %g is outside (0, 100]", o->line_width);
     if (!isfinite(o->azimuth) || !isfinite(o->elevation))
@@ -328,11 +336,18 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
         st = render_view(ctx, o->azimuth, o->elevation, img, 0, 0, cw, ch, err);
     } else {
         static const double grid_views[4][2] = {{0, 0}, {90, 0}, {0, 90}, {45, 35.264389682754654}};
-        int hw = cw / 2, hh = ch / 2;
+        static const char *const names[4] = {"front", "right", "top", "iso"};
+        static const uint8_t label_rgb[3] = {90, 90, 90};
+        int hw = cw / 2, hh = ch / 2, fs = (o->width < o->height ? o->width : o->height) / 400;
         st = SRM_OK;
-        for (int i = 0; i < 4 && st == SRM_OK; i++)
-            st = render_view(ctx, grid_views[i][0], grid_views[i][1], img, (i % 2) * hw,
-                             (i / 2) * hh, i % 2 ? cw - hw : hw, i / 2 ? ch - hh : hh, err);
+        for (int i = 0; i < 4 && st == SRM_OK; i++) {
+            int x0 = (i % 2) * hw, y0 = (i / 2) * hh;
+            st = render_view(ctx, grid_views[i][0], grid_views[i][1], img, x0, y0,
+                             i % 2 ? cw - hw : hw, i / 2 ? ch - hh : hh, err);
+            if (hh >= 64) /* the view's name in its corner, where the fitted mesh leaves room */
+                srm_font_draw(img->rgb, img->width, img->height, x0 + 4 * (fs + 1),
+                              y0 + 4 * (fs + 1), names[i], fs < 1 ? 1 : fs, label_rgb);
+        }
     }
     if (st == SRM_OK) srm_legend_draw(img->rgb, o->width, o->height, panel, o, ctx->scalar_min, ctx->scalar_max);
     return st;

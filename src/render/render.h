@@ -9,12 +9,14 @@
 /* ---- camera (camera.c) ---------------------------------------------------------------- */
 
 /* An orthographic view. Screen coordinates are in samples (x right, y down); depth is the
- * distance along `dir` (towards the camera), so larger depth is nearer. */
+ * distance along `dir` (towards the camera) from the mesh's centre, so larger is nearer. */
 typedef struct srm_view {
     double right[3], up[3], dir[3];
     double light[3];        /* headlight: towards the camera, slightly from the upper left */
     double scale;           /* samples per model unit */
     double center_r, center_u; /* projected centre of the bounding box */
+    double center_d;        /* its depth: subtracted, so float depths keep their precision
+                             * far from the origin */
     double half_w, half_h;  /* viewport centre in samples */
 } srm_view;
 
