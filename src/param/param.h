@@ -274,6 +274,94 @@ void srm_diamond_zeta(const srm_diamond *d, unsigned k, const double y[2], doubl
  * else 0; grad (optional) receives its gradient. */
 double srm_diamond_weight(const srm_diamond *d, unsigned k, const double y[2], double grad[2]);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Initial parameterization (init.c; paper §4.1, DESIGN §5.4)                                  */
+/* ------------------------------------------------------------------------------------------ */
+
+struct srm_tiling;
+struct srm_base;
+
+typedef struct srm_param_init_stats {
+    uint32_t tiles;
+    uint32_t solved_tiles;       /* tiles with at least one free vertex (one sparse solve each) */
+    uint32_t free_vertices;      /* unknowns of the MVP solves */
+    uint32_t curve_vertices;     /* tile-boundary vertices: fixed near the Γ paths (inset) */
+    uint32_t run_vertices;       /* surface-boundary vertices: fixed on base boundary edges */
+    uint32_t unmatched_vertices; /* next to another tile but on no curve of the base (0 for a
+                                    valid base); solved as free with their in-tile neighbours */
+    uint32_t reordered_tiles;    /* tiles whose loop vertices' Γ points were not in increasing
+                                    angular order around b and were reordered (strange curves) */
+    uint32_t fallback_tiles;     /* tiles whose loop did not turn once around b: its vertices were
+                                    spread evenly by walk order instead */
+    uint32_t relaxed_tiles;      /* tiles whose map from the circle layout onto the Voronoi cell was
+                                    relaxed toward the circle to keep every triangle positive */
+    uint32_t circle_tiles;       /* of those, tiles left on the circle itself */
+    uint32_t tangled_tiles;      /* tiles with a non-positive triangle even on the circle (a loop
+                                    that is not a simple polygon); should be 0 */
+    uint32_t boundary_ears;      /* tile triangles with three surface-boundary vertices: they lie on
+                                    the base boundary, degenerate in every chart (not counted in
+                                    tangled_tiles) */
+    uint32_t outside_values;     /* chart values that R_b⁻¹ had to clamp */
+    uint32_t largest_system;     /* unknowns of the largest tile system */
+    double seconds;
+} srm_param_init_stats;
+
+/* Base-metric distance by which a tile-boundary vertex is moved from the Γ path toward its own
+ * base vertex is (this factor) × (mean 3D length of its crossed edges) × |Γ| / (3D length of the
+ * tile-boundary curve), i.e. half an input edge in base units; at most SRM_INIT_INSET_MAX_FRACTION
+ * of the point's distance from the base vertex. Without it every input triangle straddling a
+ * tile boundary would be degenerate in every chart. */
+#define SRM_INIT_INSET_FACTOR 0.5
+#define SRM_INIT_INSET_MAX_FRACTION 0.5
+
+/* The initial parameterization of DESIGN §5.4: tile-boundary vertices of tile b are fixed at
+ * the arclength points of their crossed edges on the Γ paths of b's Voronoi cell (mapped by R_b,
+ * averaged, inset toward b), surface-boundary vertices at the arclength points of their run on
+ * c(e_prev) → b → c(e_next); every other vertex of the tile solves the mean-value system
+ * ρ(v) = Σ a_{vv'} ρ(v') in the plane of R_b (one sparse LU per tile, KLU, tiles in parallel);
+ * then u(v) = R_b⁻¹(ρ(v)). positions are the ones the tiling was made with (3D lengths);
+ * mvp is the mean-value data of the input (srm_mvp_build). uv receives one value per input
+ * vertex (face SRM_NONE for vertices no face uses). stats is nullable. Errors: SRM_ERR_TOPOLOGY
+ * when the tiling violates its conditions (a boundary run in a tile whose base vertex is not on
+ * the base boundary, a whole boundary loop in one tile), SRM_ERR_NUMERIC when a tile system is
+ * singular, SRM_ERR_NOMEM. Deterministic for any thread count. */
+srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, const srm_mvp *mvp,
+                          const struct srm_tiling *tiling, const struct srm_base *base,
+                          const srm_atlas *atlas, srm_uv *uv,
+                          srm_param_init_stats *stats, srm_error *err);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Bijectivity checks (bijective.c)                                                            */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A chart triangle is degenerate when |2·signed area| ≤ SRM_FLIP_REL_EPS · (longest edge)² (or
+ * all three images coincide), flipped when its signed area is negative beyond that. */
+#define SRM_FLIP_REL_EPS 1e-10
+
+typedef struct srm_flip_count {
+    uint64_t triangles;  /* (triangle, chart) pairs examined */
+    uint64_t flipped;
+    uint64_t degenerate;
+} srm_flip_count;
+
+/* Counts the input triangles whose image ρ_b = R_b∘u is flipped or degenerate in a chart b.
+ * With tile == NULL every chart counts every triangle whose three vertices lie in u⁻¹(Ω_b)
+ * (srm_uv_in_chart): the triangles D_b the resampler uses. With tile (the label of every input
+ * vertex, SRM_NONE for unused) only triangles whose three vertices are labelled b count, and
+ * only in chart b when they all lie in u⁻¹(Ω_b) (the invariant "no flipped triangle in a tile's
+ * chart"); a tile triangle with a vertex outside Ω_b counts as flipped. per_chart_flipped and
+ * per_chart_degenerate (nullable, atlas->vertex_count entries each) receive the counts per
+ * chart. Every vertex of mesh_topo's triangles must have a valid uv. */
+void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
+                           const uint32_t *tile, srm_flip_count *total,
+                           uint32_t *per_chart_flipped, uint32_t *per_chart_degenerate);
+
+/* Number of used input vertices (mesh_topo->out[v] != SRM_NONE) whose uv is not valid: face
+ * ≥ face_count, a non-finite coordinate, a coordinate below −tol, or a sum farther than tol
+ * from 1. *first_invalid (nullable) receives the first such vertex (SRM_NONE if none). */
+uint32_t srm_param_count_invalid(const srm_topo *mesh_topo, uint32_t face_count, const srm_uv *uv,
+                                 double tol, uint32_t *first_invalid);
+
 /* SRM_PARAM_SECTION_INIT */
 
 /* ------------------------------------------------------------------------------------------ */

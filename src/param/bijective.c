@@ -1,0 +1,103 @@
+/* Bijectivity checks of a parameterization (paper §4: "the parameterization must stay a
+ * bijection"; DESIGN §5.4–5.5): input triangles whose image ρ_b = R_b∘u in a chart b is flipped
+ * or degenerate, and vertices whose u is not a valid base point. Every stage that changes u
+ * (initialization, optimization) calls these to report and test the invariant. */
+#include "param.h"
+
+#include <math.h>
+
+/* Signed doubled area of the triangle (p, q, r) in the plane and its longest squared edge. */
+static double signed_area2(const double p[2], const double q[2], const double r[2], double *longest2)
+{
+    double e[3][2] = {{q[0] - p[0], q[1] - p[1]}, {r[0] - q[0], r[1] - q[1]}, {p[0] - r[0], p[1] - r[1]}};
+    double l = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double s = e[k][0] * e[k][0] + e[k][1] * e[k][1];
+        if (s > l) l = s;
+    }
+    *longest2 = l;
+    return e[0][0] * (r[1] - p[1]) - e[0][1] * (r[0] - p[0]);
+}
+
+/* 0 fine, 1 flipped, 2 degenerate. */
+static int classify_in_chart(const srm_atlas *atlas, uint32_t b, const srm_uv *uv, const uint32_t *v)
+{
+    double r[3][2];
+    for (int k = 0; k < 3; k++)
+        if (!srm_chart_map(atlas, b, uv + v[k], r[k])) return 1;
+    double longest2, a2 = signed_area2(r[0], r[1], r[2], &longest2);
+    if (!(longest2 > 0.0) || fabs(a2) <= SRM_FLIP_REL_EPS * longest2) return 2;
+    return a2 < 0.0 ? 1 : 0;
+}
+
+static bool all_in_chart(const srm_atlas *atlas, const srm_uv *uv, const uint32_t *v, uint32_t b)
+{
+    for (int k = 0; k < 3; k++)
+        if (!srm_uv_in_chart(atlas->tri, uv + v[k], b)) return false;
+    return true;
+}
+
+static void tally(int c, uint32_t b, srm_flip_count *total, uint32_t *pf, uint32_t *pd)
+{
+    total->triangles++;
+    if (c == 1) {
+        total->flipped++;
+        if (pf) pf[b]++;
+    } else if (c == 2) {
+        total->degenerate++;
+        if (pd) pd[b]++;
+    }
+}
+
+void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
+                           const uint32_t *tile, srm_flip_count *total,
+                           uint32_t *per_chart_flipped, uint32_t *per_chart_degenerate)
+{
+    srm_flip_count t = {0, 0, 0};
+    if (per_chart_flipped)
+        for (uint32_t b = 0; b < atlas->vertex_count; b++) per_chart_flipped[b] = 0;
+    if (per_chart_degenerate)
+        for (uint32_t b = 0; b < atlas->vertex_count; b++) per_chart_degenerate[b] = 0;
+    for (uint32_t f = 0; f < mesh_topo->face_count; f++) {
+        const uint32_t *v = mesh_topo->tri + 3 * (size_t)f;
+        if (tile) {
+            uint32_t b = tile[v[0]];
+            if (b == SRM_NONE || tile[v[1]] != b || tile[v[2]] != b) continue;
+            int c = all_in_chart(atlas, uv, v, b) ? classify_in_chart(atlas, b, uv, v) : 1;
+            tally(c, b, &t, per_chart_flipped, per_chart_degenerate);
+            continue;
+        }
+        /* the charts holding v0 are the corners of its face with a positive coordinate */
+        const srm_uv *s = uv + v[0];
+        for (int k = 0; k < 3; k++) {
+            if (!(s->bary[k] > 0.0)) continue;
+            uint32_t b = atlas->tri[3 * (size_t)s->face + k];
+            if (!all_in_chart(atlas, uv, v, b)) continue;
+            tally(classify_in_chart(atlas, b, uv, v), b, &t, per_chart_flipped, per_chart_degenerate);
+        }
+    }
+    if (total) *total = t;
+}
+
+uint32_t srm_param_count_invalid(const srm_topo *mesh_topo, uint32_t face_count, const srm_uv *uv,
+                                 double tol, uint32_t *first_invalid)
+{
+    uint32_t bad = 0, first = SRM_NONE;
+    for (uint32_t v = 0; v < mesh_topo->vertex_count; v++) {
+        if (mesh_topo->out[v] == SRM_NONE) continue;
+        const srm_uv *s = uv + v;
+        bool ok = s->face < face_count;
+        double sum = 0.0;
+        for (int k = 0; k < 3 && ok; k++) {
+            ok = isfinite(s->bary[k]) && s->bary[k] >= -tol;
+            sum += s->bary[k];
+        }
+        if (ok) ok = fabs(sum - 1.0) <= tol;
+        if (!ok) {
+            if (first == SRM_NONE) first = v;
+            bad++;
+        }
+    }
+    if (first_invalid) *first_invalid = first;
+    return bad;
+}
