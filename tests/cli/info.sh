@@ -26,20 +26,37 @@ expect() {
     fi
 }
 
-# json KEY: the value of a top-level key of $tmp/out (python3 parses it: invalid JSON fails)
-json() {
+# parse: validates $tmp/out as JSON (python3) and writes one "KEY<TAB>JSON-VALUE" line per
+# top-level key into $tmp/kv (one python run per output: python starts slowly on a busy machine)
+parse() {
     python3 -c 'import json, sys
-v = json.load(open(sys.argv[1]))[sys.argv[2]]
-print(json.dumps(v))' "$tmp/out" "$1"
+d = json.load(open(sys.argv[1]))
+with open(sys.argv[2], "w") as f:
+    for k, v in d.items(): f.write(k + "\t" + json.dumps(v) + "\n")' "$tmp/out" "$tmp/kv" ||
+        { fail "not valid JSON ($label): $(head -c 200 "$tmp/out")"; : >"$tmp/kv"; }
+}
+
+# json KEY: the JSON-encoded value of a top-level key of the last parsed output
+json() {
+    awk -F'\t' -v k="$1" '$1 == k { print $2; found = 1 } END { exit !found }' "$tmp/kv"
 }
 
 # is KEY VALUE: the JSON key has exactly this (JSON-encoded) value
 is() {
     local got
-    got=$(json "$1") || { fail "key $1 missing in: $(head -c 200 "$tmp/out")"; return; }
+    got=$(json "$1") || { fail "key $1 missing ($label)"; return; }
     [ "$got" = "$2" ] || fail "$1 = $got, expected $2 ($label)"
 }
 
+# near KEY VALUE TOL: the JSON number is within TOL of VALUE
+near() {
+    local got
+    got=$(json "$1") || { fail "key $1 missing ($label)"; return; }
+    awk -v a="$got" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }' ||
+        fail "$1 = $got, expected $2 within $3 ($label)"
+}
+
+label=
 # ---- usage and help ----
 expect 2 info
 expect 2 info @icosphere @torus
@@ -66,16 +83,18 @@ expect 1 info @genus:-1 --json
 # ---- JSON: valid, every documented key present ----
 expect 0 info @icosphere --json
 python3 -m json.tool "$tmp/out" >/dev/null || fail "info --json is not valid JSON"
+parse
 for key in vertices faces edges components boundary_loops genus euler manifold non_manifold_edges \
     non_manifold_vertices oriented degenerate_faces duplicate_faces unreferenced_vertices \
     bbox_diagonal used_vertices orientation signed_volume bbox_min bbox_max nonfinite_vertices \
     component_genus; do
-    json "$key" >/dev/null 2>&1 || fail "key $key missing from info --json"
+    json "$key" >/dev/null || fail "key $key missing from info --json"
 done
 
 # ---- analytic values of built-in models ----
 label=icosphere:3
 expect 0 info @icosphere:3 --json
+parse
 is vertices 642
 is faces 1280
 is edges 1920
@@ -87,17 +106,18 @@ is manifold true
 is oriented true
 is orientation '"out"'
 is component_genus '[0]'
-python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(abs(d["bbox_diagonal"]-12**0.5) > 1e-9)' "$tmp/out" ||
-    fail "icosphere bbox diagonal is not 2*sqrt(3)"
+near bbox_diagonal 3.4641016151377544 1e-9 # 2 sqrt(3): the icosphere touches the unit cube's faces
 
 label=genus:3
 expect 0 info @genus:3 --json
+parse
 is euler -4
 is genus 3
 is orientation '"out"'
 
 label=disk
 expect 0 info @disk:5 --json
+parse
 is euler 1
 is boundary_loops 1
 is genus 0
@@ -105,6 +125,7 @@ is orientation '"open"'
 
 label=cylinder
 expect 0 info @cylinder --json
+parse
 is euler 0
 is boundary_loops 2
 is genus 0
@@ -134,6 +155,7 @@ OFF
 MESH
 label=two.off
 expect 0 info "$tmp/two.off" --json
+parse
 is components 2
 is genus null
 is component_genus '[0, 0]'
@@ -161,6 +183,7 @@ f 1 1 4
 MESH
 label=fin.obj
 expect 0 info "$tmp/fin.obj" --json
+parse
 is non_manifold_edges 1
 is manifold false
 is duplicate_faces 1
@@ -173,9 +196,9 @@ grep -q "non-manifold edges" "$tmp/out" || fail "human output does not report th
 printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n' >"$tmp/in.off"
 label=in.off
 expect 0 info "$tmp/in.off" --json
+parse
 is orientation '"in"'
-python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(abs(d["signed_volume"]+1/6) > 1e-12)' "$tmp/out" ||
-    fail "inward tetrahedron volume is not -1/6"
+near signed_volume -0.16666666666666667 1e-12
 
 if [ "$failures" -ne 0 ]; then
     echo "$failures failure(s)" >&2
