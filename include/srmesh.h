@@ -445,13 +445,14 @@ srm_status srm_image_write_png(const srm_image *image, const char *path, srm_err
 
 /* Implicit mean-curvature flow (Desbrun et al. 1999): each step solves (M - dt L) X' = M X
  * with the cotangent Laplacian L and the lumped mixed-Voronoi mass M of the current positions,
- * by a sparse Cholesky factorization (CHOLMOD: one symbolic analysis, one numeric factorization
- * per step). Time is measured on the mesh scaled to unit bounding-box diagonal, so results do
+ * by a sparse Cholesky factorization (CHOLMOD: one symbolic analysis, one simplicial LDL'
+ * refactorization per step; no BLAS, so the result does not depend on thread counts). Time
+ * is measured on the mesh scaled to unit bounding-box diagonal, so results do
  * not depend on the mesh's size: a round sphere of normalized radius r has r(t)^2 = r^2 - 4t. */
 typedef struct srm_flow_options {
     uint32_t steps;          /* implicit Euler steps of equal length time/steps; default 0 =
                               * SRM_FLOW_DEFAULT_STEPS whatever the time (see flow.c: K steps
-                              * damp every curvature mode within ~0.18/K of the exact flow) */
+                              * damp every curvature mode within ~0.27/K of the exact flow) */
     double max_cot_weight;   /* a sliver (a corner with |cot| >= this, i.e. an angle below
                               * ~0.006 or above ~179.994 degrees at the default, or a zero-length
                               * side) has its cotangents clamped to [0, this]; default 1e4 */

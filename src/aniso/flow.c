@@ -40,8 +40,8 @@
 #include <math.h>
 #include <string.h>
 
-/* Mass floor relative to the mean vertex mass: keeps a row whose triangles all have zero area
- * (and whose weights were all clamped to 0) non-singular; it then simply stays in place. */
+/* Mass floor relative to the mean vertex mass: keeps the row of a vertex whose triangles all
+ * have zero area from losing its diagonal mass term. */
 #define MASS_FLOOR 1e-10
 
 void srm_flow_options_default(srm_flow_options *opt)
