@@ -257,6 +257,30 @@ static void test_slivers_are_clamped(void **state)
     srm_mesh_free(&m);
 }
 
+/* Every triangle degenerate: the disk squashed onto the x axis. All cotangents are clamped to
+ * [0, max], so M - dt L is an M-matrix and each new x is a convex combination of old ones and
+ * the fixed boundary: finite, on the axis, inside [-1, 1]. */
+static void test_collapsed_mesh_stays_finite(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    make("@disk:3", &m);
+    for (size_t v = 0; v < m.vertex_count; v++) m.positions[3 * v + 1] = m.positions[3 * v + 2] = 0;
+    double *x = alloc_positions(&m);
+    srm_flow_report rep;
+    SRM_ASSERT_OK(srm_mean_curvature_flow(&m, 0.01, NULL, x, &rep, NULL));
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    assert_int_equal(rep.clamped_edge_count, t.edge_count);
+    for (size_t v = 0; v < m.vertex_count; v++) {
+        assert_true(isfinite(x[3 * v]) && fabs(x[3 * v]) <= 1 + 1e-12);
+        assert_true(x[3 * v + 1] == 0 && x[3 * v + 2] == 0);
+    }
+    srm_topo_free(&t);
+    free(x);
+    srm_mesh_free(&m);
+}
+
 /* Operators on a regular hexagon fan (7 vertices, unit sides): every interior edge has two
  * 60-degree opposite angles (w = cot 60° = 1/√3), every rim edge one (w = 1/(2√3)); the mass
  * is the Voronoi area: a hexagon of circumradius 1/√3 at the centre, and sums to the area. */
@@ -449,6 +473,7 @@ int main(void)
         cmocka_unit_test(test_plane_does_not_move),
         cmocka_unit_test(test_boundary_stays),
         cmocka_unit_test(test_slivers_are_clamped),
+        cmocka_unit_test(test_collapsed_mesh_stays_finite),
         cmocka_unit_test(test_operators_on_hexagon),
         cmocka_unit_test(test_negative_weight_is_kept),
         cmocka_unit_test(test_sliver_weights_are_clamped),
