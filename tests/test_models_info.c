@@ -44,14 +44,25 @@ static bool load(const char *name, srm_mesh *m, srm_mesh_report *r)
     return true;
 }
 
+static void check_report(const expected_model *e, const srm_mesh_report *rp);
+
 static void check_model(const expected_model *e)
 {
     srm_mesh m;
     srm_mesh_report r;
+    if (!strcmp(e->file, "dragon.off")) return; /* read once, in test_dragon_components */
     if (!load(e->file, &m, &r)) {
         printf("skipping %s: not in the models folder\n", e->file);
         return;
     }
+    check_report(e, &r);
+    srm_mesh_report_free(&r);
+    srm_mesh_free(&m);
+}
+
+static void check_report(const expected_model *e, const srm_mesh_report *rp)
+{
+    srm_mesh_report r = *rp;
     printf("%s: V %zu (%zu used) F %zu E %zu chi %ld b %zu genus %ld components %zu\n", e->file,
            r.vertex_count, r.used_vertex_count, r.face_count, r.edge_count, r.euler,
            r.boundary_loop_count, r.genus, r.component_count);
@@ -90,8 +101,6 @@ static void check_model(const expected_model *e)
         assert_int_equal(r.coincident_vertex_count, 0);
         assert_int_equal(r.degenerate_face_count, 0);
     }
-    srm_mesh_report_free(&r);
-    srm_mesh_free(&m);
 }
 
 static void test_all_models(void **state)
@@ -108,6 +117,7 @@ static void test_dragon_components(void **state)
     srm_mesh m;
     srm_mesh_report r;
     if (!load("dragon.off", &m, &r)) skip();
+    check_report(&models[sizeof models / sizeof models[0] - 1], &r);
     /* SOURCES.md: largest component 436846 V, 870887 F, chi = -347, 257 loops, genus 46; the
      * other 150 components have at most 85 faces; 2100 vertices repeat another's position. */
     const srm_component_report *c = &r.components[0];
