@@ -242,8 +242,8 @@ typedef struct srm_mesh_report {
 } srm_mesh_report;
 
 /* Analyzes any triangle soup in O(n) (expected; per-vertex sorts are of a vertex's own edges)
- * without requiring it to be manifold. On failure (out of memory, more than 2^32-2 vertices or
- * faces) the report is zeroed. Free with srm_mesh_report_free. */
+ * without requiring it to be manifold. On failure (out of memory; 2^32-1 vertices or (2^32-1)/3
+ * faces or more) the report is zeroed. Free with srm_mesh_report_free. */
 srm_status srm_mesh_analyze(const srm_mesh *mesh, srm_mesh_report *report, srm_error *err);
 void srm_mesh_report_free(srm_mesh_report *report);
 
