@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# End-to-end tests of `srmesh remesh`: exit codes (0 ok, 1 bad input, 2 bad usage), every
+# output written (finest level, --all-levels, --save-base, --save-tiles, --stats JSON with its
+# documented keys), the level files agreeing with the counts of DESIGN.md §5.7, and failure
+# safety: a failed run leaves an existing output untouched and creates no file.
+# Usage: bash remesh.sh /path/to/srmesh
+set -u
+bin=${1:?usage: remesh.sh /path/to/srmesh}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+fail() {
+    echo "FAIL: $*" >&2
+    failures=$((failures + 1))
+}
+expect() {
+    local want=$1
+    shift
+    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
+    local got=$?
+    if [ "$got" -ne "$want" ]; then
+        fail "srmesh $* exited $got, expected $want"
+        sed 's/^/  | /' "$tmp/err" >&2
+    fi
+}
+
+# usage errors
+expect 2 remesh
+expect 2 remesh @icosphere:3
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --level 99
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --base zero
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --nosuch
+expect 0 remesh --help
+grep -q -- "--all-levels" "$tmp/out" || fail "--help does not list --all-levels"
+
+# a full run with every output
+expect 0 remesh @icosphere:3 -o "$tmp/s.obj" --base 20 --level 2 --all-levels \
+    --save-base "$tmp/base.off" --save-tiles "$tmp/tiles.ply" --stats "$tmp/stats.json" -q
+for f in s.obj s.0.obj s.1.obj s.2.obj base.off tiles.ply stats.json; do
+    [ -s "$tmp/$f" ] || fail "remesh did not write $f"
+done
+python3 - "$tmp" <<'PY' || fail "stats JSON or level files are wrong"
+import json, sys, os
+d = sys.argv[1]
+s = json.load(open(os.path.join(d, "stats.json")))
+for key in ("input", "base", "output", "param", "seconds", "peak_rss_mb"):
+    assert key in s, key
+for key in ("vertices", "faces", "genus", "boundary_loops", "bbox_diagonal"):
+    assert key in s["input"], key
+for key in ("energy_initial", "energy_final", "flipped_triangles", "uncovered_samples"):
+    assert key in s["param"], key
+for key in ("read", "chartify", "param_init", "optimize", "resample", "write", "total"):
+    assert key in s["seconds"], key
+V0, E0, F0 = s["base"]["vertices"], s["base"]["edges"], s["base"]["faces"]
+assert V0 - E0 + F0 == 2
+def counts(path):
+    v = sum(1 for l in open(path) if l.startswith("v "))
+    f = sum(1 for l in open(path) if l.startswith("f "))
+    return v, f
+for l in range(3):
+    m = 2 ** l
+    v, f = counts(os.path.join(d, "s.%d.obj" % l))
+    assert v == V0 + E0 * (m - 1) + F0 * (m - 1) * (m - 2) // 2, (l, v)
+    assert f == F0 * 4 ** l, (l, f)
+assert counts(os.path.join(d, "s.obj")) == counts(os.path.join(d, "s.2.obj"))
+# level-major order: the level-1 file's vertices are the first V_1 of the finest one
+v1 = [l for l in open(os.path.join(d, "s.1.obj")) if l.startswith("v ")]
+v2 = [l for l in open(os.path.join(d, "s.2.obj")) if l.startswith("v ")]
+assert v1 == v2[:len(v1)]
+assert s["output"]["vertices"] == counts(os.path.join(d, "s.obj"))[0]
+PY
+
+# --json on stdout
+expect 0 remesh @icosphere:3 -o "$tmp/j.ply" --base 20 --level 1 --json -q
+python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$tmp/out" || fail "--json output is not JSON"
+
+# failure safety: bad input keeps an existing output untouched and writes nothing new
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$tmp/broken.off"
+echo "keep me" >"$tmp/keep.obj"
+expect 1 remesh "$tmp/broken.off" -o "$tmp/keep.obj" --stats "$tmp/never.json"
+grep -q "broken.off" "$tmp/err" || fail "the error does not name the input file"
+[ "$(cat "$tmp/keep.obj")" = "keep me" ] || fail "a failed run changed an existing output"
+[ -e "$tmp/never.json" ] && fail "a failed run wrote a stats file"
+ls "$tmp" | grep -q tmp && fail "a temporary file was left behind: $(ls "$tmp")"
+
+# a non-manifold input is refused with a clear message
+printf 'OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n' >"$tmp/nm.off"
+expect 1 remesh "$tmp/nm.off" -o "$tmp/nm.obj"
+grep -qi "manifold" "$tmp/err" || fail "non-manifold input: message does not say why"
+[ -e "$tmp/nm.obj" ] && fail "a failed run wrote its output"
+
+if [ "$failures" -ne 0 ]; then
+    echo "remesh CLI: $failures failure(s)"
+    exit 1
+fi
+echo "remesh CLI: all checks passed"

@@ -1,0 +1,60 @@
+/* The remesher on the real models of ../shared/models (skipped when absent): the invariants of
+ * remesh_check.h at the paper's base counts (bunny 149, horse 180, Holes3-like 3holes 27) and
+ * on the open camel head. */
+#include "remesh_check.h"
+
+static void check_file(const char *name, uint32_t base, uint32_t level)
+{
+    const char *path = srm_test_model_path(name);
+    if (!path) skip();
+    srm_mesh in;
+    srm_error err;
+    srm_error_clear(&err);
+    SRM_ASSERT_OK(srm_load_mesh(path, &in, NULL, &err));
+    SRM_ASSERT_OK(srm_mesh_clean(&in, NULL, NULL, &err));
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = base;
+    opt.level = level;
+    srm_result *r = NULL;
+    srm_status st = srm_remesh(&in, &opt, &r, &err);
+    if (st != SRM_OK) fail_msg("remesh %s: %s", name, err.message);
+    check_remesh_invariants(&in, r);
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
+static void test_bunny(void **state)
+{
+    (void)state;
+    check_file("bunny.obj", 149, 3);
+}
+
+static void test_horse(void **state)
+{
+    (void)state;
+    check_file("horse.off", 180, 3);
+}
+
+static void test_3holes(void **state)
+{
+    (void)state;
+    check_file("3holes.off", 27, 3);
+}
+
+static void test_camelhead(void **state)
+{
+    (void)state;
+    check_file("camelhead.off", 100, 3);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bunny),
+        cmocka_unit_test(test_horse),
+        cmocka_unit_test(test_3holes),
+        cmocka_unit_test(test_camelhead),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,140 @@
+/* The whole remesher on built-in models: the invariants of remesh_check.h, a sphere staying on
+ * the sphere, determinism, and clear errors for input it cannot handle. */
+#include "remesh_check.h"
+
+#include <math.h>
+#include <string.h>
+
+static srm_result *remesh(const char *spec, uint32_t base, uint32_t level, srm_mesh *in)
+{
+    SRM_ASSERT_OK(srm_procedural(spec, in, NULL));
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = base;
+    opt.level = level;
+    srm_result *r = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    srm_status st = srm_remesh(in, &opt, &r, &err);
+    if (st != SRM_OK) fail_msg("remesh %s: %s", spec, err.message);
+    return r;
+}
+
+static void check_model(const char *spec, uint32_t base, uint32_t level)
+{
+    srm_mesh in;
+    srm_result *r = remesh(spec, base, level, &in);
+    check_remesh_invariants(&in, r);
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
+static void test_icosphere(void **state)
+{
+    (void)state;
+    check_model("@icosphere:4", 40, 3);
+}
+
+static void test_torus(void **state)
+{
+    (void)state;
+    check_model("@torus", 40, 3);
+}
+
+static void test_genus2(void **state)
+{
+    (void)state;
+    check_model("@genus:2", 60, 2);
+}
+
+static void test_disk(void **state)
+{
+    (void)state;
+    check_model("@disk", 20, 3);
+}
+
+static void test_cylinder(void **state)
+{
+    (void)state;
+    check_model("@cylinder", 30, 3);
+}
+
+/* Every level-4 vertex of a remeshed fine icosphere lies within 1e-3 of the unit sphere (the
+ * input's flat triangles of @icosphere:5 sag by at most ~3e-4). */
+static void test_sphere_stays_on_sphere(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    srm_result *r = remesh("@icosphere:5", 60, 4, &in);
+    for (size_t v = 0; v < r->mesh.vertex_count; v++) {
+        const double *p = r->mesh.positions + 3 * v;
+        SRM_ASSERT_NEAR(sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), 1.0, 1e-3);
+    }
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
+static void test_deterministic(void **state)
+{
+    (void)state;
+    srm_mesh in1, in2;
+    srm_result *a = remesh("@bumpy:4", 40, 2, &in1);
+    srm_result *b = remesh("@bumpy:4", 40, 2, &in2);
+    assert_int_equal(a->mesh.vertex_count, b->mesh.vertex_count);
+    assert_memory_equal(a->mesh.positions, b->mesh.positions, 3 * sizeof(double) * a->mesh.vertex_count);
+    assert_memory_equal(a->mesh.triangles, b->mesh.triangles, 3 * sizeof(uint32_t) * a->mesh.face_count);
+    srm_result_free(a);
+    srm_result_free(b);
+    srm_mesh_free(&in1);
+    srm_mesh_free(&in2);
+}
+
+static void test_rejects_non_manifold(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    SRM_ASSERT_OK(srm_mesh_init(&m, 5, 3));
+    const uint32_t tri[] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+    memcpy(m.triangles, tri, sizeof tri);
+    for (int i = 0; i < 15; i++) m.positions[i] = (double)((i * 7) % 5);
+    srm_result *r = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    assert_int_equal(srm_remesh(&m, NULL, &r, &err), SRM_ERR_TOPOLOGY);
+    assert_null(r);
+    assert_non_null(strstr(err.message, "manifold"));
+    srm_mesh_free(&m);
+}
+
+static void test_rejects_bad_options(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_procedural("@icosphere:2", &in, NULL));
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.level = SRM_MAX_LEVELS + 1;
+    srm_result *r = NULL;
+    assert_int_equal(srm_remesh(&in, &opt, &r, NULL), SRM_ERR_INVALID);
+    srm_options_default(&opt);
+    opt.delta0 = 0.8;
+    assert_int_equal(srm_remesh(&in, &opt, &r, NULL), SRM_ERR_INVALID);
+    assert_null(r);
+    srm_mesh_free(&in);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_icosphere),
+        cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_genus2),
+        cmocka_unit_test(test_disk),
+        cmocka_unit_test(test_cylinder),
+        cmocka_unit_test(test_sphere_stays_on_sphere),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_rejects_non_manifold),
+        cmocka_unit_test(test_rejects_bad_options),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
