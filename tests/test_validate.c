@@ -348,6 +348,53 @@ static void test_procedural_has_no_findings(void **state)
     srm_mesh_free(&m);
 }
 
+/* Random soups (deterministic LCG): indices in and out of range, repeated indices, NaNs. The
+ * analysis must not crash and its counts must agree with each other. */
+static uint32_t lcg(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    return (uint32_t)(*s >> 33);
+}
+
+static void test_random_soups_are_consistent(void **state)
+{
+    (void)state;
+    uint64_t seed = 12345;
+    for (int round = 0; round < 200; round++) {
+        size_t nv = 1 + lcg(&seed) % 30, nf = lcg(&seed) % 60;
+        srm_mesh m;
+        SRM_ASSERT_OK(srm_mesh_init(&m, nv, nf));
+        for (size_t i = 0; i < 3 * nv; i++)
+            m.positions[i] = lcg(&seed) % 50 == 0 ? NAN : (double)(lcg(&seed) % 5);
+        for (size_t i = 0; i < 3 * nf; i++)
+            m.triangles[i] = lcg(&seed) % 40 == 0 ? (uint32_t)nv + 3 : lcg(&seed) % (uint32_t)nv;
+        srm_mesh_report r;
+        SRM_ASSERT_OK(srm_mesh_analyze(&m, &r, NULL));
+        assert_int_equal(r.used_vertex_count + r.unreferenced_vertex_count, nv);
+        assert_true(r.boundary_edge_count + r.non_manifold_edge_count <= r.edge_count);
+        assert_true(r.repeated_index_face_count <= r.degenerate_face_count);
+        assert_true(r.degenerate_face_count + r.invalid_face_count <= nf);
+        long euler = 0;
+        size_t faces = 0, vertices = 0, edges = 0, loops = 0;
+        for (size_t c = 0; c < r.component_count; c++) {
+            euler += r.components[c].euler;
+            faces += r.components[c].face_count;
+            vertices += r.components[c].vertex_count;
+            edges += r.components[c].edge_count;
+            loops += r.components[c].boundary_loop_count;
+            if (c) assert_true(r.components[c - 1].face_count >= r.components[c].face_count);
+        }
+        assert_int_equal(euler, r.euler);
+        assert_int_equal(faces, nf - r.invalid_face_count - r.repeated_index_face_count);
+        assert_true(vertices <= r.used_vertex_count);
+        assert_int_equal(edges, r.edge_count);
+        assert_int_equal(loops, r.boundary_loop_count);
+        assert_true(r.coincident_vertex_count < nv);
+        srm_mesh_report_free(&r);
+        srm_mesh_free(&m);
+    }
+}
+
 /* ---- allocation failures: every failure point gives NOMEM and leaks nothing ---- */
 
 typedef struct fail_after {
@@ -417,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_invalid_index_and_coincident),
         cmocka_unit_test(test_empty_mesh),
         cmocka_unit_test(test_procedural_has_no_findings),
+        cmocka_unit_test(test_random_soups_are_consistent),
         cmocka_unit_test(test_allocation_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
