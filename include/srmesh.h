@@ -378,10 +378,12 @@ srm_status srm_quality_write_png(const srm_quality_result *result, const char *p
 
 typedef enum srm_render_color {
     SRM_RENDER_SHADE = 0, /* light grey, shaded */
-    SRM_RENDER_VERTEX,    /* the mesh's per-vertex colours (mesh->colors, e.g. tile labels) */
+    SRM_RENDER_VERTEX,    /* the mesh's per-vertex colours (mesh->colors), interpolated */
     SRM_RENDER_VALENCE,   /* valence: 6 (4 on the boundary) neutral grey; <=4 blue, 5 cyan,
                            * 7 orange, >=8 red (boundary vertices count 2 more); with a legend */
-    SRM_RENDER_SCALAR     /* options.scalars per vertex through a colour map, with a colour bar */
+    SRM_RENDER_SCALAR,    /* options.scalars per vertex through a colour map, with a colour bar */
+    SRM_RENDER_TILES      /* mesh->colors as labels (e.g. tiles): each point of a face takes
+                           * its nearest corner's colour, so label regions stay crisp */
 } srm_render_color;
 
 typedef enum srm_render_texture {
@@ -409,8 +411,9 @@ typedef struct srm_render_options {
     const char *scalar_label;  /* colour-bar title, e.g. "distance": NULL (none) */
     srm_render_texture texture; /* SRM_TEXTURE_NONE */
     double checker_scale;      /* checker squares per unit of texture coordinate: 8 */
-    const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture
-                                * (red, twice line_width wide) */
+    const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture,
+                                * twice line_width wide */
+    uint8_t overlay_color[3];  /* their colour: 230, 30, 25 (red) */
     int overlay_snap;          /* 1: overlay edges are split into short pieces whose points move
                                 * to the closest point of the mesh, so that a coarse base mesh's
                                 * chords show as curves on the surface; 0: straight edges */

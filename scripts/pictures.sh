@@ -45,7 +45,7 @@ picture input-wire.png       @bumpy --wireframe
 picture input-valence.png    @bumpy --color valence
 picture input-grid.png       @bumpy --grid
 # ---- later stages: provisional file names, to be fixed by whoever makes the demo write them ----
-picture tiles.png            "$out/bumpy-tiles.ply" --color tiles
+picture tiles.png            "$out/bumpy-tiles.ply" --color tiles --overlay "$out/bumpy-base.obj"
 picture base-overlay.png     @bumpy --overlay "$out/bumpy-base.obj"
 picture param-checker.png    "$out/bumpy-param.obj" --texture checker
 picture level2-wire.png      "$out/bumpy-level2.obj" --wireframe

@@ -380,6 +380,44 @@ static void test_vertex_and_scalar_colors(void **state)
     srm_mesh_free(&m);
 }
 
+/* Tiles (labels) versus interpolated vertex colours on a 1 x 1 grid (two triangles) whose
+ * left corners are red and right corners blue: label mode shows only pure red or blue
+ * (shaded), split along lines; interpolation blends them to purple in the middle. */
+static void test_tiles_are_crisp(void **state)
+{
+    (void)state;
+    srm_mesh m = {0};
+    make_grid(&m, 1);
+    set_colors(&m, 255, 0, 0);
+    for (int v = 1; v < 4; v += 2) m.colors[3 * v] = 0, m.colors[3 * v + 2] = 255; /* x = 1 */
+    srm_render_options o;
+    srm_render_options_default(&o);
+    o.width = o.height = 100;
+    o.flat = 1;
+    srm_image tiles, smooth;
+    o.color = SRM_RENDER_TILES;
+    render_ok(&m, &o, &tiles);
+    o.color = SRM_RENDER_VERTEX;
+    render_ok(&m, &o, &smooth);
+    /* near corners (0,1) and (1,0); pixel of (x, y): 5 + 90 x, 95 - 90 y */
+    const uint8_t *left = pixel(&tiles, 10, 10), *right = pixel(&tiles, 89, 89);
+    assert_true(left[0] > 150 && left[2] == 0);
+    assert_true(right[2] > 150 && right[0] == 0);
+    int mixed = 0;
+    for (int y = 10; y < 90; y++)
+        for (int x = 10; x < 90; x++) {
+            const uint8_t *p = pixel(&tiles, x, y);
+            mixed += p[0] > 0 && p[2] > 0;
+        }
+    assert_true(mixed <= 4 * 80); /* only the antialiased pixels along the splits */
+    const uint8_t *mid = pixel(&smooth, 50, 30);
+    assert_true(mid[0] > 60 && mid[2] > 60);
+    SRM_ASSERT_NEAR(mid[0], mid[2], 8);
+    srm_image_free(&tiles);
+    srm_image_free(&smooth);
+    srm_mesh_free(&m);
+}
+
 static void test_colormap_ends_and_order(void **state)
 {
     (void)state;
@@ -444,6 +482,11 @@ static void test_overlay_edges_drawn(void **state)
     render_ok(&m, &o, &img);
     const uint8_t *d = pixel(&img, 100, 100); /* on the diagonal (0,0)-(1,1) */
     assert_true(d[0] > 150 && d[1] < 80 && d[2] < 80);
+    srm_image_free(&img);
+    o.overlay_color[0] = 0, o.overlay_color[1] = 200, o.overlay_color[2] = 0;
+    render_ok(&m, &o, &img);
+    d = pixel(&img, 100, 100);
+    assert_true(d[0] < 80 && d[1] > 150 && d[2] < 80); /* mostly covered by the 2 px line */
     const uint8_t *off = pixel(&img, 60, 100);
     assert_true(off[0] == off[1] || abs(off[0] - off[1]) < 10);
     srm_image_free(&img);
@@ -669,6 +712,7 @@ int main(void)
         cmocka_unit_test(test_vertex_valence_of_grid),
         cmocka_unit_test(test_valence_render_neutral),
         cmocka_unit_test(test_vertex_and_scalar_colors),
+        cmocka_unit_test(test_tiles_are_crisp),
         cmocka_unit_test(test_colormap_ends_and_order),
         cmocka_unit_test(test_checker_texture),
         cmocka_unit_test(test_overlay_edges_drawn),

@@ -29,6 +29,9 @@ void srm_render_options_default(srm_render_options *opt)
     opt->texture = SRM_TEXTURE_NONE;
     opt->checker_scale = 8.0;
     opt->overlay_snap = 1;
+    opt->overlay_color[0] = 230;
+    opt->overlay_color[1] = 30;
+    opt->overlay_color[2] = 25;
     opt->overlay_bias = 0.003;
     opt->supersample = 2;
     opt->legend = 1;
@@ -107,11 +110,12 @@ static srm_status check_options(const srm_mesh *m, const srm_render_options *o, 
         return srm_fail(err, SRM_ERR_INVALID, "view angles must be finite");
     if (!(o->overlay_bias >= 0 && o->overlay_bias <= 1))
         return srm_fail(err, SRM_ERR_INVALID, "overlay bias %g is outside [0, 1]", o->overlay_bias);
-    if (o->color < SRM_RENDER_SHADE || o->color > SRM_RENDER_SCALAR)
+    if (o->color < SRM_RENDER_SHADE || o->color > SRM_RENDER_TILES)
         return srm_fail(err, SRM_ERR_INVALID, "unknown colour mode %d", (int)o->color);
-    if (o->color == SRM_RENDER_VERTEX && !m->colors && m->vertex_count)
+    if ((o->color == SRM_RENDER_VERTEX || o->color == SRM_RENDER_TILES) && !m->colors &&
+        m->vertex_count)
         return srm_fail(err, SRM_ERR_INVALID,
-                        "colour mode 'vertex colours' needs a mesh with per-vertex colours "
+                        "colour modes 'vertex' and 'tiles' need a mesh with per-vertex colours "
                         "(e.g. a PLY with red/green/blue)");
     if (o->color == SRM_RENDER_SCALAR && !o->scalars && m->vertex_count)
         return srm_fail(err, SRM_ERR_INVALID, "colour mode 'scalar' needs per-vertex scalars");
@@ -193,7 +197,7 @@ static srm_status vertex_colors(render_ctx *ctx, srm_error *err)
     size_t n = m->vertex_count;
     ctx->vertex_rgb = srm_alloc_array(3 * n + 1, sizeof *ctx->vertex_rgb);
     if (!ctx->vertex_rgb) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for colours");
-    if (ctx->opt->color == SRM_RENDER_VERTEX) {
+    if (ctx->opt->color == SRM_RENDER_VERTEX || ctx->opt->color == SRM_RENDER_TILES) {
         for (size_t i = 0; i < 3 * n; i++) ctx->vertex_rgb[i] = m->colors[i] / 255.0f;
     } else if (ctx->opt->color == SRM_RENDER_VALENCE) {
         uint32_t *valence = srm_alloc_array(n + 1, sizeof *valence);
@@ -293,7 +297,10 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
 
     srm_shade_ctx sc = {ctx->mesh, &view, ctx->screen, o->flat ? NULL : ctx->normals,
                         o->color == SRM_RENDER_SCALAR ? NULL : ctx->vertex_rgb,
-                        o->color == SRM_RENDER_VALENCE, o->scalars,
+                        o->color == SRM_RENDER_VALENCE || o->color == SRM_RENDER_TILES,
+                        {o->overlay_color[0] / 255.0f, o->overlay_color[1] / 255.0f,
+                         o->overlay_color[2] / 255.0f},
+                        o->scalars,
                         ctx->scalar_min, ctx->scalar_max, o->texture == SRM_TEXTURE_CHECKER,
                         o->checker_scale, &s, ss};
     size_t stride = 3 * (size_t)img->width;

@@ -108,6 +108,7 @@ typedef struct srm_shade_ctx {
     const float *vertex_rgb;    /* 3 per vertex base colours, NULL in scalar mode */
     int nearest_corner;         /* colour of the face's nearest corner instead of interpolated
                                  * (valence: each vertex shows as a cell, not a blurred dot) */
+    float overlay_rgb[3];
     const double *scalars;      /* scalar mode */
     double scalar_min, scalar_max;
     int checker;                /* texture checker on mesh->texcoords */

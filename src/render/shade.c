@@ -9,7 +9,7 @@
 #define AMBIENT 0.22
 #define CHECKER_DARK 0.38 /* brightness of the dark checker squares relative to the light ones */
 
-static const float wire_rgb[2][3] = {{0.08f, 0.08f, 0.10f}, {0.90f, 0.12f, 0.10f}};
+static const float wire_rgb[3] = {0.08f, 0.08f, 0.10f};
 
 /* Barycentric coordinates of the sample centre in the projected face (screen-space
  * interpolation is exact for an orthographic camera). */
@@ -88,7 +88,8 @@ static void shade_sample(const srm_shade_ctx *ctx, size_t i, int x, int y, doubl
 {
     const srm_samples *s = ctx->samples;
     if (s->wire[i]) {
-        for (int c = 0; c < 3; c++) acc[c] += wire_rgb[s->wire[i] - 1][c];
+        const float *rgb = s->wire[i] == SRM_WIRE_MESH ? wire_rgb : ctx->overlay_rgb;
+        for (int c = 0; c < 3; c++) acc[c] += rgb[c];
         return;
     }
     uint32_t f = s->face[i];

@@ -50,7 +50,7 @@ expect 0 render --help
 grep -q -- "--color" "$tmp/out" || fail "--help does not list --color"
 grep -q "default 1024x1024" "$tmp/out" || fail "--help does not give the default size"
 for opt in --size --view --azimuth --elevation --grid --reference --texture --checker-scale \
-    --wireframe --overlay --overlay-straight --flat --line-width --supersample --no-legend; do
+    --wireframe --overlay --overlay-straight --overlay-color --flat --line-width --supersample --no-legend; do
     grep -q -- "$opt" "$tmp/out" || fail "--help does not list $opt"
 done
 expect 2 render
@@ -72,6 +72,7 @@ expect 2 render @icosphere:1 -o
 # --- input errors ---
 expect 1 render "$tmp/missing.off" -o "$tmp/x.png"
 expect 1 render @icosphere:1 -o "$tmp/x.png" --color tiles
+expect 1 render @icosphere:1 -o "$tmp/x.png" --color vertex
 expect 1 render @icosphere:1 -o "$tmp/x.png" --texture checker
 expect 1 render @icosphere:1 -o "$tmp/x.png" --overlay "$tmp/missing.off"
 expect 1 render @icosphere:1 -o "$tmp/no-such-dir/x.png"
@@ -125,6 +126,11 @@ end_header
 3 0 2 3
 PLY
 expect 0 render "$tmp/quad.ply" -o "$tmp/h.png" --size 50x50 --color tiles
+expect 0 render "$tmp/quad.ply" -o "$tmp/h.png" --size 50x50 --color vertex --overlay "$tmp/quad.ply"
+expect 0 render "$tmp/quad.ply" -o "$tmp/h.png" --size 50x50 --overlay "$tmp/quad.ply" \
+    --overlay-color 0,128,255
+expect 2 render "$tmp/quad.ply" -o "$tmp/h.png" --overlay-color 0,128
+expect 2 render "$tmp/quad.ply" -o "$tmp/h.png" --overlay-color 0,128,256
 expect_png "$tmp/h.png" 50 50
 expect 0 render "$tmp/quad.ply" -o "$tmp/i.png" --size 50x50 --texture checker --checker-scale 4
 expect_png "$tmp/i.png" 50 50

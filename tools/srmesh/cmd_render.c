@@ -28,7 +28,10 @@ static void usage(FILE *f)
             "  --elevation DEG        view direction above the horizon (default 0; 90 = top)\n"
             "  --grid                 four views in one image: front, right, top, iso\n"
             "  --color MODE           shade (default): grey;\n"
-            "                         tiles: the mesh's per-vertex colours (PLY red/green/blue);\n"
+            "                         tiles: the mesh's per-vertex colours (PLY red/green/blue)\n"
+            "                         as labels: crisp regions, each point takes its face's\n"
+            "                         nearest corner's colour (e.g. chartify --tiles);\n"
+            "                         vertex: the same colours interpolated smoothly;\n"
             "                         valence: 6 (boundary 4) grey, <=4 blue, 5 cyan, 7 orange,\n"
             "                         >=8 red, with a legend;\n"
             "                         distance: distance of each vertex to --reference, with a\n"
@@ -42,6 +45,8 @@ static void usage(FILE *f)
             "  --overlay MESH2        draw MESH2's edges (red) over the picture, e.g. a base mesh;\n"
             "                         they follow the surface (split and moved to closest points)\n"
             "  --overlay-straight     draw the overlay's edges as straight segments instead\n"
+            "  --overlay-color R,G,B  colour of the overlay's edges, 0..255 each (default black\n"
+            "                         with --color tiles, else red 230,30,25)\n"
             "  --flat                 flat shading (default: smooth, with vertex normals)\n"
             "  --line-width PX        width of drawn edges in pixels (default 1; overlay: twice)\n"
             "  --supersample N        samples per pixel side, 1..4 (default 2)\n"
@@ -55,7 +60,7 @@ typedef struct render_args {
     const char *input, *output, *reference, *overlay;
     const char *color, *texture;
     double range;
-    int quiet;
+    int quiet, overlay_color_given;
     srm_render_options opt;
 } render_args;
 
@@ -69,6 +74,19 @@ static int parse_size(const char *text, int *w, int *h)
     if (end == rest || *end || a < 1 || b < 1 || a > 16384 || b > 16384) return 0;
     *w = (int)a;
     *h = (int)b;
+    return 1;
+}
+
+static int parse_rgb(const char *text, uint8_t rgb[3])
+{
+    const char *p = text;
+    for (int c = 0; c < 3; c++) {
+        char *end;
+        long v = strtol(p, &end, 10);
+        if (end == p || v < 0 || v > 255 || *end != (c < 2 ? ',' : '\0')) return 0;
+        rgb[c] = (uint8_t)v;
+        p = end + 1;
+    }
     return 1;
 }
 
@@ -151,6 +169,10 @@ static int parse_args(int argc, char **argv, render_args *a)
         } else if ((v = option_value(argc, argv, &i, "--checker-scale", &missing))) {
             if (!parse_number("--checker-scale", v, 1e-6, 1e6, &a->opt.checker_scale))
                 return EXIT_USAGE;
+        } else if ((v = option_value(argc, argv, &i, "--overlay-color", &missing))) {
+            if (!parse_rgb(v, a->opt.overlay_color))
+                return cli_usage_error(CMD, "--overlay-color: '%s' is not R,G,B (0..255 each)", v);
+            a->overlay_color_given = 1;
         } else if ((v = option_value(argc, argv, &i, "--overlay", &missing))) {
             a->overlay = v;
         } else if ((v = option_value(argc, argv, &i, "--line-width", &missing))) {
@@ -177,14 +199,18 @@ static int parse_args(int argc, char **argv, render_args *a)
     if (!strcmp(a->color, "shade"))
         a->opt.color = SRM_RENDER_SHADE;
     else if (!strcmp(a->color, "tiles"))
+        a->opt.color = SRM_RENDER_TILES;
+    else if (!strcmp(a->color, "vertex"))
         a->opt.color = SRM_RENDER_VERTEX;
     else if (!strcmp(a->color, "valence"))
         a->opt.color = SRM_RENDER_VALENCE;
     else if (!strcmp(a->color, "distance"))
         a->opt.color = SRM_RENDER_SCALAR;
     else
-        return cli_usage_error(CMD, "--color: '%s' is not shade, tiles, valence or distance",
-                               a->color);
+        return cli_usage_error(
+            CMD, "--color: '%s' is not shade, tiles, vertex, valence or distance", a->color);
+    if (!a->overlay_color_given && a->opt.color == SRM_RENDER_TILES)
+        a->opt.overlay_color[0] = a->opt.overlay_color[1] = a->opt.overlay_color[2] = 0;
     if (a->opt.color == SRM_RENDER_SCALAR && !a->reference)
         return cli_usage_error(CMD, "--color distance needs --reference MESH");
     if (a->reference && a->opt.color != SRM_RENDER_SCALAR)
@@ -236,9 +262,10 @@ static int run(render_args *a, srm_mesh *mesh, srm_mesh *ref, srm_mesh *overlay,
     srm_error err;
     srm_status st;
     if (!load(a->input, mesh)) return EXIT_FAILURE_INPUT;
-    if (a->opt.color == SRM_RENDER_VERTEX && !mesh->colors) {
-        cli_error(CMD, "%s has no per-vertex colours for --color tiles (e.g. a PLY with "
-                       "red/green/blue, as written by --save-tiles)", a->input);
+    if ((a->opt.color == SRM_RENDER_VERTEX || a->opt.color == SRM_RENDER_TILES) &&
+        !mesh->colors) {
+        cli_error(CMD, "%s has no per-vertex colours for --color %s (e.g. a PLY with "
+                       "red/green/blue, as written by chartify --tiles)", a->input, a->color);
         return EXIT_FAILURE_INPUT;
     }
     if (a->opt.texture == SRM_TEXTURE_CHECKER && !mesh->texcoords) {
