@@ -374,17 +374,29 @@ static int minimize(srm_edge_region *r, double *y, int *iterations)
     return ret;
 }
 
-/* Maps y back to u (a vertex may change face) and lets the step check keep or undo it. */
+/* Maps y back to u (a vertex may change face) and lets the step check keep or undo it. When
+ * the step is refused (a flip, or J rising through rounding or a jump of a term's activity),
+ * the shortened steps y0 + t (y − y0), t = 1/2, 1/4, 1/8, are tried: F is smooth along most of
+ * the segment and a flip usually comes from the last part of a long step. */
+enum { EDGE_STEP_HALVINGS = 3 };
+
 static srm_status try_step(const srm_opt_problem *p, const srm_edge_region *r, const double *y,
                            srm_region_result *res, srm_error *err)
 {
     srm_uv *s = srm_alloc_array(r->free_count, sizeof *s);
     if (!s) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in a region step");
-    for (uint32_t i = 0; i < r->free_count; i++) {
-        srm_diamond_from_y(&r->d, y + 2 * (size_t)i, &s[i]);
-        srm_uv_normalize(&s[i]);
+    srm_status st = SRM_OK;
+    double t = 1.0;
+    for (int halving = 0; halving <= EDGE_STEP_HALVINGS && st == SRM_OK; halving++, t *= 0.5) {
+        for (uint32_t i = 0; i < r->free_count; i++) {
+            const double *a = r->y0 + 2 * (size_t)i, *b = y + 2 * (size_t)i;
+            double yt[2] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
+            srm_diamond_from_y(&r->d, yt, &s[i]);
+            srm_uv_normalize(&s[i]);
+        }
+        st = srm_opt_apply_step(p, r->free_vertex, s, r->free_count, res, err);
+        if (res->accepted) break;
     }
-    srm_status st = srm_opt_apply_step(p, r->free_vertex, s, r->free_count, res, err);
     srm_free(s);
     return st;
 }

@@ -7,8 +7,10 @@
  * connected group of free vertices touches a fixed one; it is solved by KLU (no BLAS, cheap
  * for the many small systems). Since the image of Λ'_b in R_b is a disk (a half disk for a
  * boundary b), which is convex, the convex-combination solution stays inside and R_b⁻¹ maps
- * it back. The weights of the neighbouring charts are not exactly zero (DESIGN §5.2), so the
- * step is checked against the exact J like every other. */
+ * it back. The weights of the neighbouring charts are not exactly zero (DESIGN §5.2) and the
+ * terms centred outside the free set change too, so the step is checked against the exact J
+ * like every other, and shortened (halved up to three times in the chart plane) when the full
+ * step would raise J. */
 #include "param.h"
 
 #include <klu.h>
@@ -125,18 +127,37 @@ static bool solve(vsystem *s)
     return ok && common.status == KLU_OK;
 }
 
+/* Tries the MVP solution, then points closer to the old values (the step shortened to
+ * 1/2, 1/4, 1/8 in the plane of R_b): the solve ignores the other charts' terms of J, so the
+ * full step can raise J where a shorter one lowers it. */
+enum { VERTEX_STEP_HALVINGS = 3 };
+
 static srm_status apply_solution(const srm_opt_problem *p, uint32_t b, const vsystem *s,
                                  srm_region_result *res, srm_error *err)
 {
     srm_uv *nu = srm_alloc_array(s->n, sizeof *nu);
-    if (!nu) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
-    for (uint32_t i = 0; i < s->n; i++) {
-        double r[2] = {s->rhs[i], s->rhs[s->n + i]};
-        srm_chart_unmap(p->atlas, b, r, &nu[i]);
-        srm_uv_normalize(&nu[i]);
+    double *old = srm_alloc_array(s->n, 2 * sizeof *old);
+    srm_status st = SRM_OK;
+    if (!nu || !old) {
+        st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
+        goto done;
     }
-    srm_status st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, err);
+    for (uint32_t i = 0; i < s->n; i++)
+        srm_chart_map(p->atlas, b, &p->uv[s->free_vertex[i]], old + 2 * (size_t)i);
+    double t = 1.0;
+    for (int halving = 0; halving <= VERTEX_STEP_HALVINGS && st == SRM_OK; halving++, t *= 0.5) {
+        for (uint32_t i = 0; i < s->n; i++) {
+            const double *o = old + 2 * (size_t)i;
+            double r[2] = {o[0] + t * (s->rhs[i] - o[0]), o[1] + t * (s->rhs[s->n + i] - o[1])};
+            srm_chart_unmap(p->atlas, b, r, &nu[i]);
+            srm_uv_normalize(&nu[i]);
+        }
+        st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, err);
+        if (res->accepted) break;
+    }
+done:
     srm_free(nu);
+    srm_free(old);
     return st;
 }
 
