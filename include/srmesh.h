@@ -402,6 +402,8 @@ typedef struct srm_render_options {
     double azimuth, elevation; /* degrees: 0, 0 (front) */
     int grid;                  /* 0; 1: four views (front, right, top, iso) in a 2x2 grid */
     int flat;                  /* 0: smooth shading (vertex normals); 1: flat (face normals) */
+    double crease_angle;       /* smooth shading: faces meeting at a larger angle (degrees) are
+                                * not blended, so sharp features stay sharp: 60 (180: none) */
     int wireframe;             /* 0; 1: draw the mesh's edges */
     double line_width;         /* width of drawn edges in pixels: 1.0 */
     srm_render_color color;    /* SRM_RENDER_SHADE */
@@ -463,7 +465,11 @@ typedef struct srm_flow_options {
                               * its initial enclosed volume (Desbrun et al. §5); ignored (and
                               * reported) on meshes with boundary. Default 0 */
     double time_scale;       /* srm_exaggerate only: X_a is the flow to time a * time_scale.
-                              * Default 1 (t = a, as in the paper and DESIGN §6) */
+                              * Default 1e-3: on the unit-diagonal scale details of a few
+                              * percent of the diagonal smooth out by t ~ 1e-3, while a round
+                              * sphere collapses at t = 1/48 and a horse's legs by t ~ 1e-4, so
+                              * t = a itself (the paper's words, for its own unstated scale)
+                              * would flow every useful a far past collapse */
 } srm_flow_options;
 #define SRM_FLOW_DEFAULT_STEPS 20
 void srm_flow_options_default(srm_flow_options *opt);
@@ -497,7 +503,7 @@ srm_status srm_mean_curvature_flow(const srm_mesh *mesh, double time,
  * above, NULL for the defaults). a = 0 copies the positions bit for bit without running the
  * flow. Use X~ for chartification and the MVP weights; resample from the original positions.
  * Note: on the unit-diagonal scale a round sphere collapses at t = 1/48 and thin parts (legs,
- * ears) much earlier, so with time_scale 1 only small a keep the smoothed shape meaningful. */
+ * ears) much earlier; hence the default time_scale of 1e-3. */
 srm_status srm_exaggerate(const srm_mesh *mesh, double a, const srm_flow_options *opt /*nullable*/,
                           double *out_positions, srm_flow_report *report /*nullable*/,
                           srm_error *err);

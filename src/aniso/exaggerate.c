@@ -1,6 +1,6 @@
 /* Exaggerated positions for the anisotropic extension (paper §5, DESIGN §6):
  * X~ = (1 + a) X - a X_a, where X_a is the mean-curvature flow (flow.c) to time t = a (times
- * opt->time_scale, default 1) on the mesh scaled to unit bounding-box diagonal. Extrapolating
+ * opt->time_scale, default 1e-3: see srmesh.h) on the mesh scaled to unit bounding-box diagonal. Extrapolating
  * from the smoothed surface through the original one enlarges the high-curvature features, so
  * that chartification (edge lengths, normals) and the MVP weights of the parameterization see
  * them stretched; resampling still uses the original X.

@@ -49,7 +49,7 @@ void srm_flow_options_default(srm_flow_options *opt)
     opt->steps = 0;
     opt->max_cot_weight = 1e4;
     opt->preserve_volume = 0;
-    opt->time_scale = 1.0;
+    opt->time_scale = 1e-3;
 }
 
 static void sub3(const double *a, const double *b, double *out)

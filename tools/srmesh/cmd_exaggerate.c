@@ -18,7 +18,7 @@ static void print_help(FILE *f)
             "options:\n"
             "  -o, --output OUT     output mesh (required)\n"
             "  --aniso A            anisotropy, >= 0 (required)\n"
-            "  --time-scale S       flow to time A * S (default 1)\n"
+            "  --time-scale S       flow to time A * S (default 1e-3)\n"
             "  --steps K            implicit Euler steps of equal length (default %d)\n"
             "  --preserve-volume    rescale a closed mesh to its initial volume after each step\n"
             "  --max-cot W          clamp of sliver cotangent weights (default 1e4)\n"
