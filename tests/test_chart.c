@@ -318,6 +318,42 @@ static void test_repair_normal(void **state)
     srm_mesh_free(&m);
 }
 
+/* ---- the iteration cap ---- */
+
+/* Capped at one round: a valid but not yet relaxed tiling is used and reported as not converged;
+ * an invalid first tiling is an error naming the failing condition. */
+static void test_iteration_cap(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@icosphere:4", &m);
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, m.triangles, m.face_count, m.vertex_count, NULL));
+    srm_chart_options o;
+    srm_chart_options_default(&o);
+    o.normal_eps = 0;
+    o.max_iterations = 1;
+    /* a tetrahedral tiling with one seed pulled 0.3 off its place: valid, but Lloyd moves it */
+    uint32_t seeds[4] = {closest_vertex(&m, 0.3, 0, 0.95), closest_vertex(&m, 0.94, 0, -0.33),
+                         closest_vertex(&m, -0.47, 0.82, -0.33), closest_vertex(&m, -0.47, -0.82, -0.33)};
+    srm_tiling t;
+    srm_chart_stats st;
+    srm_error err;
+    if (srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 4, &t, &st, &err) != SRM_OK) fail_msg("%s", err.message);
+    assert_int_equal(st.converged, 0);
+    assert_int_equal(st.iterations, 1);
+    assert_int_equal(t.tile_count, 4);
+    assert_non_null(strstr(st.reason, "last valid"));
+    assert_int_equal(t.seed[0], seeds[0]); /* the tiling that was checked, not the moved seeds */
+    srm_tiling_free(&t);
+    /* two seeds: the first tiling fails SC, and one round cannot repair it */
+    assert_int_equal(srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 2, &t, &st, &err), SRM_ERR_TOPOLOGY);
+    assert_non_null(strstr(err.message, "no valid tiling"));
+    assert_non_null(strstr(err.message, "(SC)"));
+    srm_topo_free(&topo);
+    srm_mesh_free(&m);
+}
+
 /* ---- errors ---- */
 
 static void test_tile_too_small(void **state)
@@ -463,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_repair_sphere_three_lunes),
         cmocka_unit_test(test_repair_mn),
         cmocka_unit_test(test_repair_normal),
+        cmocka_unit_test(test_iteration_cap),
         cmocka_unit_test(test_tile_too_small),
         cmocka_unit_test(test_tiny_tunnel),
         cmocka_unit_test(test_bad_options),
