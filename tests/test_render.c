@@ -100,7 +100,6 @@ static void cube_rectangle(int reversed, int w, int h)
     srm_render_options_default(&o);
     o.width = w;
     o.height = h;
-    o.flat = 1; /* smooth shading darkens a cube towards its corners (diagonal normals) */
     srm_image img;
     render_ok(&m, &o, &img);
     int xmin = w, xmax = -1, ymin = h, ymax = -1;
@@ -134,6 +133,38 @@ static void test_cube_front_rectangle(void **state)
     cube_rectangle(0, 200, 200);
     cube_rectangle(0, 300, 160); /* wide: fitted to the height */
     cube_rectangle(1, 200, 200); /* inward-facing */
+}
+
+/* Smooth shading keeps the cube's 90-degree edges sharp at the default crease angle (every
+ * face then shades as flat as with flat shading); blending everything (180) darkens the faces
+ * towards the corners, whose normals point along the diagonals. */
+static void test_crease_angle(void **state)
+{
+    (void)state;
+    srm_mesh m = {0};
+    make_cube(&m, 0);
+    srm_render_options o;
+    srm_render_options_default(&o);
+    o.width = o.height = 100;
+    o.azimuth = 30;
+    o.elevation = 20;
+    srm_image flat, sharp, blended;
+    o.flat = 1;
+    render_ok(&m, &o, &flat);
+    o.flat = 0;
+    render_ok(&m, &o, &sharp);
+    o.crease_angle = 180;
+    render_ok(&m, &o, &blended);
+    int differ = 0;
+    for (int i = 0; i < 3 * 100 * 100; i++) {
+        assert_true(abs(flat.rgb[i] - sharp.rgb[i]) <= 1);
+        differ += abs(flat.rgb[i] - blended.rgb[i]) > 8;
+    }
+    assert_true(differ > 1000);
+    srm_image_free(&flat);
+    srm_image_free(&sharp);
+    srm_image_free(&blended);
+    srm_mesh_free(&m);
 }
 
 static void test_views_of_cube_are_squares(void **state)
@@ -705,6 +736,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cube_front_rectangle),
         cmocka_unit_test(test_views_of_cube_are_squares),
+        cmocka_unit_test(test_crease_angle),
         cmocka_unit_test(test_hidden_triangle),
         cmocka_unit_test(test_wireframe_grid_pixels),
         cmocka_unit_test(test_wireframe_hidden_edges),

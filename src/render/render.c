@@ -25,6 +25,7 @@ void srm_render_options_default(srm_render_options *opt)
     opt->width = 1024;
     opt->height = 1024;
     opt->line_width = 1.0;
+    opt->crease_angle = 60.0;
     opt->color = SRM_RENDER_SHADE;
     opt->texture = SRM_TEXTURE_NONE;
     opt->checker_scale = 8.0;
@@ -104,6 +105,9 @@ static srm_status check_options(const srm_mesh *m, const srm_render_options *o, 
                         "%dx%d pixels with %dx%d supersampling is more than %.0f samples; "
                         "lower the size or the supersampling",
                         o->width, o->height, o->supersample, o->supersample, MAX_SAMPLES);
+    if (!(o->crease_angle >= 0 && o->crease_angle <= 180))
+        return srm_fail(err, SRM_ERR_INVALID, "crease angle %g is outside [0, 180] degrees",
+                        o->crease_angle);
     if (!(o->line_width > 0 && o->line_width <= 100))
         return srm_fail(err, SRM_ERR_INVALID, "line width %g is outside (0, 100]", o->line_width);
     if (!isfinite(o->azimuth) || !isfinite(o->elevation))
@@ -143,7 +147,7 @@ typedef struct render_ctx {
     const srm_mesh *mesh;
     const srm_render_options *opt;
     double lo[3], hi[3], diagonal;
-    double *normals;   /* smooth shading */
+    float *normals;    /* smooth shading: per face corner */
     float *vertex_rgb; /* all modes but scalar */
     double scalar_min, scalar_max;
     double *screen, *overlay_screen;
@@ -165,30 +169,6 @@ static void bounding_box(const srm_mesh *m, double lo[3], double hi[3])
     }
     if (!(lo[0] <= hi[0]))
         for (int k = 0; k < 3; k++) lo[k] = hi[k] = 0; /* no faces: nothing to see */
-}
-
-static srm_status vertex_normals(render_ctx *ctx, srm_error *err)
-{
-    const srm_mesh *m = ctx->mesh;
-    ctx->normals = srm_calloc(3 * m->vertex_count + 1, sizeof *ctx->normals);
-    if (!ctx->normals) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for vertex normals");
-    for (size_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = m->triangles + 3 * f;
-        const double *a = m->positions + 3 * (size_t)t[0], *b = m->positions + 3 * (size_t)t[1];
-        const double *c = m->positions + 3 * (size_t)t[2];
-        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                       u[0] * v[1] - u[1] * v[0]}; /* area-weighted */
-        for (int k = 0; k < 3; k++)
-            for (int c2 = 0; c2 < 3; c2++) ctx->normals[3 * (size_t)t[k] + (size_t)c2] += n[c2];
-    }
-    for (size_t v = 0; v < m->vertex_count; v++) {
-        double *n = ctx->normals + 3 * v, len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (len > 0)
-            for (int k = 0; k < 3; k++) n[k] /= len;
-    }
-    return SRM_OK; /* interpolated per sample and renormalized there */
 }
 
 static srm_status vertex_colors(render_ctx *ctx, srm_error *err)
@@ -321,7 +301,12 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
     bounding_box(m, ctx->lo, ctx->hi);
     double d[3] = {ctx->hi[0] - ctx->lo[0], ctx->hi[1] - ctx->lo[1], ctx->hi[2] - ctx->lo[2]};
     ctx->diagonal = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!o->flat && (st = vertex_normals(ctx, err)) != SRM_OK) return st;
+    if (!o->flat) {
+        ctx->normals = srm_alloc_array(9 * m->face_count + 1, sizeof *ctx->normals);
+        if (!ctx->normals) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for normals");
+        if ((st = srm_corner_normals(m, o->crease_angle, ctx->normals, err)) != SRM_OK)
+            return st;
+    }
     if (o->color == SRM_RENDER_SCALAR)
         scalar_range(ctx);
     else if ((st = vertex_colors(ctx, err)) != SRM_OK)

@@ -98,13 +98,22 @@ srm_status srm_vertex_valence(const uint32_t *triangles, size_t face_count, size
  * (viridis-like, readable in grey). */
 void srm_colormap(double t, float rgb[3]);
 
+/* ---- shading normals (normals.c) ------------------------------------------------------- */
+
+/* Unit shading normal of every face corner (9 floats per face): faces around the vertex
+ * within crease_degrees of the corner's face are averaged (area-weighted). A corner whose
+ * faces all have zero area gets a zero normal (shading falls back to the face normal). */
+srm_status srm_corner_normals(const srm_mesh *mesh, double crease_degrees, float *normals,
+                              srm_error *err);
+
 /* ---- shading (shade.c) ----------------------------------------------------------------- */
 
 typedef struct srm_shade_ctx {
     const srm_mesh *mesh;
     const srm_view *view;
     const double *screen;       /* projected vertices */
-    const double *normals;      /* 3 per vertex (smooth shading), NULL for flat */
+    const float *normals;       /* 9 per face: unit normal of each corner (smooth shading),
+                                 * NULL for flat */
     const float *vertex_rgb;    /* 3 per vertex base colours, NULL in scalar mode */
     int nearest_corner;         /* colour of the face's nearest corner instead of interpolated
                                  * (valence: each vertex shows as a cell, not a blurred dot) */

@@ -37,12 +37,13 @@ static void face_normal(const srm_mesh *m, const uint32_t *t, double n[3])
     n[2] = u[0] * v[1] - u[1] * v[0];
 }
 
-static double lighting(const srm_shade_ctx *ctx, const uint32_t *t, const double w[3])
+static double lighting(const srm_shade_ctx *ctx, size_t f, const double w[3])
 {
+    const uint32_t *t = ctx->mesh->triangles + 3 * f;
     double n[3] = {0, 0, 0};
     if (ctx->normals)
         for (int k = 0; k < 3; k++)
-            for (int c = 0; c < 3; c++) n[c] += w[k] * ctx->normals[3 * (size_t)t[k] + (size_t)c];
+            for (int c = 0; c < 3; c++) n[c] += w[k] * ctx->normals[9 * f + 3 * (size_t)k + (size_t)c];
     double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(len > 1e-12)) {
         face_normal(ctx->mesh, t, n);
@@ -102,7 +103,7 @@ static void shade_sample(const srm_shade_ctx *ctx, size_t i, int x, int y, doubl
     barycentric(ctx, t, x + 0.5, y + 0.5, w);
     float rgb[3];
     base_color(ctx, t, w, rgb);
-    double light = lighting(ctx, t, w);
+    double light = lighting(ctx, f, w);
     for (int c = 0; c < 3; c++) acc[c] += rgb[c] * light;
 }
 

@@ -50,7 +50,7 @@ expect 0 render --help
 grep -q -- "--color" "$tmp/out" || fail "--help does not list --color"
 grep -q "default 1024x1024" "$tmp/out" || fail "--help does not give the default size"
 for opt in --size --view --azimuth --elevation --grid --reference --texture --checker-scale \
-    --wireframe --overlay --overlay-straight --overlay-color --flat --line-width --supersample --no-legend; do
+    --wireframe --overlay --overlay-straight --overlay-color --flat --crease --line-width --supersample --no-legend; do
     grep -q -- "$opt" "$tmp/out" || fail "--help does not list $opt"
 done
 expect 2 render
@@ -89,6 +89,8 @@ for view in front back left right top bottom iso; do
     expect_png "$tmp/v.png" 40 40
 done
 expect 0 render @torus -o "$tmp/c.png" --size 120x90 --grid --wireframe --flat --line-width 2
+expect 0 render @torus -o "$tmp/c.png" --size 120x90 --crease 30
+expect 2 render @torus -o "$tmp/c.png" --crease 200
 expect_png "$tmp/c.png" 120 90
 expect 0 render @torus -o "$tmp/d.png" --size 100x100 --azimuth 30 --elevation=-20 --supersample 1
 expect_png "$tmp/d.png" 100 100

@@ -48,6 +48,8 @@ static void usage(FILE *f)
             "  --overlay-color R,G,B  colour of the overlay's edges, 0..255 each (default black\n"
             "                         with --color tiles, else red 230,30,25)\n"
             "  --flat                 flat shading (default: smooth, with vertex normals)\n"
+            "  --crease DEG           smooth shading keeps edges sharper than DEG degrees sharp\n"
+            "                         (default 60; 180 blends everything)\n"
             "  --line-width PX        width of drawn edges in pixels (default 1; overlay: twice)\n"
             "  --supersample N        samples per pixel side, 1..4 (default 2)\n"
             "  --no-legend            no legend or colour bar\n"
@@ -175,6 +177,8 @@ static int parse_args(int argc, char **argv, render_args *a)
             a->overlay_color_given = 1;
         } else if ((v = option_value(argc, argv, &i, "--overlay", &missing))) {
             a->overlay = v;
+        } else if ((v = option_value(argc, argv, &i, "--crease", &missing))) {
+            if (!parse_number("--crease", v, 0, 180, &a->opt.crease_angle)) return EXIT_USAGE;
         } else if ((v = option_value(argc, argv, &i, "--line-width", &missing))) {
             if (!parse_number("--line-width", v, 0.05, 100, &a->opt.line_width)) return EXIT_USAGE;
         } else if ((v = option_value(argc, argv, &i, "--supersample", &missing))) {
