@@ -33,40 +33,82 @@ static srm_status vertex_faces(const srm_mesh *m, uint32_t **first, uint32_t **f
     return SRM_OK; /* first[v + 1] now ends v's list, first[v] starts it */
 }
 
+/* Mean normal of the fan of v, and whether every face of the fan is within half the crease
+ * angle of it: then any two are within the crease angle, every corner of v blends the whole
+ * fan, and the per-corner test can be skipped (the common case on smooth surfaces). */
+static int smooth_vertex(const double *fn, const uint32_t *first, const uint32_t *faces,
+                         uint32_t v, double cos_half, float out[3])
+{
+    double sum[3] = {0, 0, 0};
+    for (uint32_t i = first[v]; i < first[v + 1]; i++) {
+        const double *g = fn + 4 * (size_t)faces[i];
+        for (int c = 0; c < 3; c++) sum[c] += g[3] * g[c];
+    }
+    double len = sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+    if (!(len > 0)) return 0;
+    for (int c = 0; c < 3; c++) sum[c] /= len;
+    for (uint32_t i = first[v]; i < first[v + 1]; i++) {
+        const double *g = fn + 4 * (size_t)faces[i];
+        if (g[0] * sum[0] + g[1] * sum[1] + g[2] * sum[2] < cos_half) return 0;
+    }
+    for (int c = 0; c < 3; c++) out[c] = (float)sum[c];
+    return 1;
+}
+
+/* The exact rule for one corner: faces of v within the crease angle of face f. */
+static void corner_normal(const double *fn, const uint32_t *first, const uint32_t *faces,
+                          uint32_t v, uint32_t f, double cos_crease, float out[3])
+{
+    const double *own = fn + 4 * (size_t)f;
+    double sum[3] = {0, 0, 0};
+    for (uint32_t i = first[v]; i < first[v + 1]; i++) {
+        const double *g = fn + 4 * (size_t)faces[i];
+        if (faces[i] == f || own[0] * g[0] + own[1] * g[1] + own[2] * g[2] >= cos_crease)
+            for (int c = 0; c < 3; c++) sum[c] += g[3] * g[c];
+    }
+    double len = sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+    for (int c = 0; c < 3; c++) out[c] = len > 0 ? (float)(sum[c] / len) : 0.0f;
+}
+
 srm_status srm_corner_normals(const srm_mesh *m, double crease_degrees, float *normals,
                               srm_error *err)
 {
-    size_t nf = m->face_count;
-    double *fn = srm_alloc_array(3 * nf + 1, sizeof *fn);
+    size_t nf = m->face_count, nv = m->vertex_count;
+    double *fn = srm_alloc_array(4 * nf + 1, sizeof *fn); /* unit normal, then its weight */
+    float *vn = srm_alloc_array(3 * nv + 1, sizeof *vn);
+    uint8_t *smooth = srm_alloc(nv + 1);
     uint32_t *first = NULL, *faces = NULL;
-    srm_status st = fn ? vertex_faces(m, &first, &faces, err)
-                       : srm_fail(err, SRM_ERR_NOMEM, "out of memory for face normals");
+    srm_status st = fn && vn && smooth
+                        ? vertex_faces(m, &first, &faces, err)
+                        : srm_fail(err, SRM_ERR_NOMEM, "out of memory for normals");
     if (st == SRM_OK) {
-        double cos_crease = cos(crease_degrees * 3.14159265358979323846 / 180.0);
-        long long count = (long long)nf;
-#pragma omp parallel for schedule(static)
-        for (long long f = 0; f < count; f++) face_normal(m, (size_t)f, fn + 3 * f);
+        const double rad = 3.14159265358979323846 / 180.0;
+        double cos_crease = cos(crease_degrees * rad), cos_half = cos(0.5 * crease_degrees * rad);
+        long long count = (long long)nf, vcount = (long long)nv;
 #pragma omp parallel for schedule(static)
         for (long long f = 0; f < count; f++) {
-            const double *own = fn + 3 * f;
-            double own_len = sqrt(own[0] * own[0] + own[1] * own[1] + own[2] * own[2]);
+            double *n = fn + 4 * f;
+            face_normal(m, (size_t)f, n);
+            n[3] = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            for (int c = 0; c < 3; c++) n[c] = n[3] > 0 ? n[c] / n[3] : 0;
+        }
+#pragma omp parallel for schedule(static)
+        for (long long v = 0; v < vcount; v++)
+            smooth[v] = (uint8_t)smooth_vertex(fn, first, faces, (uint32_t)v, cos_half, vn + 3 * v);
+#pragma omp parallel for schedule(static)
+        for (long long f = 0; f < count; f++)
             for (int k = 0; k < 3; k++) {
                 uint32_t v = m->triangles[3 * f + k];
-                double sum[3] = {0, 0, 0};
-                for (uint32_t i = first[v]; i < first[v + 1]; i++) {
-                    const double *g = fn + 3 * (size_t)faces[i];
-                    double g_len = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-                    double dot = own[0] * g[0] + own[1] * g[1] + own[2] * g[2];
-                    if (faces[i] == (uint32_t)f || dot >= cos_crease * own_len * g_len)
-                        for (int c = 0; c < 3; c++) sum[c] += g[c];
-                }
-                double len = sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
-                for (int c = 0; c < 3; c++)
-                    normals[9 * f + 3 * k + c] = len > 0 ? (float)(sum[c] / len) : 0.0f;
+                float *out = normals + 9 * f + 3 * k;
+                if (smooth[v])
+                    for (int c = 0; c < 3; c++) out[c] = vn[3 * (size_t)v + (size_t)c];
+                else
+                    corner_normal(fn, first, faces, v, (uint32_t)f, cos_crease, out);
             }
-        }
     }
     srm_free(fn);
+    srm_free(vn);
+    srm_free(smooth);
     srm_free(first);
     srm_free(faces);
     return st;
