@@ -192,7 +192,7 @@ static void print_json(const args *a, const srm_clean_report *cr, const srm_mesh
     printf("},\n  \"lloyd_moves\": %u,\n  \"converged\": %s,\n  \"reason\": ", s->lloyd_moves,
            s->converged ? "true" : "false");
     cli_json_string(stdout, s->reason);
-    printf(",\n  \"min_tile_vertices\": %u,\n  \"max_tile_vertices\": %u,\n", s->min_tile_size, s->max_tile_size);
+    printf(",\n  \"smallest_tile_vertices\": %u,\n  \"largest_tile_vertices\": %u,\n", s->min_tile_size, s->max_tile_size);
     printf("  \"max_normal_error\": %.17g,\n  \"seconds\": %.6f\n}\n", s->max_normal_error, s->seconds);
 }
 
