@@ -443,6 +443,64 @@ static void test_tiny_tunnel(void **state)
     srm_mesh_free(&s);
 }
 
+/* Allocation failures anywhere in chartification give an error status (and, under ASan, no leak
+ * and no crash); the run succeeds once no allocation fails. */
+typedef struct fail_after {
+    long countdown;
+} fail_after;
+
+static void *failing_malloc(size_t size, void *user)
+{
+    fail_after *f = user;
+    if (f->countdown-- == 0) return NULL;
+    return malloc(size ? size : 1);
+}
+
+static void *failing_realloc(void *p, size_t size, void *user)
+{
+    fail_after *f = user;
+    if (f->countdown-- == 0) return NULL;
+    return realloc(p, size ? size : 1);
+}
+
+static void plain_free(void *p, void *user)
+{
+    (void)user;
+    free(p);
+}
+
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@icosphere:2", &m);
+    srm_chart_options o;
+    srm_chart_options_default(&o);
+    o.base_vertices = 12;
+    o.min_tile_vertices = 1;
+    bool succeeded = false;
+    long k;
+    for (k = 0; k < 100000 && !succeeded; k++) {
+        fail_after f = {k};
+        srm_allocator a = {failing_malloc, failing_realloc, plain_free, &f};
+        srm_set_allocator(&a);
+        srm_mesh base;
+        srm_error err;
+        srm_status st = srm_chartify(&m, &o, &base, NULL, NULL, &err);
+        srm_set_allocator(NULL);
+        if (st == SRM_OK) {
+            succeeded = true;
+            srm_mesh_free(&base);
+        } else {
+            assert_int_equal(base.vertex_count, 0);
+            assert_true(strlen(err.message) > 0);
+        }
+    }
+    assert_true(succeeded);
+    assert_true(k > 10); /* the runs before did fail */
+    srm_mesh_free(&m);
+}
+
 static void test_bad_options(void **state)
 {
     (void)state;
@@ -502,6 +560,7 @@ int main(void)
         cmocka_unit_test(test_iteration_cap),
         cmocka_unit_test(test_tile_too_small),
         cmocka_unit_test(test_tiny_tunnel),
+        cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
