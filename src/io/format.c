@@ -249,8 +249,8 @@ srm_status srm_read_mesh(const char *path, srm_mesh *mesh, srm_read_report *repo
     memset(mesh, 0, sizeof *mesh);
     if (report) memset(report, 0, sizeof *report);
     if (!path || !*path) return srm_fail(err, SRM_ERR_INVALID, "no input file name given");
-    char *buf;
-    size_t size;
+    char *buf = NULL;
+    size_t size = 0;
     srm_status st = slurp(path, &buf, &size, err);
     if (st != SRM_OK) return st;
     st = read_buffer(buf, size, srm_format_from_path(path), path, mesh, report, err);

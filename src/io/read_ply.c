@@ -37,6 +37,7 @@ typedef struct ply_element {
     ply_kind kind;
     ply_property *props;
     size_t prop_count, prop_cap;
+    unsigned roles; /* bit per ply_role already taken (headers may be huge: no rescans) */
     long line;
 } ply_element;
 
@@ -48,6 +49,7 @@ typedef struct ply_reader {
     bool has_format;
     ply_element *elements;
     size_t element_count, element_cap;
+    unsigned kinds_seen; /* bit per ply_kind */
     size_t body;      /* offset of the first data byte */
     long body_line;   /* line of the first data byte (ascii) */
     uint64_t vertices; /* header count of the vertex element */
@@ -153,9 +155,11 @@ static srm_status parse_element(ply_reader *r, srm_text *t)
     memcpy(e->name, w, n < sizeof e->name - 1 ? n : sizeof e->name - 1);
     e->line = t->line;
     e->kind = word_eq(w, n, "vertex") ? KIND_VERTEX : word_eq(w, n, "face") ? KIND_FACE : KIND_OTHER;
-    for (size_t i = 0; i + 1 < r->element_count; i++)
-        if (e->kind != KIND_OTHER && r->elements[i].kind == e->kind)
+    if (e->kind != KIND_OTHER) {
+        if (r->kinds_seen & (1u << e->kind))
             return header_fail(r, t->line, SRM_ERR_PARSE, "second element named", w, n);
+        r->kinds_seen |= 1u << e->kind;
+    }
     srm_text_skip_blank(t);
     int64_t count;
     srm_status st = srm_text_int(t, 0, "an element count", &count, r->err);
@@ -181,8 +185,8 @@ static srm_status add_property(ply_reader *r, srm_text *t, ply_property prop, co
                                     "unsupported face index type (float); indices must be integers");
         prop.role = ROLE_FACE;
     }
-    for (size_t i = 0; i < e->prop_count; i++) /* the first of synonyms (u and s) wins */
-        if (prop.role != ROLE_SKIP && e->props[i].role == prop.role) prop.role = ROLE_SKIP;
+    if (e->roles & (1u << prop.role)) prop.role = ROLE_SKIP; /* the first of synonyms wins */
+    if (prop.role != ROLE_SKIP) e->roles |= 1u << prop.role;
     void *p = e->props;
     if (srm_grow(&p, &e->prop_cap, e->prop_count + 1, sizeof(ply_property)) != SRM_OK)
         return SRM_ERR_NOMEM;
