@@ -414,7 +414,8 @@ typedef struct srm_render_options {
                                     * the largest value */
     const char *scalar_label;  /* colour-bar title, e.g. "distance": NULL (none) */
     srm_render_texture texture; /* SRM_TEXTURE_NONE */
-    double checker_scale;      /* checker squares per unit of texture coordinate: 8 */
+    double checker_scale;      /* checker squares per unit of texture coordinate; 0 (default):
+                                * 6 squares across the larger extent of the texcoords */
     const srm_mesh *overlay;   /* NULL; else this mesh's edges are drawn over the picture,
                                 * twice line_width wide */
     uint8_t overlay_color[3];  /* their colour: 230, 30, 25 (red) */

@@ -495,6 +495,19 @@ static void test_checker_texture(void **state)
         assert_true(d[1] < 0.5 * s[1]);
     }
     srm_image_free(&img);
+    /* automatic scale: 6 squares across [0,1], i.e. 30 px each; along the row y = 1/12 the
+     * squares alternate light, dark, light, ... starting light at x = 0 */
+    o.checker_scale = 0;
+    render_ok(&m, &o, &img);
+    for (int k = 0; k < 6; k++) {
+        int x = 10 + 30 * k + 15, y = 190 - 15;
+        const uint8_t *p = pixel(&img, x, y), *s = pixel(&shade, x, y);
+        if (k % 2)
+            assert_true(p[1] < 0.5 * s[1]);
+        else
+            assert_memory_equal(p, s, 3);
+    }
+    srm_image_free(&img);
     srm_image_free(&shade);
     srm_mesh_free(&m);
 }

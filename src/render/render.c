@@ -17,6 +17,7 @@
 #define MAX_SIDE 16384
 #define MAX_SAMPLES 268435456.0 /* 2^28 samples: 2.4 GB of sample buffers */
 #define WIRE_BIAS 1e-3 /* own-edge depth tolerance, relative to the bounding-box diagonal */
+#define AUTO_CHECKER 6.0 /* checker squares across the texture coordinates by default */
 #define OVERLAY_PIECES 256.0 /* snapped overlay edges: pieces at most diagonal / this long */
 
 void srm_render_options_default(srm_render_options *opt)
@@ -28,7 +29,7 @@ void srm_render_options_default(srm_render_options *opt)
     opt->crease_angle = 60.0;
     opt->color = SRM_RENDER_SHADE;
     opt->texture = SRM_TEXTURE_NONE;
-    opt->checker_scale = 8.0;
+    opt->checker_scale = 0.0;
     opt->overlay_snap = 1;
     opt->overlay_color[0] = 230;
     opt->overlay_color[1] = 30;
@@ -132,8 +133,8 @@ static srm_status check_options(const srm_mesh *m, const srm_render_options *o, 
     if (o->texture == SRM_TEXTURE_CHECKER && !m->texcoords && m->vertex_count)
         return srm_fail(err, SRM_ERR_INVALID,
                         "the checker texture needs a mesh with texture coordinates");
-    if (o->texture == SRM_TEXTURE_CHECKER && !(o->checker_scale > 0 && isfinite(o->checker_scale)))
-        return srm_fail(err, SRM_ERR_INVALID, "checker scale %g must be positive",
+    if (o->texture == SRM_TEXTURE_CHECKER && !(o->checker_scale >= 0 && isfinite(o->checker_scale)))
+        return srm_fail(err, SRM_ERR_INVALID, "checker scale %g must be positive (or 0: auto)",
                         o->checker_scale);
     if (o->scalar_min > o->scalar_max || !isfinite(o->scalar_min) || !isfinite(o->scalar_max))
         return srm_fail(err, SRM_ERR_INVALID, "scalar range [%g, %g] is empty", o->scalar_min,
@@ -152,6 +153,7 @@ typedef struct render_ctx {
     double scalar_min, scalar_max;
     double *screen, *overlay_screen;
     srm_polylines overlay_lines;
+    double checker_scale;
 } render_ctx;
 
 static void bounding_box(const srm_mesh *m, double lo[3], double hi[3])
@@ -215,6 +217,23 @@ static void scalar_range(render_ctx *ctx)
     if (!(hi > lo)) hi = lo + 1; /* constant values: all at the bottom of the map */
     ctx->scalar_min = lo;
     ctx->scalar_max = hi;
+}
+
+/* The given scale, or AUTO_CHECKER squares across the larger extent of the texture
+ * coordinates of the mesh's faces. */
+static double checker_scale(const srm_mesh *m, const srm_render_options *o)
+{
+    if (o->checker_scale > 0) return o->checker_scale;
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        for (int k = 0; k < 2; k++) {
+            double t = m->texcoords[2 * (size_t)m->triangles[i] + (size_t)k];
+            if (!isfinite(t)) continue;
+            lo[k] = fmin(lo[k], t);
+            hi[k] = fmax(hi[k], t);
+        }
+    double extent = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+    return extent > 0 && isfinite(extent) ? AUTO_CHECKER / extent : 1.0;
 }
 
 /* ---- one view ------------------------------------------------------------------------- */
@@ -282,7 +301,7 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
                          o->overlay_color[2] / 255.0f},
                         o->scalars,
                         ctx->scalar_min, ctx->scalar_max, o->texture == SRM_TEXTURE_CHECKER,
-                        o->checker_scale, &s, ss};
+                        ctx->checker_scale, &s, ss};
     size_t stride = 3 * (size_t)img->width;
     uint8_t *dst = img->rgb + (size_t)py0 * stride + 3 * (size_t)px0;
 #pragma omp parallel for schedule(dynamic, 8)
@@ -322,6 +341,7 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
     if (!ctx->screen || (o->overlay && !ctx->overlay_screen))
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for projected vertices");
 
+    if (o->texture == SRM_TEXTURE_CHECKER) ctx->checker_scale = checker_scale(m, o);
     int panel = srm_legend_width(o, ctx->scalar_min, ctx->scalar_max);
     int cw = o->width - panel, ch = o->height;
     if (!o->grid) {
