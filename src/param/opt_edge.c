@@ -247,21 +247,31 @@ nomem:
 
 /* ---- F and its gradient ---- */
 
-/* ζ_k, its Jacobian and the chart flags of every free vertex; false when one is outside. */
+/* The chart flags of every free vertex; false when one is outside the closed diamond. ζ_k and
+ * its Jacobian are computed on first use only (zeta_of): a free vertex far from b_k takes
+ * part only in terms of weight 0 in chart k, which are skipped before their ring is read. */
 static bool evaluate_charts(srm_edge_region *r, const double *y)
 {
     for (uint32_t i = 0; i < r->free_count; i++) {
         const double *yi = y + 2 * (size_t)i;
         if (!srm_diamond_contains(&r->d, yi, 0.0)) return false;
-        for (unsigned k = 0; k < 4; k++) {
-            uint8_t in = srm_diamond_in_chart(&r->d, k, yi);
-            r->in_chart[4 * (size_t)i + k] = in;
-            if (in)
-                srm_diamond_zeta(&r->d, k, yi, r->zeta + 8 * (size_t)i + 2 * k,
-                                 (double(*)[2])(r->jac + 16 * (size_t)i + 4 * k));
-        }
+        for (unsigned k = 0; k < 4; k++)
+            r->in_chart[4 * (size_t)i + k] = srm_diamond_in_chart(&r->d, k, yi) ? 1 : 0;
     }
     return true;
+}
+
+/* ζ_k at free variable i (in_chart must be set): value at zeta + 8i + 2k, Jacobian at
+ * jac + 16i + 4k, computed once per evaluation (in_chart becomes 2). */
+static const double *zeta_of(srm_edge_region *r, const double *y, uint32_t i, unsigned k)
+{
+    uint8_t *flag = &r->in_chart[4 * (size_t)i + k];
+    double *z = r->zeta + 8 * (size_t)i + 2 * k;
+    if (*flag == 1) {
+        srm_diamond_zeta(&r->d, k, y + 2 * (size_t)i, z, (double(*)[2])(r->jac + 16 * (size_t)i + 4 * k));
+        *flag = 2;
+    }
+    return z;
 }
 
 /* g += s · Jᵀ r for the Jacobian of free variable i in chart k. */
@@ -274,8 +284,8 @@ static void add_jt(const srm_edge_region *r, uint32_t i, unsigned k, double s, c
 }
 
 /* One term in chart k; adds to f and grad. */
-static double term_energy(const srm_edge_region *r, const srm_edge_term *t, unsigned k,
-                          const double *y, double *grad)
+static double term_energy(srm_edge_region *r, const srm_edge_term *t, unsigned k, const double *y,
+                          double *grad)
 {
     uint32_t c = t->centre_var;
     double w, gw[2] = {0.0, 0.0}, res[2];
@@ -283,18 +293,23 @@ static double term_energy(const srm_edge_region *r, const srm_edge_term *t, unsi
         if (!r->in_chart[4 * (size_t)c + k]) return 0.0;
         w = srm_diamond_weight(&r->d, k, y + 2 * (size_t)c, grad ? gw : NULL);
         if (w == 0.0 && gw[0] == 0.0 && gw[1] == 0.0) return 0.0;
-        res[0] = r->zeta[8 * (size_t)c + 2 * k] - t->fixed_sum[k][0];
-        res[1] = r->zeta[8 * (size_t)c + 2 * k + 1] - t->fixed_sum[k][1];
     } else {
         w = t->w[k];
+    }
+    for (uint32_t j = t->ring_start; j < t->ring_end; j++)
+        if (!r->in_chart[4 * (size_t)r->ring_var[j] + k]) return 0.0;
+    if (c != SRM_NONE) {
+        const double *z = zeta_of(r, y, c, k);
+        res[0] = z[0] - t->fixed_sum[k][0];
+        res[1] = z[1] - t->fixed_sum[k][1];
+    } else {
         res[0] = t->zc[k][0] - t->fixed_sum[k][0];
         res[1] = t->zc[k][1] - t->fixed_sum[k][1];
     }
     for (uint32_t j = t->ring_start; j < t->ring_end; j++) {
-        uint32_t v = r->ring_var[j];
-        if (!r->in_chart[4 * (size_t)v + k]) return 0.0;
-        res[0] -= r->ring_a[j] * r->zeta[8 * (size_t)v + 2 * k];
-        res[1] -= r->ring_a[j] * r->zeta[8 * (size_t)v + 2 * k + 1];
+        const double *z = zeta_of(r, y, r->ring_var[j], k);
+        res[0] -= r->ring_a[j] * z[0];
+        res[1] -= r->ring_a[j] * z[1];
     }
     double sq = res[0] * res[0] + res[1] * res[1];
     if (grad) {
