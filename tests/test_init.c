@@ -6,6 +6,8 @@
 #include "test_init_util.h"
 
 #include "core/procedural.h"
+#include "sample/refine.h"
+#include "sample/resample.h"
 
 #include <omp.h>
 
@@ -76,6 +78,36 @@ static void test_disk_boundary_on_base_boundary(void **state)
     assert_true(checked > 0);
     assert_int_equal(r.stats.run_vertices, checked);
     tiu_run_free(&r);
+}
+
+/* The resampler (paper §3.4) finds every sample of a level-4 refinement in some chart with a
+ * positive weight: the initial parameterization covers the closed surfaces. */
+static void check_resample_covers(const char *spec, uint32_t n)
+{
+    tiu_run r;
+    tiu_run_init(&r, spec, n, 1);
+    srm_error err;
+    srm_chart_images ci;
+    srm_refinement ref;
+    SRM_ASSERT_OK(srm_chart_images_build(&ci, &r.topo, &r.atlas, r.uv, &err));
+    SRM_ASSERT_OK(srm_refine_build(&ref, &r.base.topo, 4, &err));
+    double *out = malloc(3 * sizeof *out * ref.vertex_count);
+    assert_non_null(out);
+    srm_resample_stats rs;
+    SRM_ASSERT_OK(srm_resample(&ci, &r.atlas, r.mesh.positions, r.mesh.triangles, &ref, out, &rs, &err));
+    assert_int_equal(rs.samples, ref.vertex_count);
+    if (rs.uncovered_samples) fail_msg("%s: %u of %u samples uncovered", spec, rs.uncovered_samples, rs.samples);
+    free(out);
+    srm_refine_free(&ref);
+    srm_chart_images_free(&ci);
+    tiu_run_free(&r);
+}
+
+static void test_resample_covers(void **state)
+{
+    (void)state;
+    check_resample_covers("@icosphere", 30);
+    check_resample_covers("@torus", 30);
 }
 
 static void test_thread_count_independent(void **state)
@@ -270,6 +302,7 @@ int main(void)
         cmocka_unit_test(test_genus2),
         cmocka_unit_test(test_disk),
         cmocka_unit_test(test_disk_boundary_on_base_boundary),
+        cmocka_unit_test(test_resample_covers),
         cmocka_unit_test(test_thread_count_independent),
         cmocka_unit_test(test_counters_identity),
         cmocka_unit_test(test_counters_flip),

@@ -46,6 +46,8 @@ typedef struct init_work {
     uint32_t *count; /* V: crossed edges summed */
     double *corner;  /* 2V: summed chart images of the barycenters of the corners at v */
     uint32_t *corners; /* V: corner triangles at v */
+    uint8_t *mark;     /* V: scratch of the walks (each vertex belongs to one tile's walk) */
+    uint32_t *slot;    /* V: scratch of the walks */
 } init_work;
 
 static double dist3(const double *a, const double *b)
@@ -364,20 +366,26 @@ static uint32_t walk_loop(const init_work *w, uint32_t b, uint32_t *walk)
     return count;
 }
 
-/* Pool-adjacent-violators: the non-decreasing sequence closest to t (least squares), in place;
- * then every pooled block is spread evenly inside the gap to its neighbours, so the result is
- * strictly increasing when lo < t < hi leave room. Returns whether anything was out of order. */
-static bool make_increasing(double *t, uint32_t n, double lo, double hi, double *val, uint32_t *len)
+/* Weighted pool-adjacent-violators: the non-decreasing sequence closest to t in the weighted
+ * least-squares sense, in place; then the members of every pooled block are spread inside the
+ * gap to the neighbouring blocks, so that the result is strictly increasing. A block holding an
+ * anchor (weight > 1: a corner vertex, which must stay at its face barycenter) keeps the anchor
+ * at the block's value and spreads the others on either side. Returns whether anything was out
+ * of order. */
+static bool make_increasing(double *t, const double *wt, uint32_t n, double lo, double hi, double *val,
+                            double *bw, uint32_t *len)
 {
     uint32_t blocks = 0;
     bool changed = false;
     for (uint32_t i = 0; i < n; i++) {
         val[blocks] = t[i];
+        bw[blocks] = wt[i];
         len[blocks++] = 1;
         while (blocks > 1 && val[blocks - 2] >= val[blocks - 1]) {
-            double sum = val[blocks - 2] * len[blocks - 2] + val[blocks - 1] * len[blocks - 1];
+            double w = bw[blocks - 2] + bw[blocks - 1];
+            val[blocks - 2] = (val[blocks - 2] * bw[blocks - 2] + val[blocks - 1] * bw[blocks - 1]) / w;
+            bw[blocks - 2] = w;
             len[blocks - 2] += len[blocks - 1];
-            val[blocks - 2] = sum / len[blocks - 2];
             blocks--;
             changed = true;
         }
@@ -386,42 +394,59 @@ static bool make_increasing(double *t, uint32_t n, double lo, double hi, double 
     for (uint32_t k = 0; k < blocks; k++) {
         double left = k > 0 ? 0.5 * (val[k - 1] + val[k]) : lo;
         double right = k + 1 < blocks ? 0.5 * (val[k] + val[k + 1]) : hi;
-        double step = fmin(val[k] - left, right - val[k]) / (double)len[k];
-        for (uint32_t j = 0; j < len[k]; j++)
-            t[at++] = len[k] == 1 ? fmin(fmax(val[k], lo), hi)
-                                  : val[k] + ((double)j - 0.5 * (double)(len[k] - 1)) * step;
+        double v = fmin(fmax(val[k], lo), hi);
+        uint32_t anchor = len[k];
+        for (uint32_t j = 0; j < len[k] && anchor == len[k]; j++)
+            if (wt[at + j] > 1.0) anchor = j;
+        if (len[k] == 1) {
+            t[at++] = v;
+            continue;
+        }
+        if (anchor == len[k]) { /* no anchor: evenly over the gap */
+            for (uint32_t j = 0; j < len[k]; j++)
+                t[at + j] = left + (right - left) * (double)(j + 1) / (double)(len[k] + 1);
+        } else {
+            for (uint32_t j = 0; j < len[k]; j++)
+                t[at + j] = j < anchor ? v - (v - left) * (double)(anchor - j) / (double)(anchor + 1)
+                            : j == anchor
+                                ? v
+                                : v + (right - v) * (double)(j - anchor) / (double)(len[k] - anchor);
+        }
+        at += len[k];
     }
     return changed;
 }
 
 /* Angles of the loop vertices, increasing along the walk: in (θ_0, θ_0 + 2π) for an interior
- * b, in (0, π) for a boundary b. Returns 1 when they had to be reordered, 2 when the walk did not
- * turn once around b and the angles were spread evenly instead. */
+ * b, in (0, π) for a boundary b. Returns 1 when they had to be reordered, 2 when an interior
+ * tile's loop has fewer than three vertices and the angles were spread evenly instead. */
 static int order_loop(const init_work *w, uint32_t b, const uint32_t *walk, uint32_t n, double *t,
-                      double *val, uint32_t *len)
+                      double *wt, double *val, double *bw, uint32_t *len)
 {
     bool boundary = w->atlas->boundary[b];
     for (uint32_t i = 0; i < n; i++) {
+        wt[i] = w->corners[walk[i]] == 1 ? 1e6 : 1.0; /* a vertex at two corners is free to move */
         const double *r = w->rho + 2 * (size_t)walk[i];
         t[i] = atan2(r[1], r[0]);
         if (boundary && t[i] < -0.5 * PI) t[i] += 2.0 * PI; /* just below −π: the end at π */
     }
     const double margin = 1e-9;
-    if (boundary) return make_increasing(t, n, margin, PI - margin, val, len) ? 1 : 0;
+    if (boundary) return make_increasing(t, wt, n, margin, PI - margin, val, bw, len) ? 1 : 0;
     for (uint32_t i = 1; i < n; i++) { /* unwrap */
         double d = t[i] - t[i - 1];
         while (d > PI) d -= 2.0 * PI;
         while (d <= -PI) d += 2.0 * PI;
         t[i] = t[i - 1] + d;
     }
-    double turn = n > 0 ? t[n - 1] - t[0] : 0.0;
-    if (n < 3 || !(turn > PI && turn < 2.0 * PI)) {
+    if (n < 3) {
         for (uint32_t i = 1; i < n; i++) t[i] = t[0] + 2.0 * PI * (double)i / (double)n;
         return 2;
     }
-    /* t[0] stays; the others in (t0, t0 + 2π) */
+    /* t[0] (a corner vertex) stays; the others in (t0, t0 + 2π) */
     double t0 = t[0];
-    bool changed = make_increasing(t + 1, n - 1, t0 + margin, t0 + 2.0 * PI - margin, val, len);
+    for (uint32_t i = 1; i < n; i++) t[i] = fmin(fmax(t[i], t0 + margin), t0 + 2.0 * PI - margin);
+    bool changed =
+        make_increasing(t + 1, wt + 1, n - 1, t0 + margin, t0 + 2.0 * PI - margin, val, bw, len);
     return changed ? 1 : 0;
 }
 
@@ -605,18 +630,85 @@ static srm_status map_onto_cell(init_work *w, uint32_t b, double r0, double scal
     return SRM_OK;
 }
 
+/* Rotates a closed walk to start at the vertex of a single corner (an anchor, which keeps its
+ * angle), else of any corner; scratch: n entries. */
+static void start_at_corner(const init_work *w, uint32_t *walk, uint32_t n, uint32_t *scratch)
+{
+    uint32_t r = 0;
+    while (r < n && w->corners[walk[r]] != 1) r++;
+    if (r == n) {
+        r = 0;
+        while (r < n && !w->corners[walk[r]]) r++;
+    }
+    if (r == 0 || r == n) return;
+    for (uint32_t i = 0; i < n; i++) scratch[i] = walk[(i + r) % n];
+    memcpy(walk, scratch, n * sizeof *walk);
+}
+
+static double wrap_angle(double d)
+{
+    while (d > PI) d -= 2.0 * PI;
+    while (d <= -PI) d += 2.0 * PI;
+    return d;
+}
+
+/* How far the angle of walk[i] is from lying between its walk neighbours' (0 when it does). */
+static double misplacement(const init_work *w, const uint32_t *walk, uint32_t n, uint32_t i)
+{
+    const double *r = w->rho + 2 * (size_t)walk[i];
+    const double *p = w->rho + 2 * (size_t)walk[(i + n - 1) % n];
+    const double *q = w->rho + 2 * (size_t)walk[(i + 1) % n];
+    double a = atan2(r[1], r[0]), ap = atan2(p[1], p[0]), aq = atan2(q[1], q[0]);
+    return fabs(wrap_angle(a - ap)) + fabs(wrap_angle(aq - a)) - fabs(wrap_angle(aq - ap));
+}
+
+/* Keeps one visit of every vertex of the walk: a vertex next to two curves near a corner, or at
+ * a pinch of the loop, is visited more than once but can have one angle only. The visit kept
+ * is the one whose angle fits best between its neighbours' (the first among equals). */
+static uint32_t drop_repeats(init_work *w, uint32_t *walk, uint32_t n)
+{
+    bool repeats = false;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t v = walk[i];
+        if (w->mark[v]) repeats = true;
+        w->mark[v] = 1;
+        w->slot[v] = SRM_NONE;
+    }
+    if (repeats) {
+        for (uint32_t i = 0; i < n; i++) /* 1 + visits (capped) */
+            if (w->mark[walk[i]] < 255) w->mark[walk[i]]++;
+        for (uint32_t i = 0; i < n; i++) {
+            uint32_t v = walk[i];
+            if (w->mark[v] <= 2) continue;
+            if (w->slot[v] == SRM_NONE || misplacement(w, walk, n, i) < misplacement(w, walk, n, w->slot[v]) - 1e-12)
+                w->slot[v] = i;
+        }
+    }
+    uint32_t kept = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t v = walk[i];
+        bool keep = w->mark[v] <= 2 ? true : w->slot[v] == i;
+        if (keep) walk[kept++] = v;
+    }
+    for (uint32_t i = 0; i < kept; i++) w->mark[walk[i]] = 0;
+    return kept;
+}
+
 /* Puts b's loop on the circle of radius r0 (in walk order, *order: see order_loop). */
 static srm_status place_loop(init_work *w, uint32_t b, double r0, double *scale, int *order)
 {
     uint32_t cap = fan_items(w, b) + 1;
     uint32_t *walk = srm_alloc_array(cap, sizeof *walk), *len = srm_alloc_array(cap, sizeof *len);
     double *t = srm_alloc_array(cap, sizeof *t), *val = srm_alloc_array(cap, sizeof *val);
+    double *wt = srm_alloc_array(cap, sizeof *wt), *bw = srm_alloc_array(cap, sizeof *bw);
     srm_status st = SRM_OK;
-    if (!walk || !len || !t || !val) {
+    if (!walk || !len || !t || !val || !wt || !bw) {
         st = SRM_ERR_NOMEM;
     } else {
         uint32_t n = walk_loop(w, b, walk);
-        *order = order_loop(w, b, walk, n, t, val, len);
+        if (!w->atlas->boundary[b]) start_at_corner(w, walk, n, len);
+        n = drop_repeats(w, walk, n);
+        *order = order_loop(w, b, walk, n, t, wt, val, bw, len);
         for (uint32_t i = 0; i < n; i++) {
             w->rho[2 * (size_t)walk[i]] = r0 * cos(t[i]);
             w->rho[2 * (size_t)walk[i] + 1] = r0 * sin(t[i]);
@@ -627,6 +719,8 @@ static srm_status place_loop(init_work *w, uint32_t b, double r0, double *scale,
     srm_free(len);
     srm_free(t);
     srm_free(val);
+    srm_free(wt);
+    srm_free(bw);
     return st;
 }
 
@@ -784,15 +878,17 @@ srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, co
                         mesh_topo->vertex_count, tiling->vertex_count, tiling->tile_count,
                         atlas->vertex_count, mvp->vertex_count);
     uint32_t nv = mesh_topo->vertex_count;
-    init_work w = {mesh_topo, positions, tiling, base, atlas, mvp, NULL, NULL, NULL, NULL, NULL, NULL};
+    init_work w = {mesh_topo, positions, tiling, base, atlas, mvp, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
     w.kind = srm_calloc((size_t)nv + 1, sizeof *w.kind);
     w.rho = srm_calloc(2 * (size_t)nv + 1, sizeof *w.rho);
     w.inset = srm_calloc((size_t)nv + 1, sizeof *w.inset);
     w.count = srm_calloc((size_t)nv + 1, sizeof *w.count);
     w.corner = srm_calloc(2 * (size_t)nv + 1, sizeof *w.corner);
     w.corners = srm_calloc((size_t)nv + 1, sizeof *w.corners);
+    w.mark = srm_calloc((size_t)nv + 1, sizeof *w.mark);
+    w.slot = srm_alloc_array((size_t)nv + 1, sizeof *w.slot);
     srm_status s = SRM_OK;
-    if (!w.kind || !w.rho || !w.inset || !w.count || !w.corner || !w.corners)
+    if (!w.kind || !w.rho || !w.inset || !w.count || !w.corner || !w.corners || !w.mark || !w.slot)
         s = srm_fail(err, SRM_ERR_NOMEM, "out of memory for the initial parameterization");
     st->tiles = tiling->tile_count;
     if (s == SRM_OK) {
@@ -812,6 +908,8 @@ srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, co
     srm_free(w.count);
     srm_free(w.corner);
     srm_free(w.corners);
+    srm_free(w.mark);
+    srm_free(w.slot);
     st->seconds = srm_now() - t0;
     return s;
 }

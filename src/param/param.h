@@ -291,8 +291,8 @@ typedef struct srm_param_init_stats {
                                     valid base); solved as free with their in-tile neighbours */
     uint32_t reordered_tiles;    /* tiles whose loop vertices' Γ points were not in increasing
                                     angular order around b and were reordered (strange curves) */
-    uint32_t fallback_tiles;     /* tiles whose loop did not turn once around b: its vertices were
-                                    spread evenly by walk order instead */
+    uint32_t fallback_tiles;     /* interior tiles with fewer than three loop vertices: spread
+                                    evenly around b */
     uint32_t relaxed_tiles;      /* tiles whose map from the circle layout onto the Voronoi cell was
                                     relaxed toward the circle to keep every triangle positive */
     uint32_t circle_tiles;       /* of those, tiles left on the circle itself */

@@ -26,6 +26,7 @@ int cmd_smooth(int argc, char **argv);
 int cmd_exaggerate(int argc, char **argv);
 int cmd_chartify(int argc, char **argv);
 int cmd_remesh(int argc, char **argv);
+int cmd_parameterize(int argc, char **argv);
 /* CLI_COMMAND_DECLARATIONS */
 
 /* "srmesh CMD: message" on stderr. */

@@ -15,6 +15,7 @@ static const cli_command commands[] = {
     {"exaggerate", "exaggerated mesh (1 + a) X - a X_a of the anisotropic extension", cmd_exaggerate},
     {"chartify", "Voronoi tiles and the base mesh dual to them (paper §2)", cmd_chartify},
     {"remesh", "turn a mesh into a semi-regular mesh (the whole pipeline)", cmd_remesh},
+    {"parameterize", "chartify and initially parameterize a mesh, textured OBJ (paper §4.1)", cmd_parameterize},
     /* CLI_COMMAND_TABLE */
 };
 static const size_t command_count = sizeof commands / sizeof commands[0];
