@@ -44,13 +44,17 @@ picture input.png            @bumpy
 picture input-wire.png       @bumpy --wireframe
 picture input-valence.png    @bumpy --color valence
 picture input-grid.png       @bumpy --grid
-# ---- later stages: provisional file names, to be fixed by whoever makes the demo write them ----
+# ---- later stages. Provisional file names, matching what the demo would write with
+#   srmesh remesh @bumpy -o $out/bumpy-remesh.obj --level 4 --all-levels \
+#       --save-base $out/bumpy-base.obj --save-tiles $out/bumpy-tiles.ply
+#   srmesh parameterize @bumpy --base 100 -o $out/bumpy-param.obj
+# (fix them here if the demo writes other names) ----
 picture tiles.png            "$out/bumpy-tiles.ply" --color tiles --overlay "$out/bumpy-base.obj"
 picture base-overlay.png     @bumpy --overlay "$out/bumpy-base.obj"
 picture param-checker.png    "$out/bumpy-param.obj" --texture checker
-picture level2-wire.png      "$out/bumpy-level2.obj" --wireframe
-picture level4-wire.png      "$out/bumpy-level4.obj" --wireframe
-picture level4-valence.png   "$out/bumpy-level4.obj" --color valence
-picture level4-distance.png  "$out/bumpy-level4.obj" --color distance --reference @bumpy
+picture level2-wire.png      "$out/bumpy-remesh.2.obj" --wireframe
+picture level4-wire.png      "$out/bumpy-remesh.4.obj" --wireframe
+picture level2-valence.png   "$out/bumpy-remesh.2.obj" --color valence --wireframe
+picture level4-distance.png  "$out/bumpy-remesh.4.obj" --color distance --reference @bumpy
 
 echo "pictures: $made written, $skipped skipped (inputs not there yet) in $out/"
