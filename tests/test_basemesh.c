@@ -16,7 +16,8 @@ static void build(fixture *fx, const char *spec, uint32_t n)
 {
     memset(fx, 0, sizeof *fx);
     tcu_load(spec, &fx->mesh);
-    SRM_ASSERT_OK(srm_topo_build(&fx->topo, fx->mesh.triangles, fx->mesh.face_count, fx->mesh.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&fx->topo, fx->mesh.triangles, fx->mesh.face_count,
+                                 fx->mesh.vertex_count, NULL));
     srm_chart_options o;
     srm_chart_options_default(&o);
     o.base_vertices = n;
@@ -60,7 +61,8 @@ static void check_corners(const fixture *fx)
     assert_int_equal(B->face_count, corners);
     for (size_t F = 0; F < B->face_count; F++) {
         const uint32_t *t = fx->mesh.triangles + 3 * (size_t)fx->base.corner_face[F];
-        for (int k = 0; k < 3; k++) assert_int_equal(L[t[k]], B->triangles[3 * F + k]);
+        for (int k = 0; k < 3; k++)
+            assert_int_equal(L[t[k]], B->triangles[3 * F + k]);
         if (F) assert_true(fx->base.corner_face[F] > fx->base.corner_face[F - 1]);
     }
     for (uint32_t b = 0; b < B->vertex_count; b++) {
@@ -94,13 +96,17 @@ static void check_curves(const fixture *fx)
             assert_int_equal(L[b->curve_in[i]], b0);
             assert_int_equal(L[b->curve_out[i]], b1);
             assert_true(b->curve_face[i] != SRM_NONE);
-            assert_true(face_has_edge(&fx->mesh, b->curve_face[i], b->curve_in[i], b->curve_out[i]));
-            if (i + 1 < end) assert_true(face_has_edge(&fx->mesh, b->curve_face[i], b->curve_in[i + 1], b->curve_out[i + 1]));
+            assert_true(
+                face_has_edge(&fx->mesh, b->curve_face[i], b->curve_in[i], b->curve_out[i]));
+            if (i + 1 < end)
+                assert_true(face_has_edge(&fx->mesh, b->curve_face[i], b->curve_in[i + 1],
+                                          b->curve_out[i + 1]));
         }
         assert_int_equal(b->curve_face[end - 1], b->corner_face[srm_he_face(h)]);
         if (b->topo.twin[h] != SRM_NONE) {
             uint32_t start_corner = b->corner_face[srm_he_face(b->topo.twin[h])];
-            assert_true(face_has_edge(&fx->mesh, start_corner, b->curve_in[first], b->curve_out[first]));
+            assert_true(
+                face_has_edge(&fx->mesh, start_corner, b->curve_in[first], b->curve_out[first]));
             assert_int_equal(b->boundary_node_in[e], SRM_NONE);
         } else {
             boundary_edges++;
@@ -124,7 +130,8 @@ static void check_boundary_tiles(const fixture *fx)
         for (uint32_t i = fx->tiling.tile_start[t]; i < fx->tiling.tile_start[t + 1]; i++)
             touches |= srm_topo_is_boundary_vertex(&fx->topo, fx->tiling.tile_vertex[i]);
         assert_int_equal(touches, srm_topo_is_boundary_vertex(&b->topo, t));
-        if (touches) assert_true(srm_topo_is_boundary_vertex(&fx->topo, fx->tiling.seed[t])); /* EB */
+        if (touches)
+            assert_true(srm_topo_is_boundary_vertex(&fx->topo, fx->tiling.seed[t])); /* EB */
     }
 }
 
@@ -190,12 +197,14 @@ static void bad_tiling(const char *name, uint32_t (*tile_of)(const double *))
     }
     t.tile_count = n;
     t.seed = malloc(n * sizeof *t.seed);
-    for (uint32_t v = 0; v < m.vertex_count; v++) t.seed[t.label[v]] = v;
+    for (uint32_t v = 0; v < m.vertex_count; v++)
+        t.seed[t.label[v]] = v;
     srm_base b;
     srm_error err;
     srm_error_clear(&err);
     srm_status st = srm_base_build(&m, &topo, &t, &b, &err);
-    if (st != SRM_ERR_TOPOLOGY) fail_msg("%s: expected a topology error, got %s", name, srm_status_str(st));
+    if (st != SRM_ERR_TOPOLOGY)
+        fail_msg("%s: expected a topology error, got %s", name, srm_status_str(st));
     assert_true(strstr(err.message, "base mesh") != NULL);
     free(t.label);
     free(t.seed);
@@ -225,12 +234,9 @@ static void test_invalid_tilings(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sphere),
-        cmocka_unit_test(test_torus),
-        cmocka_unit_test(test_genus2),
-        cmocka_unit_test(test_disk),
-        cmocka_unit_test(test_cylinder),
-        cmocka_unit_test(test_invalid_tilings),
+        cmocka_unit_test(test_sphere),   cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_genus2),   cmocka_unit_test(test_disk),
+        cmocka_unit_test(test_cylinder), cmocka_unit_test(test_invalid_tilings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

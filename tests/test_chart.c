@@ -61,19 +61,24 @@ static srm_chart_check first_check(const srm_mesh *m, const uint32_t *seeds, uin
     t.tile_vertex = malloc(m->vertex_count * sizeof *t.tile_vertex);
     memcpy(t.seed, seeds, n * sizeof *seeds);
     SRM_ASSERT_OK(srm_flood(&g, seeds, n, &heap, t.label, t.dist));
-    for (uint32_t v = 0; v < t.vertex_count; v++) t.tile_start[t.label[v] + 2]++;
-    for (uint32_t k = 0; k < n; k++) t.tile_start[k + 2] += t.tile_start[k + 1];
-    for (uint32_t v = 0; v < t.vertex_count; v++) t.tile_vertex[t.tile_start[t.label[v] + 1]++] = v;
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        t.tile_start[t.label[v] + 2]++;
+    for (uint32_t k = 0; k < n; k++)
+        t.tile_start[k + 2] += t.tile_start[k + 1];
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        t.tile_vertex[t.tile_start[t.label[v] + 1]++] = v;
     srm_tile_curves c;
     SRM_ASSERT_OK(srm_tile_curves_build(&topo, m->positions, t.label, n, &c));
     uint8_t *is_seed = calloc(m->vertex_count, 1);
-    for (uint32_t k = 0; k < n; k++) is_seed[seeds[k]] = 1;
+    for (uint32_t k = 0; k < n; k++)
+        is_seed[seeds[k]] = 1;
     srm_chart_check k;
     memset(&k, 0, sizeof k);
     double area = 0;
     double *va = malloc(m->vertex_count * sizeof *va);
     srm_chart_vertex_areas(&topo, m->positions, va);
-    for (uint32_t v = 0; v < t.vertex_count; v++) area += va[v];
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        area += va[v];
     SRM_ASSERT_OK(srm_chart_check_run(&topo, &g, m->positions, &t, &c, eps, area, is_seed, &k));
     free(va);
     free(is_seed);
@@ -92,7 +97,8 @@ static void brute_dijkstra(const srm_mesh *m, uint32_t src, double *d)
 {
     size_t nv = m->vertex_count;
     char *done = calloc(nv, 1);
-    for (size_t v = 0; v < nv; v++) d[v] = INFINITY;
+    for (size_t v = 0; v < nv; v++)
+        d[v] = INFINITY;
     d[src] = 0;
     for (;;) {
         size_t u = nv;
@@ -106,8 +112,9 @@ static void brute_dijkstra(const srm_mesh *m, uint32_t src, double *d)
                 for (int j = 1; j < 3; j++) {
                     uint32_t w = m->triangles[3 * f + (k + j) % 3];
                     const double *a = m->positions + 3 * u, *b = m->positions + 3 * (size_t)w;
-                    double len = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                                      (a[2] - b[2]) * (a[2] - b[2]));
+                    double len =
+                        sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                             (a[2] - b[2]) * (a[2] - b[2]));
                     if (d[u] + len < d[w]) d[w] = d[u] + len;
                 }
             }
@@ -138,7 +145,8 @@ static void test_flood_matches_dijkstra(void **state)
         SRM_ASSERT_NEAR(dist[v], best, 1e-12);
         SRM_ASSERT_NEAR(d[label[v]][v], best, 1e-12); /* the label is a closest seed */
     }
-    for (int s = 0; s < 3; s++) free(d[s]);
+    for (int s = 0; s < 3; s++)
+        free(d[s]);
     free(label);
     free(dist);
     srm_flood_heap_free(&heap);
@@ -214,7 +222,8 @@ static void test_repair_cylinder_strips(void **state)
     srm_mesh m;
     tcu_load("@cylinder:2,48,18", &m);
     double zmin = INFINITY;
-    for (size_t v = 0; v < m.vertex_count; v++) zmin = fmin(zmin, m.positions[3 * v + 2]);
+    for (size_t v = 0; v < m.vertex_count; v++)
+        zmin = fmin(zmin, m.positions[3 * v + 2]);
     uint32_t seeds[3] = {closest_vertex(&m, 1, 0, zmin), closest_vertex(&m, -0.5, 0.866, zmin),
                          closest_vertex(&m, -0.5, -0.866, zmin)};
     srm_chart_check k = first_check(&m, seeds, 3, 0);
@@ -283,9 +292,10 @@ static void test_repair_mn(void **state)
     (void)state;
     srm_mesh m;
     tcu_load("@icosphere:4", &m);
-    for (size_t v = 0; v < m.vertex_count; v++) m.positions[3 * v + 2] *= 3.0;
-    uint32_t seeds[4] = {closest_vertex(&m, 0, 0, 3), closest_vertex(&m, 0, 0, -3), closest_vertex(&m, 1, 0, 0),
-                         closest_vertex(&m, -1, 0, 0)};
+    for (size_t v = 0; v < m.vertex_count; v++)
+        m.positions[3 * v + 2] *= 3.0;
+    uint32_t seeds[4] = {closest_vertex(&m, 0, 0, 3), closest_vertex(&m, 0, 0, -3),
+                         closest_vertex(&m, 1, 0, 0), closest_vertex(&m, -1, 0, 0)};
     srm_chart_check k = first_check(&m, seeds, 4, 0);
     assert_int_equal(k.failures[SRM_CHART_MN], 1);
     assert_non_null(strstr(k.first_failure, "")); /* a message is always there */
@@ -303,7 +313,8 @@ static void test_repair_normal(void **state)
     srm_mesh m;
     tcu_load("@icosphere:4", &m);
     uint32_t seeds[4] = {closest_vertex(&m, 0, 0, 1), closest_vertex(&m, 0.94, 0, -0.33),
-                         closest_vertex(&m, -0.47, 0.82, -0.33), closest_vertex(&m, -0.47, -0.82, -0.33)};
+                         closest_vertex(&m, -0.47, 0.82, -0.33),
+                         closest_vertex(&m, -0.47, -0.82, -0.33)};
     srm_chart_check k = first_check(&m, seeds, 4, 0.2);
     assert_int_equal(k.failures[SRM_CHART_NORMAL], 4); /* each ~1/4 of the sphere: 2/16 > 0.04 */
     srm_chart_check_free(&k);
@@ -335,11 +346,13 @@ static void test_iteration_cap(void **state)
     o.max_iterations = 1;
     /* a tetrahedral tiling with one seed pulled 0.3 off its place: valid, but Lloyd moves it */
     uint32_t seeds[4] = {closest_vertex(&m, 0.3, 0, 0.95), closest_vertex(&m, 0.94, 0, -0.33),
-                         closest_vertex(&m, -0.47, 0.82, -0.33), closest_vertex(&m, -0.47, -0.82, -0.33)};
+                         closest_vertex(&m, -0.47, 0.82, -0.33),
+                         closest_vertex(&m, -0.47, -0.82, -0.33)};
     srm_tiling t;
     srm_chart_stats st;
     srm_error err;
-    if (srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 4, &t, &st, &err) != SRM_OK) fail_msg("%s", err.message);
+    if (srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 4, &t, &st, &err) != SRM_OK)
+        fail_msg("%s", err.message);
     assert_int_equal(st.converged, 0);
     assert_int_equal(st.iterations, 1);
     assert_int_equal(t.tile_count, 4);
@@ -347,7 +360,8 @@ static void test_iteration_cap(void **state)
     assert_int_equal(t.seed[0], seeds[0]); /* the tiling that was checked, not the moved seeds */
     srm_tiling_free(&t);
     /* two seeds: the first tiling fails SC, and one round cannot repair it */
-    assert_int_equal(srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 2, &t, &st, &err), SRM_ERR_TOPOLOGY);
+    assert_int_equal(srm_chart_tile_seeded(&topo, m.positions, &o, seeds, 2, &t, &st, &err),
+                     SRM_ERR_TOPOLOGY);
     assert_non_null(strstr(err.message, "no valid tiling"));
     assert_non_null(strstr(err.message, "(SC)"));
     srm_topo_free(&topo);
@@ -387,7 +401,8 @@ static void test_tiny_tunnel(void **state)
     double best = INFINITY, c1[3];
     for (uint32_t f = 0; f < s.face_count; f++) {
         const uint32_t *t = s.triangles + 3 * (size_t)f;
-        double z = (s.positions[3 * t[0] + 2] + s.positions[3 * t[1] + 2] + s.positions[3 * t[2] + 2]) / 3;
+        double z =
+            (s.positions[3 * t[0] + 2] + s.positions[3 * t[1] + 2] + s.positions[3 * t[2] + 2]) / 3;
         if (1 - z < best) {
             best = 1 - z;
             f1 = f;
@@ -395,20 +410,26 @@ static void test_tiny_tunnel(void **state)
     }
     const uint32_t *a = s.triangles + 3 * (size_t)f1;
     for (int k = 0; k < 3; k++)
-        c1[k] = (s.positions[3 * a[0] + k] + s.positions[3 * a[1] + k] + s.positions[3 * a[2] + k]) / 3;
+        c1[k] =
+            (s.positions[3 * a[0] + k] + s.positions[3 * a[1] + k] + s.positions[3 * a[2] + k]) / 3;
     best = INFINITY;
     for (uint32_t f = 0; f < s.face_count; f++) {
         const uint32_t *t = s.triangles + 3 * (size_t)f;
         bool shares = false;
         for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) shares |= t[i] == a[j];
+            for (int j = 0; j < 3; j++)
+                shares |= t[i] == a[j];
         if (shares) continue;
         double d = 0;
         for (int k = 0; k < 3; k++) {
-            double c = (s.positions[3 * t[0] + k] + s.positions[3 * t[1] + k] + s.positions[3 * t[2] + k]) / 3 - c1[k];
+            double c = (s.positions[3 * t[0] + k] + s.positions[3 * t[1] + k] +
+                        s.positions[3 * t[2] + k]) /
+                           3 -
+                       c1[k];
             d += c * c;
         }
-        if (d > 0.25 * 0.25 && d < best) { /* a few edges away (edges are ~0.08): no edge between the two */
+        if (d > 0.25 * 0.25 &&
+            d < best) { /* a few edges away (edges are ~0.08): no edge between the two */
             best = d;
             f2 = f;
         }
@@ -417,13 +438,16 @@ static void test_tiny_tunnel(void **state)
     memcpy(m.positions, s.positions, 3 * s.vertex_count * sizeof(double));
     size_t nf = 0;
     for (uint32_t f = 0; f < s.face_count; f++)
-        if (f != f1 && f != f2) memcpy(m.triangles + 3 * nf++, s.triangles + 3 * (size_t)f, 3 * sizeof(uint32_t));
-    /* tube: (a0 a1 a2) against (d e f) with a0-e, a1-d, a2-f, quads (a0 a1 d e) (a1 a2 f d) (a2 a0 e f) */
+        if (f != f1 && f != f2)
+            memcpy(m.triangles + 3 * nf++, s.triangles + 3 * (size_t)f, 3 * sizeof(uint32_t));
+    /* tube: (a0 a1 a2) against (d e f) with a0-e, a1-d, a2-f, quads (a0 a1 d e) (a1 a2 f d) (a2 a0
+     * e f) */
     const uint32_t *b = s.triangles + 3 * (size_t)f2;
     uint32_t A0 = a[0], A1 = a[1], A2 = a[2], D = b[0], E = b[1], F = b[2];
     uint32_t quads[3][4] = {{A0, A1, D, E}, {A1, A2, F, D}, {A2, A0, E, F}};
     for (int q = 0; q < 3; q++) {
-        uint32_t t1[3] = {quads[q][0], quads[q][1], quads[q][2]}, t2[3] = {quads[q][0], quads[q][2], quads[q][3]};
+        uint32_t t1[3] = {quads[q][0], quads[q][1], quads[q][2]},
+                 t2[3] = {quads[q][0], quads[q][2], quads[q][3]};
         memcpy(m.triangles + 3 * nf++, t1, sizeof t1);
         memcpy(m.triangles + 3 * nf++, t2, sizeof t2);
     }
@@ -519,7 +543,8 @@ static void test_bad_options(void **state)
         srm_mesh two;
         SRM_ASSERT_OK(srm_mesh_init(&two, 2 * m.vertex_count, 2 * m.face_count));
         memcpy(two.positions, m.positions, 3 * m.vertex_count * sizeof(double));
-        memcpy(two.positions + 3 * m.vertex_count, m.positions, 3 * m.vertex_count * sizeof(double));
+        memcpy(two.positions + 3 * m.vertex_count, m.positions,
+               3 * m.vertex_count * sizeof(double));
         for (size_t i = 0; i < 3 * m.face_count; i++) {
             two.triangles[i] = m.triangles[i];
             two.triangles[i + 3 * m.face_count] = m.triangles[i] + (uint32_t)m.vertex_count;
@@ -529,7 +554,8 @@ static void test_bad_options(void **state)
         uint32_t seeds[4] = {0, 5, 9, 20};
         srm_tiling t;
         srm_chart_options_default(&o);
-        assert_int_equal(srm_chart_tile_seeded(&topo, two.positions, &o, seeds, 4, &t, NULL, &err), SRM_ERR_INVALID);
+        assert_int_equal(srm_chart_tile_seeded(&topo, two.positions, &o, seeds, 4, &t, NULL, &err),
+                         SRM_ERR_INVALID);
         assert_non_null(strstr(err.message, "no initial seed"));
         srm_topo_free(&topo);
         srm_mesh_free(&two);

@@ -4,8 +4,8 @@
  * library — plus orientation, determinism and several components. */
 #include "test_chart_util.h"
 
-static void chartify_ok(const srm_mesh *m, uint32_t n, uint64_t seed, srm_chart_stats *stats, srm_mesh *base,
-                        uint32_t *label)
+static void chartify_ok(const srm_mesh *m, uint32_t n, uint64_t seed, srm_chart_stats *stats,
+                        srm_mesh *base, uint32_t *label)
 {
     srm_chart_options o;
     srm_chart_options_default(&o);
@@ -13,7 +13,8 @@ static void chartify_ok(const srm_mesh *m, uint32_t n, uint64_t seed, srm_chart_
     o.seed = seed;
     srm_error err;
     srm_status st = srm_chartify(m, &o, base, label, stats, &err);
-    if (st != SRM_OK) fail_msg("chartify N=%u seed=%llu: %s", n, (unsigned long long)seed, err.message);
+    if (st != SRM_OK)
+        fail_msg("chartify N=%u seed=%llu: %s", n, (unsigned long long)seed, err.message);
 }
 
 static void check_spec(const char *spec, const uint32_t *counts, int ncounts, int nseeds)
@@ -171,7 +172,8 @@ static void test_two_components(void **state)
     for (size_t v = 0; v < s.vertex_count; v++)
         for (int k = 0; k < 3; k++) {
             m.positions[3 * v + k] = s.positions[3 * v + k];
-            m.positions[3 * (v + s.vertex_count) + k] = s.positions[3 * v + k] * 0.5 + (k == 0 ? 5.0 : 0.0);
+            m.positions[3 * (v + s.vertex_count) + k] =
+                s.positions[3 * v + k] * 0.5 + (k == 0 ? 5.0 : 0.0);
         }
     for (size_t f = 0; f < 3 * s.face_count; f++) {
         m.triangles[f] = s.triangles[f];

@@ -46,7 +46,8 @@ static inline void tcu_topology(const srm_mesh *m, long *euler, long *loops)
     }
     for (size_t i = 0; i < 3 * nf;) {
         size_t j = i;
-        while (j < 3 * nf && keys[j] == keys[i]) j++;
+        while (j < 3 * nf && keys[j] == keys[i])
+            j++;
         edges++;
         i = j;
     }
@@ -83,7 +84,8 @@ static inline void tcu_load(const char *spec, srm_mesh *m)
 {
     srm_error err;
     if (srm_load_mesh(spec, m, NULL, &err) != SRM_OK) fail_msg("loading %s: %s", spec, err.message);
-    if (srm_mesh_clean(m, NULL, NULL, &err) != SRM_OK) fail_msg("cleaning %s: %s", spec, err.message);
+    if (srm_mesh_clean(m, NULL, NULL, &err) != SRM_OK)
+        fail_msg("cleaning %s: %s", spec, err.message);
 }
 
 /* The base mesh is valid for its input: same χ and boundary loops, every base vertex used and
@@ -94,7 +96,8 @@ static inline void tcu_check_base(const srm_mesh *in, const srm_mesh *base, cons
     tcu_topology(in, &chi_in, &loops_in);
     tcu_topology(base, &chi_b, &loops_b);
     if (chi_b != chi_in || loops_b != loops_in)
-        fail_msg("base: chi %ld, %ld boundary loops; input: chi %ld, %ld loops", chi_b, loops_b, chi_in, loops_in);
+        fail_msg("base: chi %ld, %ld boundary loops; input: chi %ld, %ld loops", chi_b, loops_b,
+                 chi_in, loops_in);
     srm_mesh_report rep;
     SRM_ASSERT_OK(srm_mesh_analyze(base, &rep, NULL));
     assert_int_equal(rep.manifold, 1);

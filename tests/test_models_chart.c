@@ -4,8 +4,8 @@
  * counts and a few others, and several seeds. */
 #include "test_chart_util.h"
 
-static void check_model(const char *file, const uint32_t *counts, int ncounts, int nseeds, long chi_expected,
-                        long loops_expected)
+static void check_model(const char *file, const uint32_t *counts, int ncounts, int nseeds,
+                        long chi_expected, long loops_expected)
 {
     const char *path = srm_test_model_path(file);
     if (!path) {
@@ -33,8 +33,9 @@ static void check_model(const char *file, const uint32_t *counts, int ncounts, i
                 fail_msg("%s N=%u seed %d: %s", file, counts[i], s, err.message);
             tcu_check_base(&m, &base, label);
             assert_true(base.vertex_count >= counts[i]);
-            print_message("%s N=%u seed %d: %zu base vertices, %u iterations, %s\n", file, counts[i], s,
-                          base.vertex_count, st.iterations, st.converged ? "converged" : st.reason);
+            print_message("%s N=%u seed %d: %zu base vertices, %u iterations, %s\n", file,
+                          counts[i], s, base.vertex_count, st.iterations,
+                          st.converged ? "converged" : st.reason);
             srm_mesh_free(&base);
         }
     free(label);
@@ -93,8 +94,9 @@ static void test_fandisk(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bunny),   cmocka_unit_test(test_horse),    cmocka_unit_test(test_3holes),
-        cmocka_unit_test(test_eight),   cmocka_unit_test(test_camelhead), cmocka_unit_test(test_face),
+        cmocka_unit_test(test_bunny),     cmocka_unit_test(test_horse),
+        cmocka_unit_test(test_3holes),    cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_camelhead), cmocka_unit_test(test_face),
         cmocka_unit_test(test_fandisk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

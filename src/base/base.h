@@ -31,17 +31,17 @@
 #include "chart/chart.h"
 
 typedef struct srm_base {
-    srm_mesh mesh;          /* B: vertex per tile, face per corner (triangles CCW like the input) */
-    srm_topo topo;          /* half-edge structure of mesh.triangles */
-    uint32_t *corner_face;  /* F_B: input triangle of each base face's tile corner */
-    uint32_t *edge_tile;    /* 2 E_B: the two tiles of each base edge (src, dst of topo.edge_he[e]) */
-    uint32_t *curve_start;  /* E_B + 1 */
-    uint32_t *curve_in;     /* crossed input edges: vertex in edge_tile[2e] */
-    uint32_t *curve_out;    /*                      vertex in edge_tile[2e+1] */
-    uint32_t *curve_face;   /* input face after each crossed edge (SRM_NONE never occurs here) */
+    srm_mesh mesh;         /* B: vertex per tile, face per corner (triangles CCW like the input) */
+    srm_topo topo;         /* half-edge structure of mesh.triangles */
+    uint32_t *corner_face; /* F_B: input triangle of each base face's tile corner */
+    uint32_t *edge_tile; /* 2 E_B: the two tiles of each base edge (src, dst of topo.edge_he[e]) */
+    uint32_t *curve_start; /* E_B + 1 */
+    uint32_t *curve_in;    /* crossed input edges: vertex in edge_tile[2e] */
+    uint32_t *curve_out;   /*                      vertex in edge_tile[2e+1] */
+    uint32_t *curve_face;  /* input face after each crossed edge (SRM_NONE never occurs here) */
     uint32_t *boundary_node_in, *boundary_node_out; /* E_B; SRM_NONE for interior edges */
     uint32_t boundary_loop_count;
-    long euler;             /* V_B − E_B + F_B (= the input's) */
+    long euler; /* V_B − E_B + F_B (= the input's) */
 } srm_base;
 
 void srm_base_free(srm_base *b);

@@ -18,7 +18,8 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt_in, s
         srm_chart_options_default(&opt);
     memset(stats, 0, sizeof *stats);
     if (base_out) memset(base_out, 0, sizeof *base_out);
-    if (!mesh || !base_out) return srm_fail(err, SRM_ERR_INVALID, "srm_chartify: mesh and base must not be NULL");
+    if (!mesh || !base_out)
+        return srm_fail(err, SRM_ERR_INVALID, "srm_chartify: mesh and base must not be NULL");
     srm_topo topo;
     srm_tiling tiling;
     srm_base base;
@@ -26,9 +27,11 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt_in, s
     memset(&base, 0, sizeof base);
     srm_error sub;
     srm_error_clear(&sub);
-    srm_status st = srm_topo_build(&topo, mesh->triangles, mesh->face_count, mesh->vertex_count, &sub);
+    srm_status st =
+        srm_topo_build(&topo, mesh->triangles, mesh->face_count, mesh->vertex_count, &sub);
     if (st != SRM_OK)
-        return srm_fail(err, st, "cannot chartify: the mesh must be manifold and consistently oriented: %s",
+        return srm_fail(err, st,
+                        "cannot chartify: the mesh must be manifold and consistently oriented: %s",
                         sub.message);
     st = srm_chart_tile(&topo, mesh->positions, &opt, &tiling, stats, err);
     if (st == SRM_OK) st = srm_base_build(mesh, &topo, &tiling, &base, err);
@@ -38,7 +41,8 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt_in, s
         stats->base_faces = base.topo.face_count;
         stats->base_boundary_loops = base.boundary_loop_count;
         stats->euler = base.euler;
-        if (tile_of_vertex) memcpy(tile_of_vertex, tiling.label, mesh->vertex_count * sizeof *tile_of_vertex);
+        if (tile_of_vertex)
+            memcpy(tile_of_vertex, tiling.label, mesh->vertex_count * sizeof *tile_of_vertex);
         *base_out = base.mesh;
         memset(&base.mesh, 0, sizeof base.mesh);
     }

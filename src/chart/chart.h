@@ -58,9 +58,9 @@ static inline double srm_chart_rng_unit(srm_chart_rng *r)
 typedef struct srm_tiling {
     uint32_t vertex_count; /* input vertices */
     uint32_t tile_count;
-    uint32_t *label;       /* vertex_count: tile of each vertex; SRM_NONE for vertices no face uses */
-    uint32_t *seed;        /* tile_count: the seed vertex of each tile (label[seed[t]] == t) */
-    double *dist;          /* vertex_count: flooding distance to the tile's seed (INFINITY unused) */
+    uint32_t *label; /* vertex_count: tile of each vertex; SRM_NONE for vertices no face uses */
+    uint32_t *seed;  /* tile_count: the seed vertex of each tile (label[seed[t]] == t) */
+    double *dist;    /* vertex_count: flooding distance to the tile's seed (INFINITY unused) */
     uint32_t *tile_start;  /* tile_count + 1: tile t's vertices are */
     uint32_t *tile_vertex; /*   tile_vertex[tile_start[t] .. tile_start[t+1]), ascending */
 } srm_tiling;
@@ -69,9 +69,9 @@ void srm_tiling_free(srm_tiling *t);
 /* ---- flood.c: the edge graph and multi-source Dijkstra ---- */
 typedef struct srm_edge_graph {
     uint32_t vertex_count;
-    uint32_t *start;  /* vertex_count + 1 (CSR) */
-    uint32_t *nbr;    /* neighbours */
-    double *length;   /* Euclidean edge lengths (from the caller's positions) */
+    uint32_t *start; /* vertex_count + 1 (CSR) */
+    uint32_t *nbr;   /* neighbours */
+    double *length;  /* Euclidean edge lengths (from the caller's positions) */
 } srm_edge_graph;
 srm_status srm_edge_graph_build(const srm_topo *topo, const double *positions, srm_edge_graph *g);
 void srm_edge_graph_free(srm_edge_graph *g);
@@ -117,16 +117,16 @@ typedef struct srm_tile_curves {
     uint32_t *item_in, *item_out, *item_face;
     /* per tile */
     uint32_t tile_count;
-    uint32_t *loops;        /* boundary loops of R_T (a whole surface-boundary loop counts) */
-    uint32_t *runs;         /* surface-boundary runs on R_T's boundary */
-    uint32_t *corners;      /* corner triangles on R_T's boundary */
-    uint32_t *closed_curves;/* curves without corner nor boundary node */
-    uint32_t *curve_first;  /* first curve of each tile (curves are grouped by tile), and */
-    uint32_t *curve_end;    /*   one past its last */
+    uint32_t *loops;         /* boundary loops of R_T (a whole surface-boundary loop counts) */
+    uint32_t *runs;          /* surface-boundary runs on R_T's boundary */
+    uint32_t *corners;       /* corner triangles on R_T's boundary */
+    uint32_t *closed_curves; /* curves without corner nor boundary node */
+    uint32_t *curve_first;   /* first curve of each tile (curves are grouped by tile), and */
+    uint32_t *curve_end;     /*   one past its last */
 } srm_tile_curves;
 /* Traces every tile's boundary in one pass over the crossing half-edges: O(V + F). */
-srm_status srm_tile_curves_build(const srm_topo *topo, const double *positions, const uint32_t *label,
-                                 uint32_t tile_count, srm_tile_curves *c);
+srm_status srm_tile_curves_build(const srm_topo *topo, const double *positions,
+                                 const uint32_t *label, uint32_t tile_count, srm_tile_curves *c);
 void srm_tile_curves_free(srm_tile_curves *c);
 
 /* ---- topology.c: the conditions and the normal error ---- */
@@ -146,9 +146,9 @@ typedef struct srm_chart_check {
     uint32_t *new_seeds;                     /* vertices to add as seeds (distinct, not seeds) */
     uint8_t *new_seed_reason;                /* srm_chart_condition of each */
     uint32_t new_seed_count, new_seed_capacity;
-    uint32_t unrepairable;                   /* failures for which no free vertex was found */
-    char first_failure[512];                 /* a sentence describing the first failure */
-    double max_normal_error;                 /* max over tiles, on the unit-area mesh */
+    uint32_t unrepairable;   /* failures for which no free vertex was found */
+    char first_failure[512]; /* a sentence describing the first failure */
+    double max_normal_error; /* max over tiles, on the unit-area mesh */
 } srm_chart_check;
 void srm_chart_check_free(srm_chart_check *k);
 
@@ -156,9 +156,10 @@ void srm_chart_check_free(srm_chart_check *k);
  * is_seed (V) marks current seeds and is updated with the new ones. A tile gets at most one new
  * seed from its own conditions (first failing of EB, NZ, MB, SC; the normal error only when the
  * topology is fine), plus one per MN pair. */
-srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, const double *positions,
-                               const srm_tiling *t, const srm_tile_curves *c, double normal_eps,
-                               double total_area, uint8_t *is_seed, srm_chart_check *k);
+srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g,
+                               const double *positions, const srm_tiling *t,
+                               const srm_tile_curves *c, double normal_eps, double total_area,
+                               uint8_t *is_seed, srm_chart_check *k);
 
 /* Per-tile L2,1 normal error ∫|n − n̄|² dσ (face normals, n̄ the normalized area-weighted mean;
  * each face gives a third of its area to each corner's tile), divided by total_area so that it
@@ -192,12 +193,14 @@ uint32_t srm_chart_lloyd(const srm_topo *topo, const double *positions, const do
  * the anisotropic extension. stats (nullable) gets the counts (base_* fields are left 0).
  * Fails with SRM_ERR_TOPOLOGY when no valid tiling was reached or a tile is smaller than
  * opt->min_tile_vertices, with a message naming the condition, the tile, its seed and where. */
-srm_status srm_chart_tile(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
-                          srm_tiling *out, srm_chart_stats *stats, srm_error *err);
+srm_status srm_chart_tile(const srm_topo *topo, const double *positions,
+                          const srm_chart_options *opt, srm_tiling *out, srm_chart_stats *stats,
+                          srm_error *err);
 /* The same from given initial seeds (distinct used vertices) instead of opt's seeding: for tests
  * and for callers that place seeds themselves. */
-srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
-                                 const uint32_t *initial, uint32_t initial_count, srm_tiling *out,
-                                 srm_chart_stats *stats, srm_error *err);
+srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions,
+                                 const srm_chart_options *opt, const uint32_t *initial,
+                                 uint32_t initial_count, srm_tiling *out, srm_chart_stats *stats,
+                                 srm_error *err);
 
 #endif

@@ -57,7 +57,8 @@ static void centroid(const srm_topo *t, const double *p, uint32_t f, double out[
 
 static void midpoint(const double *p, uint32_t a, uint32_t b, double out[3])
 {
-    for (int k = 0; k < 3; k++) out[k] = 0.5 * (p[3 * (size_t)a + k] + p[3 * (size_t)b + k]);
+    for (int k = 0; k < 3; k++)
+        out[k] = 0.5 * (p[3 * (size_t)a + k] + p[3 * (size_t)b + k]);
 }
 
 static double dist3(const double a[3], const double b[3])
@@ -185,7 +186,8 @@ static srm_status bucket_crossings(const srm_topo *t, const uint32_t *label, uin
             n++;
         }
     }
-    for (uint32_t k = 0; k < tiles; k++) start[k + 1] += start[k];
+    for (uint32_t k = 0; k < tiles; k++)
+        start[k + 1] += start[k];
     uint32_t *list = srm_alloc_array(n ? n : 1, sizeof *list);
     if (!list) {
         srm_free(start);
@@ -195,7 +197,8 @@ static srm_status bucket_crossings(const srm_topo *t, const uint32_t *label, uin
         uint32_t a = label[t->tri[h]], b = label[t->tri[srm_he_next(h)]];
         if (a != b) list[start[a]++] = h;
     }
-    for (uint32_t k = tiles; k > 0; k--) start[k] = start[k - 1];
+    for (uint32_t k = tiles; k > 0; k--)
+        start[k] = start[k - 1];
     start[0] = 0;
     *start_out = start;
     *list_out = list;
@@ -231,7 +234,8 @@ static srm_status alloc_curves(srm_tile_curves *c, uint32_t items, uint32_t tile
 }
 
 /* Surface-boundary loops that lie inside a single tile add a boundary loop (and run) to it. */
-static srm_status count_whole_boundary_loops(const srm_topo *t, const uint32_t *label, srm_tile_curves *c)
+static srm_status count_whole_boundary_loops(const srm_topo *t, const uint32_t *label,
+                                             srm_tile_curves *c)
 {
     uint32_t *loop_start = NULL, *he = NULL, loop_count = 0;
     if (srm_topo_boundary_loops(t, &loop_start, &he, &loop_count) != SRM_OK) return SRM_ERR_NOMEM;
@@ -287,7 +291,8 @@ srm_status srm_tile_curves_build(const srm_topo *t, const double *positions, con
         c->curve_end[T] = c->curve_count;
     }
     if (st == SRM_OK) st = count_whole_boundary_loops(t, label, c);
-    for (uint32_t k = 0; st == SRM_OK && k < c->curve_count; k++) c->length[k] = curve_length(t, positions, c, k);
+    for (uint32_t k = 0; st == SRM_OK && k < c->curve_count; k++)
+        c->length[k] = curve_length(t, positions, c, k);
 done:
     srm_free(start);
     srm_free(list);

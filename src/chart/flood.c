@@ -40,7 +40,8 @@ srm_status srm_edge_graph_build(const srm_topo *topo, const double *positions, s
         g->start[srm_he_src(topo, h) + 1]++;
         g->start[srm_he_dst(topo, h) + 1]++;
     }
-    for (uint32_t v = 0; v < nv; v++) g->start[v + 1] += g->start[v];
+    for (uint32_t v = 0; v < nv; v++)
+        g->start[v + 1] += g->start[v];
     /* fill with a moving cursor per vertex, then restore the starts */
     for (uint32_t e = 0; e < ne; e++) {
         uint32_t h = topo->edge_he[e];
@@ -52,7 +53,8 @@ srm_status srm_edge_graph_build(const srm_topo *topo, const double *positions, s
         g->nbr[ib] = a;
         g->length[ib] = len;
     }
-    for (uint32_t v = nv; v > 0; v--) g->start[v] = g->start[v - 1];
+    for (uint32_t v = nv; v > 0; v--)
+        g->start[v] = g->start[v - 1];
     g->start[0] = 0;
     return SRM_OK;
 }
@@ -127,7 +129,8 @@ static void heap_pop(srm_flood_heap *h, double *key, uint32_t *v)
 }
 
 /* Runs Dijkstra from whatever is in the heap; a vertex's label follows its predecessor. */
-static srm_status propagate(const srm_edge_graph *g, srm_flood_heap *heap, uint32_t *label, double *dist)
+static srm_status propagate(const srm_edge_graph *g, srm_flood_heap *heap, uint32_t *label,
+                            double *dist)
 {
     while (heap->count) {
         double d;
@@ -174,7 +177,8 @@ srm_status srm_flood_update(const srm_edge_graph *g, const uint32_t *seeds, uint
     const uint32_t nv = g->vertex_count;
     heap->count = 0;
     bool any = false;
-    for (uint32_t t = 0; t < old_count && !any; t++) any = seeds[t] != old_seeds[t];
+    for (uint32_t t = 0; t < old_count && !any; t++)
+        any = seeds[t] != old_seeds[t];
     if (any) {
         for (uint32_t v = 0; v < nv; v++) {
             uint32_t l = label[v];
@@ -187,7 +191,8 @@ srm_status srm_flood_update(const srm_edge_graph *g, const uint32_t *seeds, uint
             if (label[v] != SRM_NONE || g->start[v] == g->start[v + 1]) continue;
             for (uint32_t i = g->start[v]; i < g->start[v + 1]; i++) {
                 uint32_t w = g->nbr[i];
-                if (label[w] != SRM_NONE && heap_push(heap, dist[w], w) != SRM_OK) return SRM_ERR_NOMEM;
+                if (label[w] != SRM_NONE && heap_push(heap, dist[w], w) != SRM_OK)
+                    return SRM_ERR_NOMEM;
             }
         }
     }

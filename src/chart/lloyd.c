@@ -7,8 +7,8 @@
 #include <math.h>
 #include <string.h>
 
-uint32_t srm_chart_lloyd(const srm_topo *topo, const double *p, const double *varea, const srm_tiling *t,
-                         uint32_t *seeds)
+uint32_t srm_chart_lloyd(const srm_topo *topo, const double *p, const double *varea,
+                         const srm_tiling *t, uint32_t *seeds)
 {
     uint32_t moved = 0;
     for (uint32_t T = 0; T < t->tile_count; T++) {
@@ -16,18 +16,21 @@ uint32_t srm_chart_lloyd(const srm_topo *topo, const double *p, const double *va
         bool boundary = false;
         for (uint32_t i = t->tile_start[T]; i < t->tile_start[T + 1]; i++) {
             uint32_t v = t->tile_vertex[i];
-            for (int k = 0; k < 3; k++) c[k] += varea[v] * p[3 * (size_t)v + k];
+            for (int k = 0; k < 3; k++)
+                c[k] += varea[v] * p[3 * (size_t)v + k];
             w += varea[v];
             if (srm_topo_is_boundary_vertex(topo, v)) boundary = true;
         }
         if (!(w > 0)) continue;
-        for (int k = 0; k < 3; k++) c[k] /= w;
+        for (int k = 0; k < 3; k++)
+            c[k] /= w;
         uint32_t best = seeds[T];
         double bd = INFINITY;
         for (uint32_t i = t->tile_start[T]; i < t->tile_start[T + 1]; i++) {
             uint32_t v = t->tile_vertex[i];
             if (boundary && !srm_topo_is_boundary_vertex(topo, v)) continue;
-            double dx = p[3 * (size_t)v] - c[0], dy = p[3 * (size_t)v + 1] - c[1], dz = p[3 * (size_t)v + 2] - c[2];
+            double dx = p[3 * (size_t)v] - c[0], dy = p[3 * (size_t)v + 1] - c[1],
+                   dz = p[3 * (size_t)v + 2] - c[2];
             double d = dx * dx + dy * dy + dz * dz;
             if (d < bd) { /* ascending vertex order: the lowest index wins ties */
                 bd = d;

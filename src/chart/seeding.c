@@ -9,13 +9,16 @@
 
 void srm_chart_vertex_areas(const srm_topo *t, const double *p, double *out)
 {
-    for (uint32_t v = 0; v < t->vertex_count; v++) out[v] = 0.0;
+    for (uint32_t v = 0; v < t->vertex_count; v++)
+        out[v] = 0.0;
     for (uint32_t f = 0; f < t->face_count; f++) {
         const uint32_t *v = t->tri + 3 * (size_t)f;
-        const double *a = p + 3 * (size_t)v[0], *b = p + 3 * (size_t)v[1], *c = p + 3 * (size_t)v[2];
+        const double *a = p + 3 * (size_t)v[0], *b = p + 3 * (size_t)v[1],
+                     *c = p + 3 * (size_t)v[2];
         double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
         double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                       u[0] * w[1] - u[1] * w[0]};
         double third = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 6.0;
         out[v[0]] += third;
         out[v[1]] += third;
@@ -24,10 +27,12 @@ void srm_chart_vertex_areas(const srm_topo *t, const double *p, double *out)
 }
 
 /* Seeds per component: largest remainder of count * area share, at least 1, at most V_c. */
-static void distribute(uint32_t count, uint32_t comps, const double *area, const uint32_t *verts, uint32_t *n)
+static void distribute(uint32_t count, uint32_t comps, const double *area, const uint32_t *verts,
+                       uint32_t *n)
 {
     double total = 0.0;
-    for (uint32_t c = 0; c < comps; c++) total += area[c];
+    for (uint32_t c = 0; c < comps; c++)
+        total += area[c];
     uint32_t given = 0;
     for (uint32_t c = 0; c < comps; c++) {
         double share = total > 0 ? count * area[c] / total : (double)count / comps;
@@ -55,15 +60,18 @@ static void distribute(uint32_t count, uint32_t comps, const double *area, const
 }
 
 /* Draws a free vertex of the list with probability ∝ cum (cumulative vertex areas). */
-static uint32_t draw(srm_chart_rng *rng, const uint32_t *list, const double *cum, uint32_t n, const uint8_t *taken)
+static uint32_t draw(srm_chart_rng *rng, const uint32_t *list, const double *cum, uint32_t n,
+                     const uint8_t *taken)
 {
     for (int tries = 0; tries < 64; tries++) {
         double u = srm_chart_rng_unit(rng) * cum[n - 1];
         uint32_t lo = 0, hi = n - 1;
         while (lo < hi) {
             uint32_t mid = lo + (hi - lo) / 2;
-            if (cum[mid] > u) hi = mid;
-            else lo = mid + 1;
+            if (cum[mid] > u)
+                hi = mid;
+            else
+                lo = mid + 1;
         }
         if (!taken[list[lo]]) return list[lo];
     }
@@ -117,7 +125,8 @@ static srm_status group_components(const srm_topo *t, uint32_t *comps, seeding_s
             s->comp_area[c] += s->varea[v];
         }
     }
-    for (uint32_t c = 0; c < nc; c++) s->comp_start[c + 1] += s->comp_start[c];
+    for (uint32_t c = 0; c < nc; c++)
+        s->comp_start[c + 1] += s->comp_start[c];
     uint32_t *cursor = srm_alloc_array((size_t)nc + 1, sizeof *cursor);
     if (!cursor) {
         srm_free(face_comp);
@@ -132,8 +141,8 @@ static srm_status group_components(const srm_topo *t, uint32_t *comps, seeding_s
 }
 
 /* Farthest-point sampling inside one component after its first seed. */
-static srm_status farthest_points(const srm_edge_graph *g, seeding_scratch *s, const uint32_t *list, uint32_t n,
-                                  uint32_t want, uint32_t *seeds, uint32_t *count)
+static srm_status farthest_points(const srm_edge_graph *g, seeding_scratch *s, const uint32_t *list,
+                                  uint32_t n, uint32_t want, uint32_t *seeds, uint32_t *count)
 {
     for (uint32_t k = 1; k < want; k++) {
         uint32_t best = SRM_NONE;
@@ -146,14 +155,15 @@ static srm_status farthest_points(const srm_edge_graph *g, seeding_scratch *s, c
         if (best == SRM_NONE) break;
         s->taken[best] = 1;
         seeds[(*count)++] = best;
-        if (srm_flood_add(g, best, *count - 1, &s->heap, s->label, s->dist) != SRM_OK) return SRM_ERR_NOMEM;
+        if (srm_flood_add(g, best, *count - 1, &s->heap, s->label, s->dist) != SRM_OK)
+            return SRM_ERR_NOMEM;
     }
     return SRM_OK;
 }
 
 srm_status srm_chart_initial_seeds(const srm_topo *t, const srm_edge_graph *g, const double *p,
-                                   uint32_t count, int farthest, uint64_t rng_seed, uint32_t **seeds_out,
-                                   uint32_t *seed_count, srm_error *err)
+                                   uint32_t count, int farthest, uint64_t rng_seed,
+                                   uint32_t **seeds_out, uint32_t *seed_count, srm_error *err)
 {
     seeding_scratch s = {0};
     uint32_t comps = 0, *seeds = NULL, n = 0;
@@ -176,11 +186,13 @@ srm_status srm_chart_initial_seeds(const srm_topo *t, const srm_edge_graph *g, c
     if (!s.per_comp) goto fail;
     uint32_t *verts = srm_alloc_array(comps, sizeof *verts);
     if (!verts) goto fail;
-    for (uint32_t c = 0; c < comps; c++) verts[c] = s.comp_start[c + 1] - s.comp_start[c];
+    for (uint32_t c = 0; c < comps; c++)
+        verts[c] = s.comp_start[c + 1] - s.comp_start[c];
     distribute(count, comps, s.comp_area, verts, s.per_comp);
     srm_free(verts);
     uint32_t total = 0;
-    for (uint32_t c = 0; c < comps; c++) total += s.per_comp[c];
+    for (uint32_t c = 0; c < comps; c++)
+        total += s.per_comp[c];
     seeds = srm_alloc_array((size_t)total + 1, sizeof *seeds);
     if (!seeds) goto fail;
     for (uint32_t v = 0; v < nv; v++) {
@@ -191,7 +203,8 @@ srm_status srm_chart_initial_seeds(const srm_topo *t, const srm_edge_graph *g, c
         const uint32_t *list = s.comp_vertex + s.comp_start[c];
         uint32_t m = s.comp_start[c + 1] - s.comp_start[c];
         double acc = 0.0;
-        for (uint32_t i = 0; i < m; i++) s.cum[i] = acc += s.varea[list[i]] > 0 ? s.varea[list[i]] : 1e-300;
+        for (uint32_t i = 0; i < m; i++)
+            s.cum[i] = acc += s.varea[list[i]] > 0 ? s.varea[list[i]] : 1e-300;
         uint32_t want = s.per_comp[c];
         for (uint32_t k = 0; k < (farthest ? 1u : want); k++) {
             uint32_t v = draw(&rng, list, s.cum, m, s.taken);
@@ -200,7 +213,8 @@ srm_status srm_chart_initial_seeds(const srm_topo *t, const srm_edge_graph *g, c
             seeds[n++] = v;
         }
         if (farthest && n > 0) {
-            if (srm_flood_add(g, seeds[n - 1], n - 1, &s.heap, s.label, s.dist) != SRM_OK) goto fail;
+            if (srm_flood_add(g, seeds[n - 1], n - 1, &s.heap, s.label, s.dist) != SRM_OK)
+                goto fail;
             if (farthest_points(g, &s, list, m, want, seeds, &n) != SRM_OK) goto fail;
         }
     }

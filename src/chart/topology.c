@@ -29,26 +29,30 @@ void srm_chart_check_free(srm_chart_check *k)
     memset(k, 0, sizeof *k);
 }
 
-void srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *label, uint32_t tiles,
-                            double total_area, double *out)
+void srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *label,
+                            uint32_t tiles, double total_area, double *out)
 {
     /* ∫|n − n̄|² = 2(A − |Σ A_f n_f|) for unit n and the optimal n̄ = normalized Σ A_f n_f */
     double *acc = srm_calloc((size_t)tiles * 4 + 1, sizeof *acc);
     if (!acc) {
-        for (uint32_t k = 0; k < tiles; k++) out[k] = 0.0;
+        for (uint32_t k = 0; k < tiles; k++)
+            out[k] = 0.0;
         return;
     }
     for (uint32_t f = 0; f < t->face_count; f++) {
         const uint32_t *v = t->tri + 3 * (size_t)f;
-        const double *a = p + 3 * (size_t)v[0], *b = p + 3 * (size_t)v[1], *c = p + 3 * (size_t)v[2];
+        const double *a = p + 3 * (size_t)v[0], *b = p + 3 * (size_t)v[1],
+                     *c = p + 3 * (size_t)v[2];
         double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
         double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                       u[0] * w[1] - u[1] * w[0]};
         double area = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         for (int k = 0; k < 3; k++) {
             double *s = acc + 4 * (size_t)label[v[k]];
             s[0] += area / 3.0;
-            for (int d = 0; d < 3; d++) s[1 + d] += n[d] / 6.0; /* (area/3) n_unit */
+            for (int d = 0; d < 3; d++)
+                s[1 + d] += n[d] / 6.0; /* (area/3) n_unit */
         }
     }
     for (uint32_t k = 0; k < tiles; k++) {
@@ -60,7 +64,8 @@ void srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *
     srm_free(acc);
 }
 
-static srm_status add_seed(srm_chart_check *k, uint8_t *is_seed, uint32_t v, srm_chart_condition why)
+static srm_status add_seed(srm_chart_check *k, uint8_t *is_seed, uint32_t v,
+                           srm_chart_condition why)
 {
     if (k->new_seed_count == k->new_seed_capacity) {
         uint32_t cap = k->new_seed_capacity ? 2 * k->new_seed_capacity : 64;
@@ -83,7 +88,8 @@ static uint32_t farthest_in_tile(const srm_tiling *t, const uint8_t *is_seed, ui
 
 /* A free vertex of tile T next to its seed: the seed's neighbour in T along the longest edge,
  * else the vertex of T farthest from the seed. SRM_NONE when every vertex of T is a seed. */
-static uint32_t next_to_seed(const srm_edge_graph *g, const srm_tiling *t, const uint8_t *is_seed, uint32_t T)
+static uint32_t next_to_seed(const srm_edge_graph *g, const srm_tiling *t, const uint8_t *is_seed,
+                             uint32_t T)
 {
     uint32_t s = t->seed[T], best = SRM_NONE;
     double best_len = -1.0;
@@ -113,7 +119,8 @@ static uint32_t farthest_in_tile(const srm_tiling *t, const uint8_t *is_seed, ui
 }
 
 /* The boundary vertex of T closest to its seed (EB repair). */
-static uint32_t boundary_vertex_in_tile(const srm_topo *topo, const srm_tiling *t, const uint8_t *is_seed, uint32_t T)
+static uint32_t boundary_vertex_in_tile(const srm_topo *topo, const srm_tiling *t,
+                                        const uint8_t *is_seed, uint32_t T)
 {
     uint32_t best = SRM_NONE;
     double bd = INFINITY;
@@ -142,7 +149,8 @@ static uint32_t middle_of_curve(const srm_tile_curves *c, const uint8_t *is_seed
     return SRM_NONE;
 }
 
-static void describe(srm_chart_check *k, const srm_tiling *t, const double *p, uint32_t T, const char *what)
+static void describe(srm_chart_check *k, const srm_tiling *t, const double *p, uint32_t T,
+                     const char *what)
 {
     if (k->first_failure[0]) return;
     uint32_t s = t->seed[T];
@@ -155,7 +163,8 @@ static void describe(srm_chart_check *k, const srm_tiling *t, const double *p, u
 /* Tile-wise Euler characteristic of the full subcomplex: χ_T = V_T − E_T + F_T. */
 static srm_status tile_euler(const srm_topo *topo, const srm_tiling *t, long *chi)
 {
-    for (uint32_t T = 0; T < t->tile_count; T++) chi[T] = (long)(t->tile_start[T + 1] - t->tile_start[T]);
+    for (uint32_t T = 0; T < t->tile_count; T++)
+        chi[T] = (long)(t->tile_start[T + 1] - t->tile_start[T]);
     for (uint32_t e = 0; e < topo->edge_count; e++) {
         uint32_t h = topo->edge_he[e];
         uint32_t a = t->label[srm_he_src(topo, h)];
@@ -170,9 +179,9 @@ static srm_status tile_euler(const srm_topo *topo, const srm_tiling *t, long *ch
 }
 
 /* The first failing per-tile topology condition of T, or SRM_CHART_FAIL_NONE. */
-static srm_chart_failure tile_failure(const srm_topo *topo, const srm_tiling *t, const srm_tile_curves *c,
-                                      const uint8_t *touches_boundary, const long *chi, uint32_t T,
-                                      char *what, size_t what_size)
+static srm_chart_failure tile_failure(const srm_topo *topo, const srm_tiling *t,
+                                      const srm_tile_curves *c, const uint8_t *touches_boundary,
+                                      const long *chi, uint32_t T, char *what, size_t what_size)
 {
     if (touches_boundary[T] && !srm_topo_is_boundary_vertex(topo, t->seed[T])) {
         snprintf(what, what_size, "touches the surface boundary but its seed is not on it (EB)");
@@ -185,7 +194,8 @@ static srm_chart_failure tile_failure(const srm_topo *topo, const srm_tiling *t,
         return SRM_CHART_FAIL_NZ;
     }
     if (c->loops[T] > 1 || c->runs[T] > 1) {
-        snprintf(what, what_size, "has %u boundary loops and %u surface-boundary runs, not one of each at most (MB)",
+        snprintf(what, what_size,
+                 "has %u boundary loops and %u surface-boundary runs, not one of each at most (MB)",
                  c->loops[T], c->runs[T]);
         return SRM_CHART_FAIL_MB;
     }
@@ -195,7 +205,8 @@ static srm_chart_failure tile_failure(const srm_topo *topo, const srm_tiling *t,
     }
     uint32_t need = c->runs[T] ? 1 : 3;
     if (c->corners[T] < need) {
-        snprintf(what, what_size, "has %u corners on its boundary curve, fewer than %u (SC)", c->corners[T], need);
+        snprintf(what, what_size, "has %u corners on its boundary curve, fewer than %u (SC)",
+                 c->corners[T], need);
         return SRM_CHART_FAIL_SC;
     }
     return SRM_CHART_FAIL_NONE;
@@ -203,10 +214,12 @@ static srm_chart_failure tile_failure(const srm_topo *topo, const srm_tiling *t,
 
 /* The repair site of a per-tile failure. */
 static uint32_t repair_site(const srm_topo *topo, const srm_edge_graph *g, const srm_tiling *t,
-                            const srm_tile_curves *c, const uint8_t *is_seed, uint32_t T, srm_chart_failure f)
+                            const srm_tile_curves *c, const uint8_t *is_seed, uint32_t T,
+                            srm_chart_failure f)
 {
     switch (f) {
-    case SRM_CHART_FAIL_EB: return boundary_vertex_in_tile(topo, t, is_seed, T);
+    case SRM_CHART_FAIL_EB:
+        return boundary_vertex_in_tile(topo, t, is_seed, T);
     case SRM_CHART_FAIL_SC: {
         /* the middle of T's longest curve (a new tile there adds corners), or next to the seed
          * when T has no curve */
@@ -219,7 +232,8 @@ static uint32_t repair_site(const srm_topo *topo, const srm_edge_graph *g, const
         }
         return farthest_in_tile(t, is_seed, T);
     }
-    default: return next_to_seed(g, t, is_seed, T);
+    default:
+        return next_to_seed(g, t, is_seed, T);
     }
 }
 
@@ -257,7 +271,8 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
             k->failures[SRM_CHART_MN]++;
             uint32_t T = c->tile[shortest];
             char what[160];
-            snprintf(what, sizeof what, "and tile %u touch along %u separate curves (MN)", c->neighbour[shortest], j - i);
+            snprintf(what, sizeof what, "and tile %u touch along %u separate curves (MN)",
+                     c->neighbour[shortest], j - i);
             describe(k, t, p, T, what);
             uint32_t v = middle_of_curve(c, is_seed, shortest);
             if (v == SRM_NONE)
@@ -289,7 +304,8 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
     if (!chi || !touches || !failed || !nerr) goto done;
     tile_euler(topo, t, chi);
     for (uint32_t v = 0; v < t->vertex_count; v++)
-        if (t->label[v] != SRM_NONE && srm_topo_is_boundary_vertex(topo, v)) touches[t->label[v]] = 1;
+        if (t->label[v] != SRM_NONE && srm_topo_is_boundary_vertex(topo, v))
+            touches[t->label[v]] = 1;
     st = SRM_OK;
     for (uint32_t T = 0; T < nt && st == SRM_OK; T++) {
         char what[200];
@@ -312,7 +328,8 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
         if (failed[T] || normal_eps <= 0 || nerr[T] < normal_eps * normal_eps) continue;
         k->failures[SRM_CHART_NORMAL]++;
         char what[160];
-        snprintf(what, sizeof what, "has normal error %g, above eps^2 = %g (normal)", nerr[T], normal_eps * normal_eps);
+        snprintf(what, sizeof what, "has normal error %g, above eps^2 = %g (normal)", nerr[T],
+                 normal_eps * normal_eps);
         describe(k, t, p, T, what);
         uint32_t v = next_to_seed(g, t, is_seed, T);
         if (v == SRM_NONE)

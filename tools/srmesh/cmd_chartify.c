@@ -13,30 +13,36 @@ static void usage(FILE *f)
 {
     srm_chart_options d;
     srm_chart_options_default(&d);
-    fprintf(f,
-            "usage: srmesh chartify MESH [--base N] [--seed S] [--normal-eps E] [--max-iter K]\n"
-            "                       [--min-tile K] [--farthest] -o BASE [--tiles TILES.ply] [--json]\n\n"
-            "Splits MESH into Voronoi tiles by flooding from N seeds, repairs the tiles until their dual\n"
-            "is a valid base mesh (conditions EB, NZ, MB, SC, MN and the L2,1 normal error, paper §2),\n"
-            "moves the seeds to their tile centroids (Lloyd) until nothing changes, and writes the base\n"
-            "mesh: a vertex per tile at its seed, a face per tile corner. The mesh is cleaned first\n"
-            "(unreferenced vertices dropped, a closed mesh wound inward flipped outward).\n\n"
-            "options:\n"
-            "  --base N          initial number of seeds; the final count can be larger (default %u)\n"
-            "  --seed S          random seed (default %llu)\n"
-            "  --normal-eps E    normal-error threshold on the unit-area mesh, 0 = off (default %g:\n"
-            "                    a tile of area fraction a on a sphere has error 2a^2, so only tiles\n"
-            "                    larger than 1/7 of a round surface are split)\n"
-            "  --max-iter K      flood/check/re-seed rounds before stopping (default %u)\n"
-            "  --min-tile K      smaller tiles are an error (default %u)\n"
-            "  --farthest        farthest-point initial seeds instead of random ones\n"
-            "  -o BASE           base mesh output (OBJ, OFF, PLY, STL by extension)\n"
-            "  --tiles FILE.ply  also write the input with a colour per tile (PLY red/green/blue)\n"
-            "  --json            print the result as one JSON object\n"
-            "  -q, --quiet       no summary on stderr\n"
-            "  -h, --help        this help\n\n"
-            "Exit codes: 0 success, 1 bad input or no valid tiling, 2 bad usage.\n",
-            d.base_vertices, (unsigned long long)d.seed, d.normal_eps, d.max_iterations, d.min_tile_vertices);
+    fprintf(
+        f,
+        "usage: srmesh chartify MESH [--base N] [--seed S] [--normal-eps E] [--max-iter K]\n"
+        "                       [--min-tile K] [--farthest] -o BASE [--tiles TILES.ply] "
+        "[--json]\n\n"
+        "Splits MESH into Voronoi tiles by flooding from N seeds, repairs the tiles until their "
+        "dual\n"
+        "is a valid base mesh (conditions EB, NZ, MB, SC, MN and the L2,1 normal error, paper "
+        "§2),\n"
+        "moves the seeds to their tile centroids (Lloyd) until nothing changes, and writes the "
+        "base\n"
+        "mesh: a vertex per tile at its seed, a face per tile corner. The mesh is cleaned first\n"
+        "(unreferenced vertices dropped, a closed mesh wound inward flipped outward).\n\n"
+        "options:\n"
+        "  --base N          initial number of seeds; the final count can be larger (default %u)\n"
+        "  --seed S          random seed (default %llu)\n"
+        "  --normal-eps E    normal-error threshold on the unit-area mesh, 0 = off (default %g:\n"
+        "                    a tile of area fraction a on a sphere has error 2a^2, so only tiles\n"
+        "                    larger than 1/7 of a round surface are split)\n"
+        "  --max-iter K      flood/check/re-seed rounds before stopping (default %u)\n"
+        "  --min-tile K      smaller tiles are an error (default %u)\n"
+        "  --farthest        farthest-point initial seeds instead of random ones\n"
+        "  -o BASE           base mesh output (OBJ, OFF, PLY, STL by extension)\n"
+        "  --tiles FILE.ply  also write the input with a colour per tile (PLY red/green/blue)\n"
+        "  --json            print the result as one JSON object\n"
+        "  -q, --quiet       no summary on stderr\n"
+        "  -h, --help        this help\n\n"
+        "Exit codes: 0 success, 1 bad input or no valid tiling, 2 bad usage.\n",
+        d.base_vertices, (unsigned long long)d.seed, d.normal_eps, d.max_iterations,
+        d.min_tile_vertices);
 }
 
 typedef struct args {
@@ -50,7 +56,8 @@ static int parse_value(const char *a, const char *val, args *r)
     long v;
     double x;
     if (!strcmp(a, "--normal-eps")) {
-        if (!cli_parse_double(val, &x) || x < 0) return cli_usage_error(CMD, "%s: '%s' is not a number >= 0", a, val);
+        if (!cli_parse_double(val, &x) || x < 0)
+            return cli_usage_error(CMD, "%s: '%s' is not a number >= 0", a, val);
         r->opt.normal_eps = x;
         return 0;
     }
@@ -58,20 +65,26 @@ static int parse_value(const char *a, const char *val, args *r)
     long max = !strcmp(a, "--seed") ? 0x7fffffffffffffffL : 100000000L;
     if (!cli_parse_long(val, min, max, &v))
         return cli_usage_error(CMD, "%s: '%s' is not an integer in [%ld, %ld]", a, val, min, max);
-    if (!strcmp(a, "--base")) r->opt.base_vertices = (uint32_t)v;
-    else if (!strcmp(a, "--seed")) r->opt.seed = (uint64_t)v;
-    else if (!strcmp(a, "--max-iter")) r->opt.max_iterations = (uint32_t)v;
-    else r->opt.min_tile_vertices = (uint32_t)v;
+    if (!strcmp(a, "--base"))
+        r->opt.base_vertices = (uint32_t)v;
+    else if (!strcmp(a, "--seed"))
+        r->opt.seed = (uint64_t)v;
+    else if (!strcmp(a, "--max-iter"))
+        r->opt.max_iterations = (uint32_t)v;
+    else
+        r->opt.min_tile_vertices = (uint32_t)v;
     return 0;
 }
 
 static int parse_args(int argc, char **argv, args *r)
 {
-    static const char *const valued[] = {"--base", "--seed", "--normal-eps", "--max-iter", "--min-tile"};
+    static const char *const valued[] = {"--base", "--seed", "--normal-eps", "--max-iter",
+                                         "--min-tile"};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         bool is_valued = false;
-        for (size_t k = 0; k < sizeof valued / sizeof *valued; k++) is_valued |= !strcmp(a, valued[k]);
+        for (size_t k = 0; k < sizeof valued / sizeof *valued; k++)
+            is_valued |= !strcmp(a, valued[k]);
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
             return -1;
@@ -84,9 +97,12 @@ static int parse_args(int argc, char **argv, args *r)
         } else if (is_valued || !strcmp(a, "-o") || !strcmp(a, "--tiles")) {
             if (i + 1 >= argc) return cli_usage_error(CMD, "%s needs a value", a);
             const char *val = argv[++i];
-            if (!strcmp(a, "-o")) r->out = val;
-            else if (!strcmp(a, "--tiles")) r->tiles = val;
-            else if (parse_value(a, val, r)) return EXIT_USAGE;
+            if (!strcmp(a, "-o"))
+                r->out = val;
+            else if (!strcmp(a, "--tiles"))
+                r->tiles = val;
+            else if (parse_value(a, val, r))
+                return EXIT_USAGE;
         } else if (a[0] == '-' && a[1] != 0) {
             return cli_usage_error(CMD, "unknown option '%s'", a);
         } else if (!r->mesh) {
@@ -103,17 +119,31 @@ static int parse_args(int argc, char **argv, args *r)
 /* HSV (h in [0,1)) to RGB bytes. */
 static void hsv(double h, double s, double v, uint8_t *rgb)
 {
-    double i = floor(h * 6), f = h * 6 - i, p = v * (1 - s), q = v * (1 - f * s), t = v * (1 - (1 - f) * s);
+    double i = floor(h * 6), f = h * 6 - i, p = v * (1 - s), q = v * (1 - f * s),
+           t = v * (1 - (1 - f) * s);
     double c[3];
     switch ((int)i % 6) {
-    case 0: c[0] = v, c[1] = t, c[2] = p; break;
-    case 1: c[0] = q, c[1] = v, c[2] = p; break;
-    case 2: c[0] = p, c[1] = v, c[2] = t; break;
-    case 3: c[0] = p, c[1] = q, c[2] = v; break;
-    case 4: c[0] = t, c[1] = p, c[2] = v; break;
-    default: c[0] = v, c[1] = p, c[2] = q; break;
+    case 0:
+        c[0] = v, c[1] = t, c[2] = p;
+        break;
+    case 1:
+        c[0] = q, c[1] = v, c[2] = p;
+        break;
+    case 2:
+        c[0] = p, c[1] = v, c[2] = t;
+        break;
+    case 3:
+        c[0] = p, c[1] = q, c[2] = v;
+        break;
+    case 4:
+        c[0] = t, c[1] = p, c[2] = v;
+        break;
+    default:
+        c[0] = v, c[1] = p, c[2] = q;
+        break;
     }
-    for (int k = 0; k < 3; k++) rgb[k] = (uint8_t)lround(255 * c[k]);
+    for (int k = 0; k < 3; k++)
+        rgb[k] = (uint8_t)lround(255 * c[k]);
 }
 
 /* Tile colours: a greedy colouring of the base mesh's vertex graph with a palette of 24
@@ -124,7 +154,8 @@ static uint8_t *tile_colours(const srm_mesh *base)
     enum { PALETTE = 24 };
     uint8_t palette[PALETTE][3];
     for (int k = 0; k < PALETTE; k++)
-        hsv(fmod(k * 0.618033988749895, 1.0), k % 3 == 2 ? 0.45 : 0.8, k % 2 ? 0.75 : 0.95, palette[k]);
+        hsv(fmod(k * 0.618033988749895, 1.0), k % 3 == 2 ? 0.45 : 0.8, k % 2 ? 0.75 : 0.95,
+            palette[k]);
     size_t n = base->vertex_count;
     uint8_t *rgb = malloc(3 * n + 3);
     int *colour = malloc((n + 1) * sizeof *colour);
@@ -133,7 +164,8 @@ static uint8_t *tile_colours(const srm_mesh *base)
         free(colour);
         return NULL;
     }
-    for (size_t b = 0; b < n; b++) colour[b] = -1;
+    for (size_t b = 0; b < n; b++)
+        colour[b] = -1;
     for (size_t b = 0; b < n; b++) {
         unsigned long long used = 0;
         for (size_t f = 0; f < base->face_count; f++) {
@@ -143,7 +175,8 @@ static uint8_t *tile_colours(const srm_mesh *base)
                 if (t[k] != b && colour[t[k]] >= 0) used |= 1ull << colour[t[k]];
         }
         int c = 0;
-        while (c < PALETTE && (used >> c & 1)) c++;
+        while (c < PALETTE && (used >> c & 1))
+            c++;
         colour[b] = c < PALETTE ? c : (int)(b % PALETTE);
         memcpy(rgb + 3 * b, palette[colour[b]], 3);
     }
@@ -151,8 +184,8 @@ static uint8_t *tile_colours(const srm_mesh *base)
     return rgb;
 }
 
-static srm_status write_tiles(const char *path, srm_mesh *mesh, const srm_mesh *base, const uint32_t *label,
-                              srm_error *err)
+static srm_status write_tiles(const char *path, srm_mesh *mesh, const srm_mesh *base,
+                              const uint32_t *label, srm_error *err)
 {
     uint8_t *rgb = tile_colours(base);
     uint8_t *colors = malloc(3 * mesh->vertex_count + 3);
@@ -163,7 +196,8 @@ static srm_status write_tiles(const char *path, srm_mesh *mesh, const srm_mesh *
     }
     for (size_t v = 0; v < mesh->vertex_count; v++) {
         static const uint8_t grey[3] = {128, 128, 128};
-        memcpy(colors + 3 * v, label[v] < base->vertex_count ? rgb + 3 * (size_t)label[v] : grey, 3);
+        memcpy(colors + 3 * v, label[v] < base->vertex_count ? rgb + 3 * (size_t)label[v] : grey,
+               3);
     }
     free(rgb);
     uint8_t *old = mesh->colors;
@@ -174,26 +208,31 @@ static srm_status write_tiles(const char *path, srm_mesh *mesh, const srm_mesh *
     return st;
 }
 
-static void print_json(const args *a, const srm_clean_report *cr, const srm_mesh *mesh, const srm_chart_stats *s)
+static void print_json(const args *a, const srm_clean_report *cr, const srm_mesh *mesh,
+                       const srm_chart_stats *s)
 {
     printf("{\n  \"mesh\": ");
     cli_json_string(stdout, a->mesh);
     printf(",\n  \"vertices\": %zu,\n  \"faces\": %zu,\n", mesh->vertex_count, mesh->face_count);
-    printf("  \"removed_unreferenced_vertices\": %zu,\n  \"flipped\": %s,\n", cr->removed_unreferenced_vertices,
-           cr->flipped ? "true" : "false");
-    printf("  \"base_requested\": %u,\n  \"seed\": %llu,\n  \"normal_eps\": %.17g,\n", a->opt.base_vertices,
-           (unsigned long long)a->opt.seed, a->opt.normal_eps);
-    printf("  \"base_vertices\": %u,\n  \"base_edges\": %u,\n  \"base_faces\": %u,\n", s->base_vertices, s->base_edges,
-           s->base_faces);
+    printf("  \"removed_unreferenced_vertices\": %zu,\n  \"flipped\": %s,\n",
+           cr->removed_unreferenced_vertices, cr->flipped ? "true" : "false");
+    printf("  \"base_requested\": %u,\n  \"seed\": %llu,\n  \"normal_eps\": %.17g,\n",
+           a->opt.base_vertices, (unsigned long long)a->opt.seed, a->opt.normal_eps);
+    printf("  \"base_vertices\": %u,\n  \"base_edges\": %u,\n  \"base_faces\": %u,\n",
+           s->base_vertices, s->base_edges, s->base_faces);
     printf("  \"base_boundary_loops\": %u,\n  \"euler\": %ld,\n", s->base_boundary_loops, s->euler);
-    printf("  \"initial_seeds\": %u,\n  \"iterations\": %u,\n  \"seeds_added\": {", s->initial_seeds, s->iterations);
+    printf("  \"initial_seeds\": %u,\n  \"iterations\": %u,\n  \"seeds_added\": {",
+           s->initial_seeds, s->iterations);
     for (int c = 0; c < SRM_CHART_CONDITIONS; c++)
-        printf("%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c), s->seeds_added[c]);
+        printf("%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
+               s->seeds_added[c]);
     printf("},\n  \"lloyd_moves\": %u,\n  \"converged\": %s,\n  \"reason\": ", s->lloyd_moves,
            s->converged ? "true" : "false");
     cli_json_string(stdout, s->reason);
-    printf(",\n  \"smallest_tile_vertices\": %u,\n  \"largest_tile_vertices\": %u,\n", s->min_tile_size, s->max_tile_size);
-    printf("  \"max_normal_error\": %.17g,\n  \"seconds\": %.6f\n}\n", s->max_normal_error, s->seconds);
+    printf(",\n  \"smallest_tile_vertices\": %u,\n  \"largest_tile_vertices\": %u,\n",
+           s->min_tile_size, s->max_tile_size);
+    printf("  \"max_normal_error\": %.17g,\n  \"seconds\": %.6f\n}\n", s->max_normal_error,
+           s->seconds);
 }
 
 int cmd_chartify(int argc, char **argv)
@@ -215,16 +254,19 @@ int cmd_chartify(int argc, char **argv)
     uint32_t *label = NULL;
     srm_status st = srm_load_mesh(a.mesh, &mesh, NULL, &err);
     if (st == SRM_OK) st = srm_mesh_clean(&mesh, NULL, &cr, &err);
-    if (st == SRM_OK && !(label = malloc((mesh.vertex_count + 1) * sizeof *label))) st = SRM_ERR_NOMEM;
+    if (st == SRM_OK && !(label = malloc((mesh.vertex_count + 1) * sizeof *label)))
+        st = SRM_ERR_NOMEM;
     if (st == SRM_OK) st = srm_chartify(&mesh, &a.opt, &base, label, &stats, &err);
     if (st == SRM_OK) st = srm_write_mesh(a.out, &base, NULL, &err);
     if (st == SRM_OK && a.tiles) st = write_tiles(a.tiles, &mesh, &base, label, &err);
     if (st == SRM_OK) {
         if (a.json) print_json(&a, &cr, &mesh, &stats);
         if (!a.quiet && !a.json)
-            fprintf(stderr, "%s: %u base vertices, %u edges, %u faces (χ %ld) in %u iterations, %.3f s; %s\n", a.mesh,
-                    stats.base_vertices, stats.base_edges, stats.base_faces, stats.euler, stats.iterations,
-                    stats.seconds, stats.reason);
+            fprintf(
+                stderr,
+                "%s: %u base vertices, %u edges, %u faces (χ %ld) in %u iterations, %.3f s; %s\n",
+                a.mesh, stats.base_vertices, stats.base_edges, stats.base_faces, stats.euler,
+                stats.iterations, stats.seconds, stats.reason);
     } else {
         cli_report(CMD, st, &err);
     }
