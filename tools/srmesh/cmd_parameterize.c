@@ -221,10 +221,11 @@ static void print_json(const param_args *a, const param_run *r)
     printf("  \"free_vertices\": %u,\n  \"curve_vertices\": %u,\n  \"run_vertices\": %u,\n"
            "  \"unmatched_vertices\": %u,\n  \"reordered_tiles\": %u,\n  \"fallback_tiles\": %u,\n"
            "  \"relaxed_tiles\": %u,\n  \"circle_tiles\": %u,\n  \"tangled_tiles\": %u,\n"
-           "  \"boundary_ears\": %u,\n  \"outside_values\": %u,\n  \"invalid_vertices\": %u,\n",
+           "  \"boundary_ears\": %u,\n  \"outside_values\": %u,\n  \"invalid_vertices\": %u,\n"
+           "  \"largest_system\": %u,\n",
            s->free_vertices, s->curve_vertices, s->run_vertices, s->unmatched_vertices,
            s->reordered_tiles, s->fallback_tiles, s->relaxed_tiles, s->circle_tiles,
-           s->tangled_tiles, s->boundary_ears, s->outside_values, r->invalid);
+           s->tangled_tiles, s->boundary_ears, s->outside_values, r->invalid, s->largest_system);
     printf("  \"chart_triangles\": %llu,\n  \"flipped_triangles\": %llu,\n"
            "  \"degenerate_triangles\": %llu,\n  \"tile_triangles\": %llu,\n"
            "  \"tile_flipped_triangles\": %llu,\n  \"tile_degenerate_triangles\": %llu,\n",
