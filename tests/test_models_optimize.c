@@ -1,7 +1,8 @@
 /* The optimizer (paper §4.2–4.3; issue 7) after the real pipeline (clean → chartify → base →
  * initial parameterization) on the built-in surfaces and, when ../shared/models is there, on
  * bunny, horse and 3holes: one pass lowers J, every vertex keeps a valid parameter, no new
- * triangle flips in any chart, and the statistics are consistent. */
+ * triangle flips in any chart, the statistics are consistent, and 1 and 2 threads give
+ * bit-identical parameterizations. */
 #include "testutil.h"
 
 #include "base/base.h"
@@ -105,6 +106,33 @@ static void test_genus2(void **state)
     check_model("@genus:2", 30);
 }
 
+/* The real pipeline's parameterization optimized with 1 and 2 threads: bit-identical. */
+/* Field by field (srm_uv has padding after face). */
+static void assert_same_uv(const srm_uv *a, const srm_uv *b, size_t n)
+{
+    for (size_t v = 0; v < n; v++) {
+        assert_int_equal(a[v].face, b[v].face);
+        assert_memory_equal(a[v].bary, b[v].bary, sizeof a[v].bary);
+    }
+}
+
+static void test_threads_bit_identical(void **state)
+{
+    (void)state;
+    pipeline a, b;
+    pipeline_build(&a, "@torus", 30);
+    pipeline_build(&b, "@torus", 30);
+    assert_same_uv(a.uv, b.uv, a.mesh.vertex_count);
+    srm_optimize_stats sa, sb;
+    SRM_ASSERT_OK(srm_param_optimize(&a.topo, &a.mvp, &a.atlas, a.uv, 1, 1, &sa, NULL));
+    SRM_ASSERT_OK(srm_param_optimize(&b.topo, &b.mvp, &b.atlas, b.uv, 1, 2, &sb, NULL));
+    assert_same_uv(a.uv, b.uv, a.mesh.vertex_count);
+    assert_memory_equal(&sa.energy_final, &sb.energy_final, sizeof(double));
+    assert_int_equal(sa.rejected_regions, sb.rejected_regions);
+    pipeline_free(&a);
+    pipeline_free(&b);
+}
+
 static void model(const char *file, uint32_t n)
 {
     const char *path = srm_test_model_path(file);
@@ -137,7 +165,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bumpy), cmocka_unit_test(test_torus), cmocka_unit_test(test_genus2),
-        cmocka_unit_test(test_bunny), cmocka_unit_test(test_horse), cmocka_unit_test(test_3holes),
+        cmocka_unit_test(test_threads_bit_identical), cmocka_unit_test(test_bunny),
+        cmocka_unit_test(test_horse), cmocka_unit_test(test_3holes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -242,6 +242,15 @@ static inline void fx_perturb_all(opt_fixture *fx, double frac)
         fx_perturb_vertex(&fx->uv[v], frac / fx->ref.n);
 }
 
+/* uv arrays equal field by field (srm_uv has padding after face). */
+static inline void fx_assert_same_uv(const srm_uv *a, const srm_uv *b, size_t n)
+{
+    for (size_t v = 0; v < n; v++) {
+        assert_int_equal(a[v].face, b[v].face);
+        assert_memory_equal(a[v].bary, b[v].bary, sizeof a[v].bary);
+    }
+}
+
 /* Largest distance between the current and exact parameters of any vertex, measured in the
  * chart of the exact face's corner with the largest coordinate (on the flat torus R_b is an
  * isometry, so this is the base-metric distance); +∞ when a vertex left that chart's star. */

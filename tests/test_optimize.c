@@ -67,7 +67,7 @@ static void test_zero_passes_change_nothing(void **state)
     memcpy(before, fx.uv, fx.ref.vertex_count * sizeof *before);
     srm_optimize_stats st;
     run(&fx, 0, 1, &st);
-    assert_memory_equal(before, fx.uv, fx.ref.vertex_count * sizeof *before);
+    fx_assert_same_uv(before, fx.uv, fx.ref.vertex_count);
     assert_true(st.energy_initial == st.energy_final);
     assert_true(st.energy_initial > 0.0);
     assert_int_equal(st.edge_regions + st.vertex_regions + st.rejected_regions, 0);
@@ -88,7 +88,7 @@ static void test_threads_bit_identical(void **state)
         srm_optimize_stats s1, s2;
         run(&a, 1, 1, &s1);
         run(&b, 1, 2, &s2);
-        assert_memory_equal(a.uv, b.uv, a.ref.vertex_count * sizeof *a.uv);
+        fx_assert_same_uv(a.uv, b.uv, a.ref.vertex_count);
         assert_memory_equal(&s1.energy_final, &s2.energy_final, sizeof(double));
         assert_int_equal(s1.rejected_regions, s2.rejected_regions);
         assert_true(s1.lbfgs_iterations == s2.lbfgs_iterations);

@@ -422,6 +422,10 @@ srm_status srm_opt_edge_region(const srm_opt_problem *p, uint32_t edge, srm_opt_
     memset(res, 0, sizeof *res);
     srm_edge_region r;
     srm_status st = srm_edge_region_build(&r, p, edge, ws, err);
+    if (st == SRM_ERR_TOPOLOGY) { /* no diamond (t1, t2 on the same three vertices): no region */
+        srm_error_clear(err);
+        return SRM_OK;
+    }
     if (st != SRM_OK) return st;
     res->free_count = r.free_count;
     if (r.free_count == 0 || r.term_count == 0) {
