@@ -486,7 +486,7 @@ typedef struct srm_edge_region {
     double *ring_a;
     double scale; /* 1 / F(y0) (1 when F(y0) = 0): what L-BFGS sees is scale · F */
     /* evaluation scratch (one region is evaluated by one thread) */
-    uint8_t *in_chart;   /* 4 per free variable */
+    uint8_t *in_chart;   /* 4 per free variable: 0 not in Ω_{b_k}, 1 in it, 2 ζ_k computed */
     double *zeta;        /* 8 per free variable */
     double *jac;         /* 16 per free variable */
 } srm_edge_region;
