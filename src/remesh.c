@@ -12,7 +12,11 @@
 #include "sample/resample.h"
 
 #include <omp.h>
+#include <stdio.h>
 #include <string.h>
+
+/* At most one base vertex per this many (used) input vertices; see stage_chartify. */
+#define SRM_VERTICES_PER_BASE_VERTEX 16
 
 void srm_options_default(srm_options *opt)
 {
@@ -84,6 +88,31 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
     return srm_chart_params_check(&params, err);
 }
 
+/* A base mesh needs at least 3 tiles per component (a triangle), each of at least
+ * min_tile_vertices vertices: smaller components cannot be remeshed at all. */
+static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_options *chart, srm_error *err)
+{
+    if (rep->nonfinite_vertex_count)
+        return srm_fail(err, SRM_ERR_INVALID, "cannot remesh: vertex %u has a non-finite coordinate (NaN/Inf)",
+                        rep->example_nonfinite_vertex);
+    if (rep->face_count == 0) return srm_fail(err, SRM_ERR_TOPOLOGY, "cannot remesh: the mesh has no faces");
+    const size_t need = 3 * (size_t)(chart->min_tile_vertices ? chart->min_tile_vertices : 1);
+    for (size_t c = 0; c < rep->component_count; c++) {
+        const srm_component_report *k = &rep->components[c];
+        if (k->vertex_count >= need) continue;
+        char what[64];
+        if (rep->component_count > 1) snprintf(what, sizeof what, "connected component %zu", c);
+        else snprintf(what, sizeof what, "the mesh");
+        return srm_fail(err, SRM_ERR_TOPOLOGY,
+                        "cannot remesh: %s has only %zu vertices (%zu faces), too coarse for a base mesh "
+                        "(at least 3 tiles of %u vertices, so %zu vertices, per connected component); "
+                        "subdivide the input%s",
+                        what, k->vertex_count, k->face_count, chart->min_tile_vertices, need,
+                        rep->component_count > 1 ? " or remove that component" : "");
+    }
+    return SRM_OK;
+}
+
 static srm_status stage_input(pipeline *p, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -97,13 +126,16 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     s->input.genus = rep.genus_defined ? rep.genus : -1;
     s->input.euler = rep.euler;
     s->input.bbox_diagonal = rep.bbox_diagonal;
-    srm_mesh_report_free(&rep);
     srm_error sub;
     srm_error_clear(&sub);
     st = srm_topo_build(&p->topo, p->in->triangles, p->in->face_count, p->in->vertex_count, &sub);
     if (st != SRM_OK)
-        return srm_fail(err, st, "cannot remesh: the input must be a manifold, consistently oriented "
-                        "triangle mesh (srmesh info lists its defects): %s", sub.message);
+        st = srm_fail(err, st, "cannot remesh: the input must be a manifold, consistently oriented "
+                      "triangle mesh (srmesh info lists its defects): %s", sub.message);
+    else
+        st = check_remeshable(&rep, &p->opt->chart, err);
+    srm_mesh_report_free(&rep);
+    if (st != SRM_OK) return st;
     if (p->opt->aniso == 0.0) {
         p->shape = p->in->positions;
         return SRM_OK;
@@ -118,7 +150,14 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
     srm_remesh_stats *s = &p->result->stats;
     double t0 = srm_now();
     progress(p, "chartify", 0.0);
-    srm_status st = srm_chart_tile(&p->topo, p->shape, &p->opt->chart, &p->tiling, &s->chart, err);
+    /* More seeds than one per SRM_VERTICES_PER_BASE_VERTEX input vertices leave tiles below
+     * min_tile_vertices (or repairs with no free vertex): the request is lowered, and
+     * stats.chart.initial_seeds tells by how much. Too few seeds for the topology need no
+     * care here: the NZ/MB/SC/MN repairs add them. */
+    srm_chart_options chart = p->opt->chart;
+    const uint32_t cap = (uint32_t)(s->input.vertices / SRM_VERTICES_PER_BASE_VERTEX);
+    if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
+    srm_status st = srm_chart_tile(&p->topo, p->shape, &chart, &p->tiling, &s->chart, err);
     if (st == SRM_OK) st = srm_base_build(p->in, &p->topo, &p->tiling, &p->base, err);
     if (st != SRM_OK) return st;
     s->base.vertices = p->base.topo.vertex_count;

@@ -256,12 +256,16 @@ static srm_status check_tile_sizes(const driver *d, const srm_chart_options *opt
     if (small == SRM_NONE || stats->min_tile_size >= opt->min_tile_vertices) return SRM_OK;
     uint32_t s = t->seed[small];
     const double *x = d->p + 3 * (size_t)s;
+    /* With few vertices per tile on average the mesh itself is too coarse, not noisy. */
+    const bool coarse = (uint64_t)t->vertex_count < 4ull * opt->min_tile_vertices * t->tile_count;
     return srm_fail(err, SRM_ERR_TOPOLOGY,
                     "chartification produced a tile too small for the parameterization: tile %u has %u "
-                    "vertices (minimum %u), seed vertex %u at (%g, %g, %g); the topology repairs shrink "
-                    "tiles like this around topological noise (a tiny handle or tunnel) — remove the "
-                    "noise there, or use fewer base vertices", small, stats->min_tile_size,
-                    opt->min_tile_vertices, s, x[0], x[1], x[2]);
+                    "vertices (minimum %u), seed vertex %u at (%g, %g, %g); %s", small, stats->min_tile_size,
+                    opt->min_tile_vertices, s, x[0], x[1], x[2],
+                    coarse ? "the mesh is too coarse for this many tiles (its topology and shape needed "
+                             "them): subdivide the input, or use fewer base vertices"
+                           : "the topology repairs shrink tiles like this around topological noise (a tiny "
+                             "handle or tunnel) — remove the noise there, or use fewer base vertices");
 }
 
 static srm_status finish(driver *d, const srm_chart_options *opt, bool converged, bool stuck,

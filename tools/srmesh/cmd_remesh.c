@@ -190,8 +190,8 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             a->opt.chart.normal_eps, a->opt.passes, a->opt.aniso, (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
-    fprintf(f, "  \"chart\": {\"iterations\": %u, \"converged\": %s, \"seeds_added\": {",
-            s->chart.iterations, s->chart.converged ? "true" : "false");
+    fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, \"seeds_added\": {",
+            s->chart.initial_seeds, s->chart.iterations, s->chart.converged ? "true" : "false");
     for (int c = 0; c < SRM_CHART_CONDITIONS; c++)
         fprintf(f, "%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
                 s->chart.seeds_added[c]);
@@ -274,6 +274,22 @@ static srm_status write_stats_file(const remesh_args *a, const srm_remesh_stats 
     return srm_atomic_commit(&af, err);
 }
 
+/* Drops the faces that repeat a vertex index (no area, no place in a manifold; zero-area
+ * faces with three distinct vertices are kept: removing them would open holes). */
+static size_t drop_repeated_index_faces(srm_mesh *m)
+{
+    size_t w = 0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        const uint32_t *t = m->triangles + 3 * f;
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
+        if (w != f) memmove(m->triangles + 3 * w, t, 3 * sizeof *t);
+        w++;
+    }
+    size_t dropped = m->face_count - w;
+    m->face_count = w;
+    return dropped;
+}
+
 static int load_input(const remesh_args *a, srm_mesh *mesh)
 {
     srm_error err;
@@ -284,6 +300,7 @@ static int load_input(const remesh_args *a, srm_mesh *mesh)
         return EXIT_FAILURE_INPUT;
     }
     srm_clean_report cr;
+    size_t repeated = drop_repeated_index_faces(mesh);
     st = srm_mesh_clean(mesh, NULL, &cr, &err);
     if (st != SRM_OK) {
         cli_report(CMD, st, &err);
@@ -291,6 +308,8 @@ static int load_input(const remesh_args *a, srm_mesh *mesh)
         return EXIT_FAILURE_INPUT;
     }
     if (!a->quiet) {
+        if (repeated)
+            cli_error(CMD, "warning: %s: dropped %zu faces that repeat a vertex", a->input, repeated);
         if (cr.removed_unreferenced_vertices)
             cli_error(CMD, "warning: %s: dropped %zu vertices no face uses", a->input, cr.removed_unreferenced_vertices);
         if (cr.removed_duplicate_faces)
@@ -327,6 +346,10 @@ int cmd_remesh(int argc, char **argv)
     double write_s = srm_now() - t1, total_s = srm_now() - t0;
     if (st == SRM_OK && a.stats) st = write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err);
     if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
+    if (st == SRM_OK && !a.quiet && res->stats.chart.initial_seeds < a.opt.chart.base_vertices)
+        cli_error(CMD, "warning: %s: --base %u is too many for %zu vertices; started from %u base vertices "
+                  "(at most one per 16 input vertices)", a.input, a.opt.chart.base_vertices,
+                  res->stats.input.vertices, res->stats.chart.initial_seeds);
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);
