@@ -71,8 +71,8 @@ static void test_disk_boundary_on_base_boundary(void **state)
             if (r.base.topo.twin[he] == SRM_NONE) on_boundary_edge = true;
         }
         if (!on_boundary_edge)
-            fail_msg("boundary vertex %u has u (%u: %g %g %g) off the base boundary", v, s->face, s->bary[0],
-                     s->bary[1], s->bary[2]);
+            fail_msg("boundary vertex %u has u (%u: %g %g %g) off the base boundary", v, s->face,
+                     s->bary[0], s->bary[1], s->bary[2]);
         checked++;
     }
     assert_true(checked > 0);
@@ -94,9 +94,11 @@ static void check_resample_covers(const char *spec, uint32_t n)
     double *out = malloc(3 * sizeof *out * ref.vertex_count);
     assert_non_null(out);
     srm_resample_stats rs;
-    SRM_ASSERT_OK(srm_resample(&ci, &r.atlas, r.mesh.positions, r.mesh.triangles, &ref, out, &rs, &err));
+    SRM_ASSERT_OK(
+        srm_resample(&ci, &r.atlas, r.mesh.positions, r.mesh.triangles, &ref, out, &rs, &err));
     assert_int_equal(rs.samples, ref.vertex_count);
-    if (rs.uncovered_samples) fail_msg("%s: %u of %u samples uncovered", spec, rs.uncovered_samples, rs.samples);
+    if (rs.uncovered_samples)
+        fail_msg("%s: %u of %u samples uncovered", spec, rs.uncovered_samples, rs.samples);
     free(out);
     srm_refine_free(&ref);
     srm_chart_images_free(&ci);
@@ -152,7 +154,8 @@ static void tiny_init(tiny *t)
     SRM_ASSERT_OK(srm_mesh_copy(&t->mesh, &t->base));
     SRM_ASSERT_OK(srm_subdivide(&t->mesh, false, &err));
     SRM_ASSERT_OK(srm_topo_build(&t->base_topo, t->base.triangles, 4, 4, &err));
-    SRM_ASSERT_OK(srm_topo_build(&t->topo, t->mesh.triangles, t->mesh.face_count, t->mesh.vertex_count, &err));
+    SRM_ASSERT_OK(srm_topo_build(&t->topo, t->mesh.triangles, t->mesh.face_count,
+                                 t->mesh.vertex_count, &err));
     srm_chart_params p;
     srm_chart_params_default(&p);
     SRM_ASSERT_OK(srm_atlas_build(&t->atlas, &t->base_topo, &p, &err));
@@ -166,7 +169,8 @@ static void tiny_init(tiny *t)
                 for (int j = 0; j < 3 && !found; j++) {
                     const double *a = P[T[3 * f + i]], *b = P[T[3 * f + j]];
                     if (fabs(x[0] - 0.5 * (a[0] + b[0])) + fabs(x[1] - 0.5 * (a[1] + b[1])) +
-                            fabs(x[2] - 0.5 * (a[2] + b[2])) > 1e-12)
+                            fabs(x[2] - 0.5 * (a[2] + b[2])) >
+                        1e-12)
                         continue;
                     t->uv[v].face = f;
                     t->uv[v].bary[i] += 0.5;
@@ -210,7 +214,8 @@ static void test_counters_identity(void **state)
     assert_int_equal(c.triangles, 12);
     assert_int_equal(c.flipped, 0);
     assert_int_equal(c.degenerate, 0);
-    for (int b = 0; b < 4; b++) assert_int_equal(pf[b] + pd[b], 0);
+    for (int b = 0; b < 4; b++)
+        assert_int_equal(pf[b] + pd[b], 0);
     assert_int_equal(srm_param_count_invalid(&t.topo, 4, t.uv, 1e-12, NULL), 0);
     tiny_free(&t);
 }

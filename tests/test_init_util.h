@@ -29,9 +29,11 @@ static inline void tiu_run_init(tiu_run *r, const char *spec, uint32_t n, uint64
 {
     memset(r, 0, sizeof *r);
     srm_error err;
-    if (srm_load_mesh(spec, &r->mesh, NULL, &err) != SRM_OK) fail_msg("load %s: %s", spec, err.message);
+    if (srm_load_mesh(spec, &r->mesh, NULL, &err) != SRM_OK)
+        fail_msg("load %s: %s", spec, err.message);
     SRM_ASSERT_OK(srm_mesh_clean(&r->mesh, NULL, NULL, &err));
-    SRM_ASSERT_OK(srm_topo_build(&r->topo, r->mesh.triangles, r->mesh.face_count, r->mesh.vertex_count, &err));
+    SRM_ASSERT_OK(srm_topo_build(&r->topo, r->mesh.triangles, r->mesh.face_count,
+                                 r->mesh.vertex_count, &err));
     srm_chart_options o;
     srm_chart_options_default(&o);
     o.base_vertices = n;
@@ -46,8 +48,8 @@ static inline void tiu_run_init(tiu_run *r, const char *spec, uint32_t n, uint64
     SRM_ASSERT_OK(srm_mvp_build(&r->mvp, &r->topo, r->mesh.positions, &err));
     r->uv = malloc((r->mesh.vertex_count + 1) * sizeof *r->uv);
     assert_non_null(r->uv);
-    srm_status st = srm_param_init(&r->topo, r->mesh.positions, &r->mvp, &r->tiling, &r->base, &r->atlas, r->uv,
-                                   &r->stats, &err);
+    srm_status st = srm_param_init(&r->topo, r->mesh.positions, &r->mvp, &r->tiling, &r->base,
+                                   &r->atlas, r->uv, &r->stats, &err);
     if (st != SRM_OK) fail_msg("init %s N=%u: %s", spec, n, err.message);
 }
 
@@ -86,11 +88,13 @@ static inline uint32_t tiu_check_corners(const tiu_run *r)
     uint32_t *at = calloc(r->topo.vertex_count + 1, sizeof *at);
     assert_non_null(at);
     for (uint32_t F = 0; F < nf; F++)
-        for (int k = 0; k < 3; k++) at[r->topo.tri[3 * (size_t)r->base.corner_face[F] + k]]++;
+        for (int k = 0; k < 3; k++)
+            at[r->topo.tri[3 * (size_t)r->base.corner_face[F] + k]]++;
     for (uint32_t F = 0; F < nf; F++) {
         const uint32_t *v = r->topo.tri + 3 * (size_t)r->base.corner_face[F];
         bool alone = true;
-        for (int k = 0; k < 3; k++) alone = alone && at[v[k]] == 1 && !srm_topo_is_boundary_vertex(&r->topo, v[k]);
+        for (int k = 0; k < 3; k++)
+            alone = alone && at[v[k]] == 1 && !srm_topo_is_boundary_vertex(&r->topo, v[k]);
         if (!alone) continue;
         eligible++;
         srm_uv in[3];
@@ -105,8 +109,9 @@ static inline uint32_t tiu_check_corners(const tiu_run *r)
         double l2 = ((cx - px) * (ay - py) - (cy - py) * (ax - px)) / d;
         double l3 = 1.0 - l1 - l2;
         if (!(d > 0.0 && l1 > 0.0 && l2 > 0.0 && l3 > 0.0))
-            fail_msg("the corner triangle of base face %u does not contain the face's barycenter (%g %g %g)", F,
-                     l1, l2, l3);
+            fail_msg("the corner triangle of base face %u does not contain the face's barycenter "
+                     "(%g %g %g)",
+                     F, l1, l2, l3);
     }
     free(at);
     return eligible;
@@ -123,14 +128,17 @@ static inline void tiu_check_tile_flips(const tiu_run *r, const char *what)
         uint32_t b = r->tiling.label[v[0]];
         if (r->tiling.label[v[1]] != b || r->tiling.label[v[2]] != b) continue;
         bool ear = true;
-        for (int k = 0; k < 3; k++) ear = ear && srm_topo_is_boundary_vertex(&r->topo, v[k]);
+        for (int k = 0; k < 3; k++)
+            ear = ear && srm_topo_is_boundary_vertex(&r->topo, v[k]);
         ears += ear;
     }
     srm_flip_count c;
     srm_param_count_flips(&r->topo, &r->atlas, r->uv, r->tiling.label, &c, NULL, NULL);
     if (c.flipped || c.degenerate > ears)
-        fail_msg("%s: %llu flipped and %llu degenerate (%u boundary ears) of %llu tile triangles in their tile's "
-                 "chart", what, (unsigned long long)c.flipped, (unsigned long long)c.degenerate, ears,
+        fail_msg("%s: %llu flipped and %llu degenerate (%u boundary ears) of %llu tile triangles "
+                 "in their tile's "
+                 "chart",
+                 what, (unsigned long long)c.flipped, (unsigned long long)c.degenerate, ears,
                  (unsigned long long)c.triangles);
     assert_int_equal(r->stats.boundary_ears, ears);
     assert_true(c.triangles > 0);

@@ -7,9 +7,11 @@
 #include <math.h>
 
 /* Signed doubled area of the triangle (p, q, r) in the plane and its longest squared edge. */
-static double signed_area2(const double p[2], const double q[2], const double r[2], double *longest2)
+static double signed_area2(const double p[2], const double q[2], const double r[2],
+                           double *longest2)
 {
-    double e[3][2] = {{q[0] - p[0], q[1] - p[1]}, {r[0] - q[0], r[1] - q[1]}, {p[0] - r[0], p[1] - r[1]}};
+    double e[3][2] = {
+        {q[0] - p[0], q[1] - p[1]}, {r[0] - q[0], r[1] - q[1]}, {p[0] - r[0], p[1] - r[1]}};
     double l = 0.0;
     for (int k = 0; k < 3; k++) {
         double s = e[k][0] * e[k][0] + e[k][1] * e[k][1];
@@ -20,7 +22,8 @@ static double signed_area2(const double p[2], const double q[2], const double r[
 }
 
 /* 0 fine, 1 flipped, 2 degenerate. */
-static int classify_in_chart(const srm_atlas *atlas, uint32_t b, const srm_uv *uv, const uint32_t *v)
+static int classify_in_chart(const srm_atlas *atlas, uint32_t b, const srm_uv *uv,
+                             const uint32_t *v)
 {
     double r[3][2];
     for (int k = 0; k < 3; k++)
@@ -50,14 +53,16 @@ static void tally(int c, uint32_t b, srm_flip_count *total, uint32_t *pf, uint32
 }
 
 void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
-                           const uint32_t *tile, srm_flip_count *total,
-                           uint32_t *per_chart_flipped, uint32_t *per_chart_degenerate)
+                           const uint32_t *tile, srm_flip_count *total, uint32_t *per_chart_flipped,
+                           uint32_t *per_chart_degenerate)
 {
     srm_flip_count t = {0, 0, 0};
     if (per_chart_flipped)
-        for (uint32_t b = 0; b < atlas->vertex_count; b++) per_chart_flipped[b] = 0;
+        for (uint32_t b = 0; b < atlas->vertex_count; b++)
+            per_chart_flipped[b] = 0;
     if (per_chart_degenerate)
-        for (uint32_t b = 0; b < atlas->vertex_count; b++) per_chart_degenerate[b] = 0;
+        for (uint32_t b = 0; b < atlas->vertex_count; b++)
+            per_chart_degenerate[b] = 0;
     for (uint32_t f = 0; f < mesh_topo->face_count; f++) {
         const uint32_t *v = mesh_topo->tri + 3 * (size_t)f;
         if (tile) {
@@ -73,7 +78,8 @@ void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, co
             if (!(s->bary[k] > 0.0)) continue;
             uint32_t b = atlas->tri[3 * (size_t)s->face + k];
             if (!all_in_chart(atlas, uv, v, b)) continue;
-            tally(classify_in_chart(atlas, b, uv, v), b, &t, per_chart_flipped, per_chart_degenerate);
+            tally(classify_in_chart(atlas, b, uv, v), b, &t, per_chart_flipped,
+                  per_chart_degenerate);
         }
     }
     if (total) *total = t;

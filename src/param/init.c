@@ -1,24 +1,29 @@
 /* The initial parameterization (paper §4.1, DESIGN §5.4): every input vertex of tile T_b gets a
  * value ρ(v) in the plane of R_b, and u(v) = R_b⁻¹(ρ(v)).
  *
- * - Tile-boundary vertices (a ring neighbour in another tile). The curve of base edge e is the
- *   polyline through the midpoints of its crossed input edges and the centroids of the faces
- *   between them; it maps by arclength onto Γ_e = c(t_start) → c(e) → c(t_end) (only
- *   c(e) → c(t_end) on a base boundary edge, which starts at the boundary node). Each crossed
- *   edge i gets the point Γ_e(τ_i) of its midpoint's normalized arclength τ_i. A vertex's value
- *   is the mean, in its own chart, of the points of all its crossed edges (one to three, maybe
- *   on two curves near a corner). That point lies on Γ, and so would its neighbour's on the
- *   other side: the triangles straddling Γ would be degenerate in every chart. So the value is
- *   moved toward the tile's base vertex by half an input edge in base units (radially in R_b's
- *   plane, where rays from b stay rays); the other side moves toward its own base vertex.
+ * - Tile-boundary vertices (a ring neighbour in another tile: the loop of the tile). The curve
+ *   of base edge e is the polyline through the midpoints of its crossed input edges and the
+ *   centroids of the faces between them; it maps by arclength onto Γ_e = c(t_start) → c(e) →
+ *   c(t_end) (only c(e) → c(t_end) on a base boundary edge, which starts at the boundary node).
+ *   Each crossed edge i gets the point Γ_e(τ_i) of its midpoint's normalized arclength τ_i; a
+ *   loop vertex takes the mean of its crossed edges' points in its own chart, and a vertex of a
+ *   tile corner triangle takes the corner's face barycenter c(F) instead (the tile corner lands
+ *   on c(F)).
  * - Surface-boundary vertices (the one boundary run of a tile, condition MB): by arclength onto
  *   c(e_prev) → b → c(e_next) along the two base boundary edges at b, the real axis of R_b's
- *   half plane; not inset, so that the base boundary is covered.
- * - Every other vertex solves Floater's mean-value system ρ(v) = Σ a_{vv'} ρ(v') with those
- *   values fixed: one sparse LU per tile (KLU: the systems are small and many), the tiles in
- *   parallel, each independent of the thread count.
- * A tile's fixed values are not a convex polygon in general (the Γ path bends at c(e)), so
- * Floater's theorem does not guarantee an embedding; srm_param_count_flips measures it. */
+ *   half plane, so that the base boundary is covered.
+ * - Every other vertex solves Floater's mean-value system ρ(v) = Σ a_{vv'} ρ(v') with the loop
+ *   fixed: one sparse LU per tile (KLU: the systems are small and many), the tiles in parallel,
+ *   the result independent of the thread count.
+ * The Voronoi cell of b bounded by the Γ paths is not convex in R_b's plane (at c(e) when
+ * n(b) > 6 with h = 1), and averaging can put loop vertices out of order, so Floater's theorem
+ * would not apply to those values directly. Instead the loop keeps only the *angles* of its
+ * points, made increasing along the loop, and the system is solved with the loop on a circle
+ * (convex: an embedding); the solution is then mapped onto the cell by a radial scaling (relaxed
+ * toward the circle where a thin triangle would flip at a kink of the cell) and shrunk toward b
+ * by a homothety of half an input edge in base units, so that the input triangles straddling two
+ * tiles get a positive area in both charts (on Γ itself they would be degenerate in every chart).
+ * See the section "the tile's boundary loop in a convex layout" below. */
 #include "param.h"
 
 #include "base/base.h"
@@ -40,11 +45,11 @@ typedef struct init_work {
     const srm_base *base;
     const srm_atlas *atlas;
     const srm_mvp *mvp;
-    uint8_t *kind;   /* V */
-    double *rho;     /* 2V: value in the own tile's chart */
-    double *inset;   /* V: summed inset distances of the crossed edges */
-    uint32_t *count; /* V: crossed edges summed */
-    double *corner;  /* 2V: summed chart images of the barycenters of the corners at v */
+    uint8_t *kind;     /* V */
+    double *rho;       /* 2V: value in the own tile's chart */
+    double *inset;     /* V: summed inset distances of the crossed edges */
+    uint32_t *count;   /* V: crossed edges summed */
+    double *corner;    /* 2V: summed chart images of the barycenters of the corners at v */
     uint32_t *corners; /* V: corner triangles at v */
     uint8_t *mark;     /* V: scratch of the walks (each vertex belongs to one tile's walk) */
     uint32_t *slot;    /* V: scratch of the walks */
@@ -137,7 +142,8 @@ static void map_corners(init_work *w)
     const srm_base *base = w->base;
     for (uint32_t F = 0; F < base->topo.face_count; F++) {
         const uint32_t *v = w->topo->tri + 3 * (size_t)base->corner_face[F];
-        for (int k = 0; k < 3; k++) w->corners[v[k]]++;
+        for (int k = 0; k < 3; k++)
+            w->corners[v[k]]++;
     }
     for (uint32_t F = 0; F < base->topo.face_count; F++) {
         const uint32_t *v = w->topo->tri + 3 * (size_t)base->corner_face[F];
@@ -277,22 +283,28 @@ static srm_status map_runs(init_work *w, srm_error *err)
             st = srm_fail(err, SRM_ERR_NOMEM, "out of memory walking the surface boundary");
             break;
         }
-        for (uint32_t i = 0; i < n; i++) lv[i] = srm_he_src(w->topo, he[i]);
+        for (uint32_t i = 0; i < n; i++)
+            lv[i] = srm_he_src(w->topo, he[i]);
         uint32_t changes = 0;
         for (uint32_t i = 0; i < n; i++)
             if (label[lv[i]] != label[lv[(i + n - 1) % n]]) changes++;
         if (changes == 0)
-            st = srm_fail(err, SRM_ERR_TOPOLOGY,
-                          "surface boundary loop %u (through vertex %u) lies in one tile %u: the tiling "
-                          "violates MB", l, lv[0], label[lv[0]]);
+            st = srm_fail(
+                err, SRM_ERR_TOPOLOGY,
+                "surface boundary loop %u (through vertex %u) lies in one tile %u: the tiling "
+                "violates MB",
+                l, lv[0], label[lv[0]]);
         for (uint32_t i = 0; i < n && st == SRM_OK; i++) {
             if (label[lv[i]] == label[lv[(i + n - 1) % n]]) continue; /* not a run start */
             uint32_t k = 1;
-            while (k < n && label[lv[(i + k) % n]] == label[lv[i]]) k++;
+            while (k < n && label[lv[(i + k) % n]] == label[lv[i]])
+                k++;
             if (!w->atlas->boundary[label[lv[i]]])
-                st = srm_fail(err, SRM_ERR_TOPOLOGY,
-                              "tile %u touches the surface boundary at vertex %u but its base vertex is "
-                              "not on the base boundary", label[lv[i]], lv[i]);
+                st = srm_fail(
+                    err, SRM_ERR_TOPOLOGY,
+                    "tile %u touches the surface boundary at vertex %u but its base vertex is "
+                    "not on the base boundary",
+                    label[lv[i]], lv[i]);
             else
                 place_run(w, lv, n, i, k);
         }
@@ -317,7 +329,8 @@ static srm_status map_runs(init_work *w, srm_error *err)
  * the triangles straddling two tiles get positive area in both charts. */
 
 /* Appends the tile-boundary vertices of the curve of e to the walk (forward: b on its left). */
-static void walk_curve(const init_work *w, uint32_t e, bool forward, uint32_t *walk, uint32_t *count)
+static void walk_curve(const init_work *w, uint32_t e, bool forward, uint32_t *walk,
+                       uint32_t *count)
 {
     const srm_base *base = w->base;
     uint32_t first = base->curve_start[e], n = base->curve_start[e + 1] - first;
@@ -372,8 +385,8 @@ static uint32_t walk_loop(const init_work *w, uint32_t b, uint32_t *walk)
  * anchor (weight > 1: a corner vertex, which must stay at its face barycenter) keeps the anchor
  * at the block's value and spreads the others on either side. Returns whether anything was out
  * of order. */
-static bool make_increasing(double *t, const double *wt, uint32_t n, double lo, double hi, double *val,
-                            double *bw, uint32_t *len)
+static bool make_increasing(double *t, const double *wt, uint32_t n, double lo, double hi,
+                            double *val, double *bw, uint32_t *len)
 {
     uint32_t blocks = 0;
     bool changed = false;
@@ -383,7 +396,8 @@ static bool make_increasing(double *t, const double *wt, uint32_t n, double lo, 
         len[blocks++] = 1;
         while (blocks > 1 && val[blocks - 2] >= val[blocks - 1]) {
             double w = bw[blocks - 2] + bw[blocks - 1];
-            val[blocks - 2] = (val[blocks - 2] * bw[blocks - 2] + val[blocks - 1] * bw[blocks - 1]) / w;
+            val[blocks - 2] =
+                (val[blocks - 2] * bw[blocks - 2] + val[blocks - 1] * bw[blocks - 1]) / w;
             bw[blocks - 2] = w;
             len[blocks - 2] += len[blocks - 1];
             blocks--;
@@ -407,10 +421,11 @@ static bool make_increasing(double *t, const double *wt, uint32_t n, double lo, 
                 t[at + j] = left + (right - left) * (double)(j + 1) / (double)(len[k] + 1);
         } else {
             for (uint32_t j = 0; j < len[k]; j++)
-                t[at + j] = j < anchor ? v - (v - left) * (double)(anchor - j) / (double)(anchor + 1)
-                            : j == anchor
-                                ? v
-                                : v + (right - v) * (double)(j - anchor) / (double)(len[k] - anchor);
+                t[at + j] =
+                    j < anchor ? v - (v - left) * (double)(anchor - j) / (double)(anchor + 1)
+                    : j == anchor
+                        ? v
+                        : v + (right - v) * (double)(j - anchor) / (double)(len[k] - anchor);
         }
         at += len[k];
     }
@@ -434,17 +449,21 @@ static int order_loop(const init_work *w, uint32_t b, const uint32_t *walk, uint
     if (boundary) return make_increasing(t, wt, n, margin, PI - margin, val, bw, len) ? 1 : 0;
     for (uint32_t i = 1; i < n; i++) { /* unwrap */
         double d = t[i] - t[i - 1];
-        while (d > PI) d -= 2.0 * PI;
-        while (d <= -PI) d += 2.0 * PI;
+        while (d > PI)
+            d -= 2.0 * PI;
+        while (d <= -PI)
+            d += 2.0 * PI;
         t[i] = t[i - 1] + d;
     }
     if (n < 3) {
-        for (uint32_t i = 1; i < n; i++) t[i] = t[0] + 2.0 * PI * (double)i / (double)n;
+        for (uint32_t i = 1; i < n; i++)
+            t[i] = t[0] + 2.0 * PI * (double)i / (double)n;
         return 2;
     }
     /* t[0] (a corner vertex) stays; the others in (t0, t0 + 2π) */
     double t0 = t[0];
-    for (uint32_t i = 1; i < n; i++) t[i] = fmin(fmax(t[i], t0 + margin), t0 + 2.0 * PI - margin);
+    for (uint32_t i = 1; i < n; i++)
+        t[i] = fmin(fmax(t[i], t0 + margin), t0 + 2.0 * PI - margin);
     bool changed =
         make_increasing(t + 1, wt + 1, n - 1, t0 + margin, t0 + 2.0 * PI - margin, val, bw, len);
     return changed ? 1 : 0;
@@ -465,7 +484,8 @@ static double cell_radius(const srm_atlas *a, uint32_t b, double theta)
 static double inset_scale(const init_work *w, uint32_t b, const uint32_t *walk, uint32_t n)
 {
     double sum = 0.0;
-    for (uint32_t i = 0; i < n; i++) sum += w->inset[walk[i]];
+    for (uint32_t i = 0; i < n; i++)
+        sum += w->inset[walk[i]];
     double frac = n > 0 ? (sum / n) / 0.5 : 0.0;
     if (frac > SRM_INIT_INSET_MAX_FRACTION) frac = SRM_INIT_INSET_MAX_FRACTION;
     return pow(1.0 - frac, srm_atlas_radial_exponent(w->atlas, b));
@@ -515,12 +535,13 @@ static double in_tile_weight(const init_work *w, uint32_t v, uint32_t b)
 
 /* Rows (I − A_ff) of the free vertices, stored by rows (= the columns of the transpose) with
  * the right-hand sides A_fc ρ_c. local[v] is v's unknown index. */
-static srm_status build_system(const init_work *w, uint32_t b, const uint32_t *verts, uint32_t count,
-                               const uint32_t *local, tile_system *s)
+static srm_status build_system(const init_work *w, uint32_t b, const uint32_t *verts,
+                               uint32_t count, const uint32_t *local, tile_system *s)
 {
     const srm_mvp *mvp = w->mvp;
     size_t nnz = 0;
-    for (uint32_t i = 0; i < count; i++) nnz += 1 + mvp->start[verts[i] + 1] - mvp->start[verts[i]];
+    for (uint32_t i = 0; i < count; i++)
+        nnz += 1 + mvp->start[verts[i] + 1] - mvp->start[verts[i]];
     s->n = (int)count;
     s->Ap = srm_alloc_array((size_t)count + 1, sizeof *s->Ap);
     s->Ai = srm_alloc_array(nnz, sizeof *s->Ai);
@@ -582,13 +603,15 @@ static bool is_boundary_ear(const init_work *w, const uint32_t *v)
     return w->kind[v[0]] == KIND_RUN && w->kind[v[1]] == KIND_RUN && w->kind[v[2]] == KIND_RUN;
 }
 
-/* Whether every triangle of the tile but its boundary ears is positively oriented (not degenerate) in the plane. */
+/* Whether every triangle of the tile but its boundary ears is positively oriented (not degenerate)
+ * in the plane. */
 static bool tile_embedded(const init_work *w, const uint32_t *faces, uint32_t count)
 {
     for (uint32_t i = 0; i < count; i++) {
         const uint32_t *v = w->topo->tri + 3 * (size_t)faces[i];
         if (is_boundary_ear(w, v)) continue;
-        const double *p = w->rho + 2 * (size_t)v[0], *q = w->rho + 2 * (size_t)v[1], *r = w->rho + 2 * (size_t)v[2];
+        const double *p = w->rho + 2 * (size_t)v[0], *q = w->rho + 2 * (size_t)v[1],
+                     *r = w->rho + 2 * (size_t)v[2];
         double a2 = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
         double l = fmax(fmax((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]),
                              (r[0] - q[0]) * (r[0] - q[0]) + (r[1] - q[1]) * (r[1] - q[1])),
@@ -603,15 +626,16 @@ static bool tile_embedded(const init_work *w, const uint32_t *faces, uint32_t co
  * kink's ray can flip; then the scaling is relaxed toward the circle (r_cell → r0 + κ (r_cell −
  * r0), κ = 1, ½, ¼, 0), which at κ = 0 is the circle itself: an embedding by Floater's theorem.
  * *relax receives the step taken (0: the cell; 3: the circle; 4: not embedded even then). */
-static srm_status map_onto_cell(init_work *w, uint32_t b, double r0, double scale, const uint32_t *faces,
-                                uint32_t face_count, int *relax)
+static srm_status map_onto_cell(init_work *w, uint32_t b, double r0, double scale,
+                                const uint32_t *faces, uint32_t face_count, int *relax)
 {
     const srm_tiling *t = w->tiling;
     uint32_t begin = t->tile_start[b], end = t->tile_start[b + 1];
     double *circle = srm_alloc_array(2 * (size_t)(end - begin) + 1, sizeof *circle);
     if (!circle) return SRM_ERR_NOMEM;
     for (uint32_t i = begin; i < end; i++)
-        memcpy(circle + 2 * (size_t)(i - begin), w->rho + 2 * (size_t)t->tile_vertex[i], 2 * sizeof *circle);
+        memcpy(circle + 2 * (size_t)(i - begin), w->rho + 2 * (size_t)t->tile_vertex[i],
+               2 * sizeof *circle);
     static const double kappa[4] = {1.0, 0.5, 0.25, 0.0};
     for (int k = 0; k < 4; k++) {
         for (uint32_t i = begin; i < end; i++) {
@@ -635,20 +659,25 @@ static srm_status map_onto_cell(init_work *w, uint32_t b, double r0, double scal
 static void start_at_corner(const init_work *w, uint32_t *walk, uint32_t n, uint32_t *scratch)
 {
     uint32_t r = 0;
-    while (r < n && w->corners[walk[r]] != 1) r++;
+    while (r < n && w->corners[walk[r]] != 1)
+        r++;
     if (r == n) {
         r = 0;
-        while (r < n && !w->corners[walk[r]]) r++;
+        while (r < n && !w->corners[walk[r]])
+            r++;
     }
     if (r == 0 || r == n) return;
-    for (uint32_t i = 0; i < n; i++) scratch[i] = walk[(i + r) % n];
+    for (uint32_t i = 0; i < n; i++)
+        scratch[i] = walk[(i + r) % n];
     memcpy(walk, scratch, n * sizeof *walk);
 }
 
 static double wrap_angle(double d)
 {
-    while (d > PI) d -= 2.0 * PI;
-    while (d <= -PI) d += 2.0 * PI;
+    while (d > PI)
+        d -= 2.0 * PI;
+    while (d <= -PI)
+        d += 2.0 * PI;
     return d;
 }
 
@@ -680,7 +709,8 @@ static uint32_t drop_repeats(init_work *w, uint32_t *walk, uint32_t n)
         for (uint32_t i = 0; i < n; i++) {
             uint32_t v = walk[i];
             if (w->mark[v] <= 2) continue;
-            if (w->slot[v] == SRM_NONE || misplacement(w, walk, n, i) < misplacement(w, walk, n, w->slot[v]) - 1e-12)
+            if (w->slot[v] == SRM_NONE ||
+                misplacement(w, walk, n, i) < misplacement(w, walk, n, w->slot[v]) - 1e-12)
                 w->slot[v] = i;
         }
     }
@@ -690,7 +720,8 @@ static uint32_t drop_repeats(init_work *w, uint32_t *walk, uint32_t n)
         bool keep = w->mark[v] <= 2 ? true : w->slot[v] == i;
         if (keep) walk[kept++] = v;
     }
-    for (uint32_t i = 0; i < kept; i++) w->mark[walk[i]] = 0;
+    for (uint32_t i = 0; i < kept; i++)
+        w->mark[walk[i]] = 0;
     return kept;
 }
 
@@ -724,8 +755,9 @@ static srm_status place_loop(init_work *w, uint32_t b, double r0, double *scale,
     return st;
 }
 
-static srm_status solve_tile(init_work *w, uint32_t b, const uint32_t *local, const uint32_t *tile_faces,
-                             uint32_t tile_face_count, uint32_t *free_count, int *order, int *relax)
+static srm_status solve_tile(init_work *w, uint32_t b, const uint32_t *local,
+                             const uint32_t *tile_faces, uint32_t tile_face_count,
+                             uint32_t *free_count, int *order, int *relax)
 {
     const srm_tiling *t = w->tiling;
     uint32_t begin = t->tile_start[b], end = t->tile_start[b + 1], count = 0;
@@ -769,15 +801,19 @@ static uint32_t tile_face_lists(const init_work *w, uint32_t *start, uint32_t *f
     uint32_t nt = w->tiling->tile_count, nf = w->topo->face_count;
     for (uint32_t f = 0; f < nf; f++) {
         uint32_t b = label[tri[3 * (size_t)f]];
-        if (b != SRM_NONE && label[tri[3 * (size_t)f + 1]] == b && label[tri[3 * (size_t)f + 2]] == b) start[b + 2]++;
+        if (b != SRM_NONE && label[tri[3 * (size_t)f + 1]] == b &&
+            label[tri[3 * (size_t)f + 2]] == b)
+            start[b + 2]++;
     }
-    for (uint32_t b = 0; b < nt; b++) start[b + 2] += start[b + 1];
+    for (uint32_t b = 0; b < nt; b++)
+        start[b + 2] += start[b + 1];
     for (uint32_t f = 0; f < nf; f++) {
         uint32_t b = label[tri[3 * (size_t)f]];
-        if (b != SRM_NONE && label[tri[3 * (size_t)f + 1]] == b && label[tri[3 * (size_t)f + 2]] == b)
-            faces[start[b + 1]++] = f;
-        if (is_boundary_ear(w, tri + 3 * (size_t)f) && b != SRM_NONE && label[tri[3 * (size_t)f + 1]] == b &&
+        if (b != SRM_NONE && label[tri[3 * (size_t)f + 1]] == b &&
             label[tri[3 * (size_t)f + 2]] == b)
+            faces[start[b + 1]++] = f;
+        if (is_boundary_ear(w, tri + 3 * (size_t)f) && b != SRM_NONE &&
+            label[tri[3 * (size_t)f + 1]] == b && label[tri[3 * (size_t)f + 2]] == b)
             ears++;
     }
     return ears;
@@ -813,9 +849,10 @@ static srm_status solve_tiles(init_work *w, srm_param_init_stats *stats, srm_err
         }
     }
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long b = 0; b < (long)nt; b++) status[b] = solve_tile(w, (uint32_t)b, local, tile_faces + face_start[b],
-                                                        face_start[b + 1] - face_start[b], free_count + b, order + b,
-                                                        relax + b);
+    for (long b = 0; b < (long)nt; b++)
+        status[b] =
+            solve_tile(w, (uint32_t)b, local, tile_faces + face_start[b],
+                       face_start[b + 1] - face_start[b], free_count + b, order + b, relax + b);
     srm_status st = SRM_OK;
     for (uint32_t b = 0; b < nt; b++) {
         stats->free_vertices += free_count[b];
@@ -827,11 +864,12 @@ static srm_status solve_tiles(init_work *w, srm_param_init_stats *stats, srm_err
         stats->tangled_tiles += relax[b] > 3;
         if (free_count[b] > stats->largest_system) stats->largest_system = free_count[b];
         if (st == SRM_OK && status[b] != SRM_OK)
-            st = status[b] == SRM_ERR_NOMEM
-                     ? srm_fail(err, SRM_ERR_NOMEM, "out of memory solving the system of tile %u", b)
-                     : srm_fail(err, SRM_ERR_NUMERIC,
-                                "the mean-value system of tile %u (%u unknowns) is singular", b,
-                                free_count[b]);
+            st =
+                status[b] == SRM_ERR_NOMEM
+                    ? srm_fail(err, SRM_ERR_NOMEM, "out of memory solving the system of tile %u", b)
+                    : srm_fail(err, SRM_ERR_NUMERIC,
+                               "the mean-value system of tile %u (%u unknowns) is singular", b,
+                               free_count[b]);
     }
     srm_free(local);
     srm_free(status);
@@ -853,16 +891,18 @@ static void unmap_all(const init_work *w, srm_uv *uv, srm_param_init_stats *st)
             uv[v].bary[0] = uv[v].bary[1] = uv[v].bary[2] = 0.0;
             continue;
         }
-        unsigned flags = srm_chart_unmap(w->atlas, w->tiling->label[v], w->rho + 2 * (size_t)v, uv + v);
+        unsigned flags =
+            srm_chart_unmap(w->atlas, w->tiling->label[v], w->rho + 2 * (size_t)v, uv + v);
         /* tiny negative coordinates of points on fan edges are rounding; larger ones count */
-        if (srm_uv_normalize(uv + v) > 1e-9 || (flags & SRM_CHART_OUTSIDE_RADIUS)) st->outside_values++;
+        if (srm_uv_normalize(uv + v) > 1e-9 || (flags & SRM_CHART_OUTSIDE_RADIUS))
+            st->outside_values++;
     }
 }
 
 srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, const srm_mvp *mvp,
                           const struct srm_tiling *tiling, const struct srm_base *base,
-                          const srm_atlas *atlas, srm_uv *uv,
-                          srm_param_init_stats *stats_out, srm_error *err)
+                          const srm_atlas *atlas, srm_uv *uv, srm_param_init_stats *stats_out,
+                          srm_error *err)
 {
     double t0 = srm_now();
     srm_param_init_stats local_stats;
@@ -870,15 +910,17 @@ srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, co
     memset(st, 0, sizeof *st);
     if (!mesh_topo || !positions || !tiling || !base || !atlas || !mvp || !uv)
         return srm_fail(err, SRM_ERR_INVALID, "srm_param_init: an argument is NULL");
-    if (tiling->vertex_count != mesh_topo->vertex_count || atlas->vertex_count != tiling->tile_count ||
-        mvp->vertex_count != mesh_topo->vertex_count)
-        return srm_fail(err, SRM_ERR_INVALID,
-                        "srm_param_init: the mesh (%u vertices), tiling (%u vertices, %u tiles), atlas (%u "
-                        "base vertices) and mean-value weights (%u vertices) do not belong together",
-                        mesh_topo->vertex_count, tiling->vertex_count, tiling->tile_count,
-                        atlas->vertex_count, mvp->vertex_count);
+    if (tiling->vertex_count != mesh_topo->vertex_count ||
+        atlas->vertex_count != tiling->tile_count || mvp->vertex_count != mesh_topo->vertex_count)
+        return srm_fail(
+            err, SRM_ERR_INVALID,
+            "srm_param_init: the mesh (%u vertices), tiling (%u vertices, %u tiles), atlas (%u "
+            "base vertices) and mean-value weights (%u vertices) do not belong together",
+            mesh_topo->vertex_count, tiling->vertex_count, tiling->tile_count, atlas->vertex_count,
+            mvp->vertex_count);
     uint32_t nv = mesh_topo->vertex_count;
-    init_work w = {mesh_topo, positions, tiling, base, atlas, mvp, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+    init_work w = {mesh_topo, positions, tiling, base, atlas, mvp,  NULL,
+                   NULL,      NULL,      NULL,   NULL, NULL,  NULL, NULL};
     w.kind = srm_calloc((size_t)nv + 1, sizeof *w.kind);
     w.rho = srm_calloc(2 * (size_t)nv + 1, sizeof *w.rho);
     w.inset = srm_calloc((size_t)nv + 1, sizeof *w.inset);

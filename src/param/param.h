@@ -306,25 +306,26 @@ typedef struct srm_param_init_stats {
     double seconds;
 } srm_param_init_stats;
 
-/* Base-metric distance by which a tile-boundary vertex is moved from the Γ path toward its own
- * base vertex is (this factor) × (mean 3D length of its crossed edges) × |Γ| / (3D length of the
- * tile-boundary curve), i.e. half an input edge in base units; at most SRM_INIT_INSET_MAX_FRACTION
- * of the point's distance from the base vertex. Without it every input triangle straddling a
- * tile boundary would be degenerate in every chart. */
+/* The inset: a tile's chart values are shrunk toward its base vertex by a homothety that moves
+ * the edge midpoints c(e) (base distance ½) by (this factor) × (mean 3D length of the loop
+ * vertices' crossed edges) × |Γ| / (3D length of their tile-boundary curve), i.e. half an input
+ * edge in base units, at most SRM_INIT_INSET_MAX_FRACTION of ½. Without it every input triangle
+ * straddling a tile boundary would be degenerate in every chart. */
 #define SRM_INIT_INSET_FACTOR 0.5
 #define SRM_INIT_INSET_MAX_FRACTION 0.5
 
-/* The initial parameterization of DESIGN §5.4: tile-boundary vertices of tile b are fixed at
- * the arclength points of their crossed edges on the Γ paths of b's Voronoi cell (mapped by R_b,
- * averaged, inset toward b), surface-boundary vertices at the arclength points of their run on
- * c(e_prev) → b → c(e_next); every other vertex of the tile solves the mean-value system
- * ρ(v) = Σ a_{vv'} ρ(v') in the plane of R_b (one sparse LU per tile, KLU, tiles in parallel);
- * then u(v) = R_b⁻¹(ρ(v)). positions are the ones the tiling was made with (3D lengths);
- * mvp is the mean-value data of the input (srm_mvp_build). uv receives one value per input
- * vertex (face SRM_NONE for vertices no face uses). stats is nullable. Errors: SRM_ERR_TOPOLOGY
- * when the tiling violates its conditions (a boundary run in a tile whose base vertex is not on
- * the base boundary, a whole boundary loop in one tile), SRM_ERR_NUMERIC when a tile system is
- * singular, SRM_ERR_NOMEM. Deterministic for any thread count. */
+/* The initial parameterization of DESIGN §5.4 (see init.c for the method): tile-boundary
+ * vertices of tile b at the arclength points of their crossed edges on the Γ paths of b's
+ * Voronoi cell (tile-corner vertices at the face barycenters), surface-boundary vertices at the
+ * arclength points of their run on c(e_prev) → b → c(e_next); every other vertex of the tile
+ * solves the mean-value system in the plane of R_b (one sparse LU per tile, KLU, tiles in
+ * parallel), in a convex layout mapped onto the cell, so that no triangle of a tile is flipped in
+ * its chart; then u(v) = R_b⁻¹(ρ(v)). positions are the ones the tiling was made with (3D
+ * lengths); mvp is the mean-value data of the input (srm_mvp_build). uv receives one value per
+ * input vertex (face SRM_NONE for vertices no face uses). stats is nullable. Errors:
+ * SRM_ERR_TOPOLOGY when the tiling violates its conditions (a boundary run in a tile whose base
+ * vertex is not on the base boundary, a whole boundary loop in one tile), SRM_ERR_NUMERIC when a
+ * tile system is singular, SRM_ERR_NOMEM. Deterministic for any thread count. */
 srm_status srm_param_init(const srm_topo *mesh_topo, const double *positions, const srm_mvp *mvp,
                           const struct srm_tiling *tiling, const struct srm_base *base,
                           const srm_atlas *atlas, srm_uv *uv,

@@ -19,29 +19,30 @@ static const char *const CMD = "parameterize";
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: srmesh parameterize MESH --base N -o OUT.obj [options]\n\n"
-            "Cleans MESH (a file or a built-in '@model'), chartifies it into at least N tiles (the\n"
-            "base mesh) and computes the initial parameterization over the base mesh (paper 4.1).\n"
-            "OUT.obj is the cleaned mesh with a texture coordinate per vertex taken from the chart\n"
-            "of the vertex's own tile, vt = rho * %g + (0.5, 0.5), and one group 'g tile_K' /\n"
-            "'usemtl tile_K' per tile (a face goes to the tile of two or three of its vertices,\n"
-            "else to its first vertex's). A checker texture on it shows every tile's chart.\n\n"
-            "options:\n"
-            "  --base N          initial number of tiles (required; the result may have more)\n"
-            "  --h H             shape of the charts near base vertices, 0..1 (default 1)\n"
-            "  --seed S          random seed of the chartification (default 1)\n"
-            "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.2)\n"
-            "  -o, --output FILE the OBJ to write (required)\n"
-            "  --json            print the statistics as JSON\n"
-            "  -q, --quiet       print nothing but errors\n"
-            "  -h, --help        this help\n\n"
-            "Reported: flipped_triangles / degenerate_triangles count (triangle, chart) pairs over\n"
-            "all charts D_b (the triangles whose three vertices lie in the chart, as resampling\n"
-            "uses them); tile_flipped_triangles / tile_degenerate_triangles count the triangles of\n"
-            "each tile in its own chart (the invariant: no flip; boundary ears are degenerate).\n\n"
-            "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n",
-            TEX_SCALE);
+    fprintf(
+        f,
+        "usage: srmesh parameterize MESH --base N -o OUT.obj [options]\n\n"
+        "Cleans MESH (a file or a built-in '@model'), chartifies it into at least N tiles (the\n"
+        "base mesh) and computes the initial parameterization over the base mesh (paper 4.1).\n"
+        "OUT.obj is the cleaned mesh with a texture coordinate per vertex taken from the chart\n"
+        "of the vertex's own tile, vt = rho * %g + (0.5, 0.5), and one group 'g tile_K' /\n"
+        "'usemtl tile_K' per tile (a face goes to the tile of two or three of its vertices,\n"
+        "else to its first vertex's). A checker texture on it shows every tile's chart.\n\n"
+        "options:\n"
+        "  --base N          initial number of tiles (required; the result may have more)\n"
+        "  --h H             shape of the charts near base vertices, 0..1 (default 1)\n"
+        "  --seed S          random seed of the chartification (default 1)\n"
+        "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.2)\n"
+        "  -o, --output FILE the OBJ to write (required)\n"
+        "  --json            print the statistics as JSON\n"
+        "  -q, --quiet       print nothing but errors\n"
+        "  -h, --help        this help\n\n"
+        "Reported: flipped_triangles / degenerate_triangles count (triangle, chart) pairs over\n"
+        "all charts D_b (the triangles whose three vertices lie in the chart, as resampling\n"
+        "uses them); tile_flipped_triangles / tile_degenerate_triangles count the triangles of\n"
+        "each tile in its own chart (the invariant: no flip; boundary ears are degenerate).\n\n"
+        "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n",
+        TEX_SCALE);
 }
 
 typedef struct param_args {
@@ -129,7 +130,8 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     srm_status st = srm_load_mesh(a->mesh, &r->mesh, NULL, err);
     if (st == SRM_OK) st = srm_mesh_clean(&r->mesh, NULL, NULL, err);
     if (st == SRM_OK)
-        st = srm_topo_build(&r->topo, r->mesh.triangles, r->mesh.face_count, r->mesh.vertex_count, err);
+        st = srm_topo_build(&r->topo, r->mesh.triangles, r->mesh.face_count, r->mesh.vertex_count,
+                            err);
     srm_chart_options opt;
     srm_chart_options_default(&opt);
     opt.base_vertices = (uint32_t)a->base;
@@ -171,8 +173,10 @@ static srm_status write_obj(const char *path, const param_run *r, srm_error *err
     srm_status st = srm_atomic_begin(&af, path, err);
     if (st != SRM_OK) return st;
     FILE *f = af.fp;
-    fprintf(f, "# srmesh parameterize: %u tiles; vt = chart image of the vertex's own tile * %g + 0.5\n",
-            r->tiling.tile_count, TEX_SCALE);
+    fprintf(
+        f,
+        "# srmesh parameterize: %u tiles; vt = chart image of the vertex's own tile * %g + 0.5\n",
+        r->tiling.tile_count, TEX_SCALE);
     for (size_t v = 0; v < r->mesh.vertex_count; v++)
         fprintf(f, "v %.17g %.17g %.17g\n", r->mesh.positions[3 * v], r->mesh.positions[3 * v + 1],
                 r->mesh.positions[3 * v + 2]);
@@ -190,9 +194,12 @@ static srm_status write_obj(const char *path, const param_run *r, srm_error *err
         srm_atomic_abort(&af);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory writing '%s'", path);
     }
-    for (uint32_t t = 0; t < nf; t++) start[face_tile(r, t) + 2]++;
-    for (uint32_t b = 0; b < nt; b++) start[b + 2] += start[b + 1];
-    for (uint32_t t = 0; t < nf; t++) order[start[face_tile(r, t) + 1]++] = t;
+    for (uint32_t t = 0; t < nf; t++)
+        start[face_tile(r, t) + 2]++;
+    for (uint32_t b = 0; b < nt; b++)
+        start[b + 2] += start[b + 1];
+    for (uint32_t t = 0; t < nf; t++)
+        order[start[face_tile(r, t) + 1]++] = t;
     for (uint32_t b = 0; b < nt; b++) {
         if (start[b] == start[b + 1]) continue;
         fprintf(f, "g tile_%u\nusemtl tile_%u\n", b, b);
@@ -214,10 +221,11 @@ static void print_json(const param_args *a, const param_run *r)
     cli_json_string(stdout, a->mesh);
     printf(",\n  \"output\": ");
     cli_json_string(stdout, a->out);
-    printf(",\n  \"vertices\": %zu,\n  \"faces\": %zu,\n  \"tiles\": %u,\n  \"base_vertices\": %u,\n"
-           "  \"base_edges\": %u,\n  \"base_faces\": %u,\n",
-           r->mesh.vertex_count, r->mesh.face_count, r->tiling.tile_count, r->base.topo.vertex_count,
-           r->base.topo.edge_count, r->base.topo.face_count);
+    printf(
+        ",\n  \"vertices\": %zu,\n  \"faces\": %zu,\n  \"tiles\": %u,\n  \"base_vertices\": %u,\n"
+        "  \"base_edges\": %u,\n  \"base_faces\": %u,\n",
+        r->mesh.vertex_count, r->mesh.face_count, r->tiling.tile_count, r->base.topo.vertex_count,
+        r->base.topo.edge_count, r->base.topo.face_count);
     printf("  \"free_vertices\": %u,\n  \"curve_vertices\": %u,\n  \"run_vertices\": %u,\n"
            "  \"unmatched_vertices\": %u,\n  \"reordered_tiles\": %u,\n  \"fallback_tiles\": %u,\n"
            "  \"relaxed_tiles\": %u,\n  \"circle_tiles\": %u,\n  \"tangled_tiles\": %u,\n"
