@@ -140,6 +140,16 @@ static void obj_forward_references_and_continuation(void **state)
     assert_int_equal(mesh.vertex_count, 3);
 }
 
+static void obj_crlf_line_ends(void **state)
+{
+    (void)state;
+    SRM_ASSERT_OK(read_text("crlf.obj", "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvt 0 0\r\nvt 1 0\r\n"
+                                        "vt 0 1\r\nf 1/1 2/2 3/3\r\n"));
+    assert_int_equal(mesh.face_count, 1);
+    assert_non_null(mesh.texcoords);
+    assert_true(mesh.texcoords[5] == 1);
+}
+
 static void obj_keeps_unreferenced_and_degenerate(void **state)
 {
     (void)state;
@@ -518,6 +528,7 @@ int main(void)
         cmocka_unit_test_teardown(obj_texture_seam_drops_texcoords, teardown),
         cmocka_unit_test_teardown(obj_vertex_colors, teardown),
         cmocka_unit_test_teardown(obj_forward_references_and_continuation, teardown),
+        cmocka_unit_test_teardown(obj_crlf_line_ends, teardown),
         cmocka_unit_test_teardown(obj_keeps_unreferenced_and_degenerate, teardown),
         cmocka_unit_test_teardown(off_basic_with_comments, teardown),
         cmocka_unit_test_teardown(off_header_variants, teardown),
