@@ -148,7 +148,7 @@ typedef struct render_ctx {
     const srm_mesh *mesh;
     const srm_render_options *opt;
     double lo[3], hi[3], diagonal;
-    float *normals;    /* smooth shading: per face corner */
+    srm_normals normals; /* smooth shading */
     float *vertex_rgb; /* all modes but scalar */
     double scalar_min, scalar_max;
     double *screen, *overlay_screen;
@@ -294,7 +294,7 @@ static srm_status render_view(render_ctx *ctx, double az, double el, srm_image *
         raster_band(ctx, &view, &s, (int)((long long)s.height * b / bands),
                     (int)((long long)s.height * (b + 1) / bands));
 
-    srm_shade_ctx sc = {ctx->mesh, &view, ctx->screen, o->flat ? NULL : ctx->normals,
+    srm_shade_ctx sc = {ctx->mesh, &view, ctx->screen, o->flat ? NULL : &ctx->normals,
                         o->color == SRM_RENDER_SCALAR ? NULL : ctx->vertex_rgb,
                         o->color == SRM_RENDER_VALENCE || o->color == SRM_RENDER_TILES,
                         {o->overlay_color[0] / 255.0f, o->overlay_color[1] / 255.0f,
@@ -320,12 +320,8 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
     bounding_box(m, ctx->lo, ctx->hi);
     double d[3] = {ctx->hi[0] - ctx->lo[0], ctx->hi[1] - ctx->lo[1], ctx->hi[2] - ctx->lo[2]};
     ctx->diagonal = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!o->flat) {
-        ctx->normals = srm_alloc_array(9 * m->face_count + 1, sizeof *ctx->normals);
-        if (!ctx->normals) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for normals");
-        if ((st = srm_corner_normals(m, o->crease_angle, ctx->normals, err)) != SRM_OK)
-            return st;
-    }
+    if (!o->flat && (st = srm_corner_normals(m, o->crease_angle, &ctx->normals, err)) != SRM_OK)
+        return st;
     if (o->color == SRM_RENDER_SCALAR)
         scalar_range(ctx);
     else if ((st = vertex_colors(ctx, err)) != SRM_OK)
@@ -383,7 +379,7 @@ srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_i
     memset(img.rgb, 255, bytes);
     render_ctx ctx = {.mesh = mesh, .opt = opt};
     st = render_all(&ctx, &img, err);
-    srm_free(ctx.normals);
+    srm_normals_free(&ctx.normals);
     srm_free(ctx.vertex_rgb);
     srm_free(ctx.screen);
     srm_free(ctx.overlay_screen);

@@ -100,11 +100,20 @@ void srm_colormap(double t, float rgb[3]);
 
 /* ---- shading normals (normals.c) ------------------------------------------------------- */
 
-/* Unit shading normal of every face corner (9 floats per face): faces around the vertex
- * within crease_degrees of the corner's face are averaged (area-weighted). A corner whose
- * faces all have zero area gets a zero normal (shading falls back to the face normal). */
-srm_status srm_corner_normals(const srm_mesh *mesh, double crease_degrees, float *normals,
+/* Unit shading normals of the face corners: corner i (= 3 face + k) uses normals + 3 idx with
+ * idx = corner[i], or idx = the corner's vertex when corner is NULL (a mesh without creases
+ * needs no more than its vertex normals). */
+typedef struct srm_normals {
+    float *normals;
+    uint32_t *corner;
+} srm_normals;
+
+/* Faces around a corner's vertex within crease_degrees of the corner's face are averaged
+ * (area-weighted). A corner whose faces all have zero area gets a zero normal (shading then
+ * falls back to the face normal). */
+srm_status srm_corner_normals(const srm_mesh *mesh, double crease_degrees, srm_normals *out,
                               srm_error *err);
+void srm_normals_free(srm_normals *n);
 
 /* ---- shading (shade.c) ----------------------------------------------------------------- */
 
@@ -112,8 +121,7 @@ typedef struct srm_shade_ctx {
     const srm_mesh *mesh;
     const srm_view *view;
     const double *screen;       /* projected vertices */
-    const float *normals;       /* 9 per face: unit normal of each corner (smooth shading),
-                                 * NULL for flat */
+    const srm_normals *normals; /* smooth shading; NULL for flat */
     const float *vertex_rgb;    /* 3 per vertex base colours, NULL in scalar mode */
     int nearest_corner;         /* colour of the face's nearest corner instead of interpolated
                                  * (valence: each vertex shows as a cell, not a blurred dot) */

@@ -42,8 +42,11 @@ static double lighting(const srm_shade_ctx *ctx, size_t f, const double w[3])
     const uint32_t *t = ctx->mesh->triangles + 3 * f;
     double n[3] = {0, 0, 0};
     if (ctx->normals)
-        for (int k = 0; k < 3; k++)
-            for (int c = 0; c < 3; c++) n[c] += w[k] * ctx->normals[9 * f + 3 * (size_t)k + (size_t)c];
+        for (int k = 0; k < 3; k++) {
+            const uint32_t *idx = ctx->normals->corner ? ctx->normals->corner + 3 * f : t;
+            const float *cn = ctx->normals->normals + 3 * (size_t)idx[k];
+            for (int c = 0; c < 3; c++) n[c] += w[k] * cn[c];
+        }
     double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(len > 1e-12)) {
         face_normal(ctx->mesh, t, n);
