@@ -53,6 +53,24 @@ static void test_disk(void **state)
     check_surface("@disk", 30, 3);
 }
 
+/* The same invariants for other chart shapes: h = 0 (the polar map) and h = ½. */
+static void test_other_h(void **state)
+{
+    (void)state;
+    const double hs[2] = {0.0, 0.5};
+    const char *specs[2] = {"@torus", "@disk"};
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++) {
+            tiu_run r;
+            tiu_run_init_h(&r, specs[k], 20, 1, hs[i]);
+            tiu_check_valid(&r);
+            (void)tiu_check_corners(&r);
+            tiu_check_tile_flips(&r, specs[k]);
+            assert_int_equal(r.stats.tangled_tiles, 0);
+            tiu_run_free(&r);
+        }
+}
+
 /* A surface-boundary vertex lies on a base boundary edge: its coordinate of the face's corner
  * opposite that edge is 0 and the edge has no twin. Its run is ordered along the boundary. */
 static void test_disk_boundary_on_base_boundary(void **state)
@@ -306,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_torus),
         cmocka_unit_test(test_genus2),
         cmocka_unit_test(test_disk),
+        cmocka_unit_test(test_other_h),
         cmocka_unit_test(test_disk_boundary_on_base_boundary),
         cmocka_unit_test(test_resample_covers),
         cmocka_unit_test(test_thread_count_independent),

@@ -25,7 +25,16 @@ typedef struct tiu_run {
 } tiu_run;
 
 /* Loads and cleans spec (a built-in model or a file), chartifies with n seeds and initializes. */
+static inline void tiu_run_init_h(tiu_run *r, const char *spec, uint32_t n, uint64_t seed,
+                                  double h);
+
 static inline void tiu_run_init(tiu_run *r, const char *spec, uint32_t n, uint64_t seed)
+{
+    tiu_run_init_h(r, spec, n, seed, 1.0);
+}
+
+/* The same with the chart shape parameter h (DESIGN §5.1). */
+static inline void tiu_run_init_h(tiu_run *r, const char *spec, uint32_t n, uint64_t seed, double h)
 {
     memset(r, 0, sizeof *r);
     srm_error err;
@@ -44,6 +53,7 @@ static inline void tiu_run_init(tiu_run *r, const char *spec, uint32_t n, uint64
         fail_msg("base %s N=%u: %s", spec, n, err.message);
     srm_chart_params params;
     srm_chart_params_default(&params);
+    params.h = h;
     SRM_ASSERT_OK(srm_atlas_build(&r->atlas, &r->base.topo, &params, &err));
     SRM_ASSERT_OK(srm_mvp_build(&r->mvp, &r->topo, r->mesh.positions, &err));
     r->uv = malloc((r->mesh.vertex_count + 1) * sizeof *r->uv);
