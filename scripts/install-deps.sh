@@ -3,7 +3,7 @@
 # See DESIGN.md §4 for why each is needed.
 set -euo pipefail
 
-packages=(build-essential cmake pkg-config clang libclang-rt-14-dev
+packages=(build-essential cmake pkg-config python3 clang libclang-rt-14-dev libomp-dev
           libsuitesparse-dev liblbfgs-dev libcmocka-dev libstb-dev libopenblas0-pthread)
 
 missing=()
