@@ -325,7 +325,7 @@ static void test_vertex_valence_of_grid(void **state)
     make_grid(&m, 4);
     uint32_t val[25];
     uint8_t bnd[25];
-    SRM_ASSERT_OK(srm_vertex_valence(m.triangles, m.face_count, 25, val, bnd, NULL));
+    SRM_ASSERT_OK(srm_vertex_valence(&m, val, bnd, NULL));
     for (int j = 0; j <= 4; j++)
         for (int i = 0; i <= 4; i++) {
             int v = 5 * j + i, edge = i == 0 || i == 4 || j == 0 || j == 4;
@@ -335,6 +335,22 @@ static void test_vertex_valence_of_grid(void **state)
     assert_int_equal(val[0], 3);  /* corner on the diagonal */
     assert_int_equal(val[4], 2);  /* corner off it */
     assert_int_equal(val[2], 4);  /* regular boundary vertex */
+    srm_mesh_free(&m);
+    /* a subdivided icosahedron: closed, 12 vertices of valence 5, all others 6 */
+    SRM_ASSERT_OK(srm_procedural("@icosphere:2", &m, NULL));
+    uint32_t *v = malloc(m.vertex_count * sizeof *v);
+    uint8_t *b = malloc(m.vertex_count);
+    assert_true(v && b);
+    SRM_ASSERT_OK(srm_vertex_valence(&m, v, b, NULL));
+    int fives = 0;
+    for (size_t i = 0; i < m.vertex_count; i++) {
+        assert_int_equal(b[i], 0);
+        assert_true(v[i] == 5 || v[i] == 6);
+        fives += v[i] == 5;
+    }
+    assert_int_equal(fives, 12);
+    free(v);
+    free(b);
     srm_mesh_free(&m);
 }
 

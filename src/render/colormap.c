@@ -38,41 +38,71 @@ const char *srm_valence_legend_entry(int i, float rgb[3])
     return valence_classes[i].label;
 }
 
-static int compare_u64(const void *a, const void *b)
+static int compare_u32(const void *a, const void *b)
 {
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
     return x < y ? -1 : x > y;
 }
 
-srm_status srm_vertex_valence(const uint32_t *triangles, size_t face_count, size_t vertex_count,
-                              uint32_t *valence, uint8_t *boundary, srm_error *err)
+static void sort_small(uint32_t *a, size_t n)
 {
-    size_t n = 3 * face_count;
-    uint64_t *edges = srm_alloc_array(n, sizeof *edges);
-    if (!edges) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for %zu edges", n);
-    for (size_t h = 0; h < n; h++) {
-        uint32_t a = triangles[h], b = triangles[h % 3 == 2 ? h - 2 : h + 1];
-        uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
-        edges[h] = (uint64_t)lo << 32 | hi;
+    if (n > 32) {
+        qsort(a, n, sizeof *a, compare_u32);
+        return;
     }
-    qsort(edges, n, sizeof *edges, compare_u64);
-    for (size_t v = 0; v < vertex_count; v++) {
-        valence[v] = 0;
-        boundary[v] = 0;
+    for (size_t i = 1; i < n; i++) { /* insertion sort: fans are small */
+        uint32_t x = a[i];
+        size_t j = i;
+        for (; j > 0 && a[j - 1] > x; j--) a[j] = a[j - 1];
+        a[j] = x;
     }
+}
+
+/* Each face around v names two neighbours; after sorting, a neighbour named once is across
+ * an edge with one face (a boundary edge). */
+static void count_vertex(const srm_mesh *m, const uint32_t *first, const uint32_t *faces,
+                         uint32_t v, uint32_t *scratch, uint32_t *valence, uint8_t *boundary)
+{
+    size_t n = 0;
+    for (uint32_t i = first[v]; i < first[v + 1]; i++) {
+        const uint32_t *t = m->triangles + 3 * (size_t)faces[i];
+        for (int k = 0; k < 3; k++)
+            if (t[k] != v) scratch[n++] = t[k];
+    }
+    sort_small(scratch, n);
+    uint32_t count = 0;
+    uint8_t open = 0;
     for (size_t i = 0; i < n;) {
         size_t j = i + 1;
-        while (j < n && edges[j] == edges[i]) j++;
-        uint32_t a = (uint32_t)(edges[i] >> 32), b = (uint32_t)edges[i];
-        if (a != b) { /* a degenerate face's repeated corner is no neighbour */
-            valence[a]++;
-            valence[b]++;
-            if (j - i == 1) boundary[a] = boundary[b] = 1;
-        }
+        while (j < n && scratch[j] == scratch[i]) j++;
+        count++;
+        if (j - i == 1) open = 1;
         i = j;
     }
-    srm_free(edges);
-    return SRM_OK;
+    valence[v] = count;
+    boundary[v] = open;
+}
+
+srm_status srm_vertex_valence(const srm_mesh *m, uint32_t *valence, uint8_t *boundary,
+                              srm_error *err)
+{
+    uint32_t *first = NULL, *faces = NULL, *scratch = NULL;
+    srm_status st = srm_vertex_faces(m, &first, &faces, err);
+    if (st == SRM_OK) {
+        scratch = srm_alloc_array(6 * m->face_count + 1, sizeof *scratch);
+        if (!scratch) st = srm_fail(err, SRM_ERR_NOMEM, "out of memory for valences");
+    }
+    if (st == SRM_OK) {
+        long long n = (long long)m->vertex_count;
+#pragma omp parallel for schedule(dynamic, 1024)
+        for (long long v = 0; v < n; v++) /* v's slice of scratch: 2 per face around it */
+            count_vertex(m, first, faces, (uint32_t)v, scratch + 2 * (size_t)first[v], valence,
+                         boundary);
+    }
+    srm_free(first);
+    srm_free(faces);
+    srm_free(scratch);
+    return st;
 }
 
 void srm_colormap(double t, float rgb[3])

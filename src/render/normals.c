@@ -19,9 +19,8 @@ static void face_normal(const srm_mesh *m, size_t f, float n[4])
     n[3] = (float)len;
 }
 
-/* Faces around each vertex (CSR: first[v] .. first[v + 1] into faces), in face order. */
-static srm_status vertex_faces(const srm_mesh *m, uint32_t **first, uint32_t **faces,
-                               srm_error *err)
+srm_status srm_vertex_faces(const srm_mesh *m, uint32_t **first, uint32_t **faces,
+                            srm_error *err)
 {
     size_t n = m->vertex_count, corners = 3 * m->face_count;
     *first = srm_calloc(n + 2, sizeof **first);
@@ -104,7 +103,7 @@ static srm_status rough_corners(const srm_mesh *m, const float *fn, const uint8_
     out->corner = srm_alloc_array(3 * nf + 1, sizeof *out->corner);
     if (!out->corner || nv + extra > UINT32_MAX)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for corner normals");
-    srm_status st = vertex_faces(m, &first, &faces, err);
+    srm_status st = srm_vertex_faces(m, &first, &faces, err);
     if (st == SRM_OK) {
         size_t next = nv;
         for (size_t i = 0; i < 3 * nf; i++) {

@@ -185,8 +185,7 @@ static srm_status vertex_colors(render_ctx *ctx, srm_error *err)
         uint32_t *valence = srm_alloc_array(n + 1, sizeof *valence);
         uint8_t *boundary = srm_alloc(n + 1);
         srm_status st = valence && boundary
-                            ? srm_vertex_valence(m->triangles, m->face_count, n, valence,
-                                                 boundary, err)
+                            ? srm_vertex_valence(m, valence, boundary, err)
                             : srm_fail(err, SRM_ERR_NOMEM, "out of memory for valences");
         for (size_t v = 0; st == SRM_OK && v < n; v++)
             srm_valence_color(valence[v], boundary[v], ctx->vertex_rgb + 3 * v);

@@ -91,14 +91,20 @@ const char *srm_valence_legend_entry(int i, float rgb[3]);
 
 /* Valence (number of distinct neighbours) and boundary flag (1 when on an edge used by one
  * face) of every vertex. */
-srm_status srm_vertex_valence(const uint32_t *triangles, size_t face_count, size_t vertex_count,
-                              uint32_t *valence, uint8_t *boundary, srm_error *err);
+srm_status srm_vertex_valence(const srm_mesh *mesh, uint32_t *valence, uint8_t *boundary,
+                              srm_error *err);
 
 /* The colour map of SRM_RENDER_SCALAR for t in [0, 1] (clamped): dark blue - teal - yellow
  * (viridis-like, readable in grey). */
 void srm_colormap(double t, float rgb[3]);
 
 /* ---- shading normals (normals.c) ------------------------------------------------------- */
+
+/* Faces around each vertex in face order: first[v] .. first[v + 1] index into faces (CSR;
+ * first has vertex_count + 2 entries). Both freed by the caller with srm_free, also on
+ * failure. */
+srm_status srm_vertex_faces(const srm_mesh *mesh, uint32_t **first, uint32_t **faces,
+                            srm_error *err);
 
 /* Unit shading normals of the face corners: corner i (= 3 face + k) uses normals + 3 idx with
  * idx = corner[i], or idx = the corner's vertex when corner is NULL (a mesh without creases
