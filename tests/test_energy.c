@@ -139,6 +139,15 @@ static void test_step_check_sees_flips(void **state)
     double after;
     assert_true(srm_step_check_end(&chk, &fx.mvp, &fx.atlas, fx.uv, &after) > 0);
     assert_true(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv) > 0);
+    /* the faces marked as newly flipped are faces of v */
+    uint32_t marked = 0;
+    for (uint32_t i = 0; i < chk.face_count; i++) {
+        if (!chk.flipped[i]) continue;
+        const uint32_t *t = fx.topo.tri + 3 * chk.face[i];
+        assert_true(t[0] == v || t[1] == v || t[2] == v);
+        marked++;
+    }
+    assert_true(marked > 0);
     srm_step_check_free(&chk);
     fx_free(&fx);
 }

@@ -145,6 +145,7 @@ void srm_step_check_free(srm_step_check *c)
     srm_free(c->face);
     srm_free(c->chart);
     srm_free(c->positive);
+    srm_free(c->flipped);
     memset(c, 0, sizeof *c);
 }
 
@@ -188,7 +189,8 @@ srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo, co
     c->face_count = sort_unique(c->face, nf);
     c->chart = srm_alloc_array(c->face_count, sizeof *c->chart);
     c->positive = srm_alloc_array(c->face_count, sizeof *c->positive);
-    if (!c->chart || !c->positive) goto nomem;
+    c->flipped = srm_calloc(c->face_count, sizeof *c->flipped);
+    if (!c->chart || !c->positive || !c->flipped) goto nomem;
     for (uint32_t i = 0; i < c->face_count; i++)
         face_charts(mesh_topo, atlas, uv, c->face[i], c->chart[i], c->positive[i]);
     double e = 0.0;
@@ -209,7 +211,7 @@ static bool was_flipped_in(const srm_step_check *c, uint32_t i, uint32_t b)
     return false;
 }
 
-uint32_t srm_step_check_end(const srm_step_check *c, const srm_mvp *mvp, const srm_atlas *atlas,
+uint32_t srm_step_check_end(srm_step_check *c, const srm_mvp *mvp, const srm_atlas *atlas,
                             const srm_uv *uv, double *energy_after)
 {
     double e = 0.0;
@@ -221,9 +223,11 @@ uint32_t srm_step_check_end(const srm_step_check *c, const srm_mvp *mvp, const s
         uint32_t chart[3];
         uint8_t positive[3];
         face_charts(c->mesh_topo, atlas, uv, c->face[i], chart, positive);
+        c->flipped[i] = 0;
         for (int k = 0; k < 3; k++)
             if (chart[k] != SRM_NONE && !positive[k] && !was_flipped_in(c, i, chart[k])) {
                 flips++;
+                c->flipped[i] = 1;
                 break;
             }
     }

@@ -389,30 +389,52 @@ static int minimize(srm_edge_region *r, double *y, int *iterations)
     return ret;
 }
 
-/* Maps y back to u (a vertex may change face) and lets the step check keep or undo it. When
- * the step is refused (a flip, or J rising through rounding or a jump of a term's activity),
- * the shortened steps y0 + t (y − y0), t = 1/2, 1/4, 1/8, are tried: F is smooth along most of
- * the segment and a flip usually comes from the last part of a long step. */
-enum { EDGE_STEP_HALVINGS = 3 };
+/* Maps y back to u (a vertex may change face) and lets the step check keep or undo it. A step
+ * refused for new flips is retried with the moved vertices of the flipped triangles kept at
+ * their old values (a flip is local: a few vertices overshoot, the rest of the region's
+ * progress is good), repeatedly while that finds new culprits; a step refused otherwise (J
+ * rising through a jump of a term's activity or rounding) is shortened to y0 + t (y − y0),
+ * t = 1/2, 1/4, 1/8. */
+enum { EDGE_STEP_HALVINGS = 3, EDGE_STEP_ATTEMPTS = 12 };
 
 static srm_status try_step(const srm_opt_problem *p, const srm_edge_region *r, const double *y,
                            srm_region_result *res, srm_error *err)
 {
-    srm_uv *s = srm_alloc_array(r->free_count, sizeof *s);
-    if (!s) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in a region step");
+    uint32_t n = r->free_count;
+    srm_uv *s = srm_alloc_array(n, sizeof *s);
+    uint8_t *culprit = srm_alloc_array(n, 1), *frozen = srm_calloc(n, 1);
     srm_status st = SRM_OK;
+    if (!s || !culprit || !frozen) {
+        st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in a region step");
+        goto done;
+    }
     double t = 1.0;
-    for (int halving = 0; halving <= EDGE_STEP_HALVINGS && st == SRM_OK; halving++, t *= 0.5) {
-        for (uint32_t i = 0; i < r->free_count; i++) {
+    int halvings = 0;
+    for (int attempt = 0; attempt < EDGE_STEP_ATTEMPTS && st == SRM_OK; attempt++) {
+        for (uint32_t i = 0; i < n; i++) {
+            if (frozen[i]) {
+                s[i] = p->uv[r->free_vertex[i]];
+                continue;
+            }
             const double *a = r->y0 + 2 * (size_t)i, *b = y + 2 * (size_t)i;
             double yt[2] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
             srm_diamond_from_y(&r->d, yt, &s[i]);
             srm_uv_normalize(&s[i]);
         }
-        st = srm_opt_apply_step(p, r->free_vertex, s, r->free_count, res, err);
-        if (res->accepted) break;
+        memset(culprit, 0, n);
+        st = srm_opt_apply_step(p, r->free_vertex, s, n, res, culprit, err);
+        if (st != SRM_OK || res->accepted) break;
+        bool more = false;
+        for (uint32_t i = 0; i < n; i++)
+            if (culprit[i] && !frozen[i]) frozen[i] = 1, more = true;
+        if (more) continue;
+        if (halvings++ == EDGE_STEP_HALVINGS) break;
+        t *= 0.5;
     }
+done:
     srm_free(s);
+    srm_free(culprit);
+    srm_free(frozen);
     return st;
 }
 

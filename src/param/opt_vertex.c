@@ -152,7 +152,7 @@ static srm_status apply_solution(const srm_opt_problem *p, uint32_t b, const vsy
             srm_chart_unmap(p->atlas, b, r, &nu[i]);
             srm_uv_normalize(&nu[i]);
         }
-        st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, err);
+        st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, NULL, err);
         if (res->accepted) break;
     }
 done:

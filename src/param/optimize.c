@@ -76,8 +76,21 @@ void srm_opt_workspace_free(srm_opt_workspace *w)
     w->local = NULL;
 }
 
+/* Marks the moved vertices of the faces the check found newly flipped. */
+static void mark_culprits(const srm_step_check *chk, const uint32_t *vertex, uint32_t count,
+                          uint8_t *culprit)
+{
+    for (uint32_t f = 0; f < chk->face_count; f++) {
+        if (!chk->flipped[f]) continue;
+        const uint32_t *c = chk->mesh_topo->tri + 3 * (size_t)chk->face[f];
+        for (uint32_t i = 0; i < count; i++)
+            if (vertex[i] == c[0] || vertex[i] == c[1] || vertex[i] == c[2]) culprit[i] = 1;
+    }
+}
+
 srm_status srm_opt_apply_step(const srm_opt_problem *p, const uint32_t *vertex, const srm_uv *s,
-                              uint32_t count, srm_region_result *res, srm_error *err)
+                              uint32_t count, srm_region_result *res, uint8_t *culprit,
+                              srm_error *err)
 {
     srm_step_check chk;
     srm_status st =
@@ -97,6 +110,7 @@ srm_status srm_opt_apply_step(const srm_opt_problem *p, const uint32_t *vertex, 
     res->energy_before = chk.energy_before;
     res->accepted = res->new_flips == 0 && after <= chk.energy_before;
     res->energy_after = res->accepted ? after : chk.energy_before;
+    if (culprit && res->new_flips) mark_culprits(&chk, vertex, count, culprit);
     if (!res->accepted)
         for (uint32_t i = 0; i < count; i++)
             p->uv[vertex[i]] = old[i];
@@ -325,7 +339,7 @@ static srm_status run_regions(run_state *rs, bool edges, srm_optimize_stats *sta
     for (uint32_t c = 0; c < s.ncolours && st == SRM_OK; c++) {
         uint32_t lo = s.start[c], count = s.start[c + 1] - lo;
         st = run_colour(rs, edges, s.item + lo, count, err);
-        for (uint32_t i = 0; i < count; i++)
+        for (uint32_t i = 0; i < count && st == SRM_OK; i++) /* a failed region left no result */
             tally(stats, edges, &rs->res[i]);
         srm_opt_problem_index(rs->p);
     }
