@@ -394,14 +394,16 @@ typedef struct srm_step_check {
     uint32_t *face;           /* sorted, unique input faces */
     uint32_t (*chart)[3];     /* charts holding each face before (SRM_NONE: unused slot) */
     uint8_t (*positive)[3];   /* its signed area there was positive */
+    uint8_t *flipped;         /* set by _end: the face has a new flip */
     double energy_before;     /* Σ srm_energy_vertex over the centres, before */
 } srm_step_check;
 
 srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo,
                                 const srm_mvp *mvp, const srm_atlas *atlas, const srm_uv *uv,
                                 const uint32_t *moved, uint32_t moved_count, srm_error *err);
-/* The affected part of J now (*energy_after) and the number of new flips. */
-uint32_t srm_step_check_end(const srm_step_check *c, const srm_mvp *mvp,
+/* The affected part of J now (*energy_after) and the number of new flips (the faces are
+ * marked in c->flipped). */
+uint32_t srm_step_check_end(srm_step_check *c, const srm_mvp *mvp,
                             const srm_atlas *atlas, const srm_uv *uv, double *energy_after);
 void srm_step_check_free(srm_step_check *c);
 
@@ -452,9 +454,11 @@ typedef struct srm_region_result {
 
 /* Writes the new parameters s[i] of vertex[i] and keeps them when the exact change of J is ≤ 0
  * and no triangle flipped (srm_step_check); otherwise restores the old ones. Fills the
- * accepted / new_flips / energy_* fields of res. */
+ * accepted / new_flips / energy_* fields of res. culprit (nullable, count entries, zeroed by
+ * the caller) receives 1 for the moved vertices of the newly flipped triangles. */
 srm_status srm_opt_apply_step(const srm_opt_problem *p, const uint32_t *vertex, const srm_uv *s,
-                              uint32_t count, srm_region_result *res, srm_error *err);
+                              uint32_t count, srm_region_result *res, uint8_t *culprit,
+                              srm_error *err);
 
 /* The energy F of an edge-diamond region Λ_e as a function of the free vertices' y = ξ(u).
  *
