@@ -239,8 +239,11 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
 static srm_status count_irregular(const srm_mesh *m, uint32_t *count, srm_error *err)
 {
     srm_topo t;
-    srm_status st = srm_topo_build(&t, m->triangles, m->face_count, m->vertex_count, err);
-    if (st != SRM_OK) return srm_fail(err, SRM_ERR_INTERNAL, "the output mesh is not manifold: %s", err ? err->message : "");
+    srm_error sub;
+    srm_error_clear(&sub);
+    srm_status st = srm_topo_build(&t, m->triangles, m->face_count, m->vertex_count, &sub);
+    if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory counting irregular vertices");
+    if (st != SRM_OK) return srm_fail(err, SRM_ERR_INTERNAL, "the output mesh is not manifold: %s", sub.message);
     uint32_t n = 0;
     for (uint32_t v = 0; v < t.vertex_count; v++)
         n += srm_topo_valence(&t, v) != (srm_topo_is_boundary_vertex(&t, v) ? 4u : 6u);

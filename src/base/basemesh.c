@@ -154,8 +154,10 @@ static srm_status validate(const srm_topo *in, srm_base *b, srm_error *err)
 {
     srm_error sub;
     srm_error_clear(&sub);
-    if (srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count, b->mesh.vertex_count,
-                       &sub) != SRM_OK)
+    srm_status built = srm_topo_build(&b->topo, b->mesh.triangles, b->mesh.face_count,
+                                      b->mesh.vertex_count, &sub);
+    if (built == SRM_ERR_NOMEM) return srm_fail(err, built, "out of memory validating the base mesh");
+    if (built != SRM_OK)
         return srm_fail(err, SRM_ERR_TOPOLOGY, "invalid base mesh: not a manifold: %s",
                         sub.message);
     for (uint32_t T = 0; T < b->mesh.vertex_count; T++)

@@ -163,9 +163,10 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g,
 
 /* Per-tile L2,1 normal error ∫|n − n̄|² dσ (face normals, n̄ the normalized area-weighted mean;
  * each face gives a third of its area to each corner's tile), divided by total_area so that it
- * is the value on the mesh scaled to unit area. out: tile_count entries. */
-void srm_chart_normal_error(const srm_topo *topo, const double *positions, const uint32_t *label,
-                            uint32_t tile_count, double total_area, double *out);
+ * is the value on the mesh scaled to unit area. out: tile_count entries. SRM_ERR_NOMEM when
+ * out of memory (out is then not written). */
+srm_status srm_chart_normal_error(const srm_topo *topo, const double *positions, const uint32_t *label,
+                                  uint32_t tile_count, double total_area, double *out);
 
 /* ---- seeding.c: initial seeds ---- */
 /* Chooses `count` distinct seed vertices, distributed over the connected components in

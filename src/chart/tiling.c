@@ -298,8 +298,11 @@ static srm_status finish(driver *d, const srm_chart_options *opt, bool converged
     stats->converged = converged;
     stats->tiles = d->tiling.tile_count;
     double *nerr = srm_alloc_array((size_t)d->tiling.tile_count + 1, sizeof *nerr);
-    if (!nerr) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
-    srm_chart_normal_error(d->topo, d->p, d->tiling.label, d->tiling.tile_count, d->total_area, nerr);
+    if (!nerr || srm_chart_normal_error(d->topo, d->p, d->tiling.label, d->tiling.tile_count, d->total_area,
+                                        nerr) != SRM_OK) {
+        srm_free(nerr);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
+    }
     stats->max_normal_error = 0;
     for (uint32_t T = 0; T < d->tiling.tile_count; T++)
         if (nerr[T] > stats->max_normal_error) stats->max_normal_error = nerr[T];

@@ -29,16 +29,12 @@ void srm_chart_check_free(srm_chart_check *k)
     memset(k, 0, sizeof *k);
 }
 
-void srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *label,
-                            uint32_t tiles, double total_area, double *out)
+srm_status srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *label,
+                                  uint32_t tiles, double total_area, double *out)
 {
     /* ∫|n − n̄|² = 2(A − |Σ A_f n_f|) for unit n and the optimal n̄ = normalized Σ A_f n_f */
     double *acc = srm_calloc((size_t)tiles * 4 + 1, sizeof *acc);
-    if (!acc) {
-        for (uint32_t k = 0; k < tiles; k++)
-            out[k] = 0.0;
-        return;
-    }
+    if (!acc) return SRM_ERR_NOMEM; /* not zeros: that would pass every tile silently */
     for (uint32_t f = 0; f < t->face_count; f++) {
         const uint32_t *v = t->tri + 3 * (size_t)f;
         const double *a = p + 3 * (size_t)v[0], *b = p + 3 * (size_t)v[1],
@@ -62,6 +58,7 @@ void srm_chart_normal_error(const srm_topo *t, const double *p, const uint32_t *
         out[k] = total_area > 0 ? fmax(e, 0.0) / total_area : 0.0;
     }
     srm_free(acc);
+    return SRM_OK;
 }
 
 static srm_status add_seed(srm_chart_check *k, uint8_t *is_seed, uint32_t v,
@@ -321,8 +318,8 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
             st = add_seed(k, is_seed, v, (srm_chart_condition)f);
     }
     if (st == SRM_OK) st = check_mn(t, p, c, is_seed, k);
+    if (st == SRM_OK) st = srm_chart_normal_error(topo, p, t->label, nt, total_area, nerr);
     if (st != SRM_OK) goto done;
-    srm_chart_normal_error(topo, p, t->label, nt, total_area, nerr);
     for (uint32_t T = 0; T < nt && st == SRM_OK; T++) {
         if (nerr[T] > k->max_normal_error) k->max_normal_error = nerr[T];
         if (failed[T] || normal_eps <= 0 || nerr[T] < normal_eps * normal_eps) continue;

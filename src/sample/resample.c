@@ -123,8 +123,11 @@ srm_status srm_chart_images_build(srm_chart_images *ci, const srm_topo *mt, cons
     for (uint32_t b = 0; st == SRM_OK && b < nb; b++) st = alloc_chart(&ci->chart[b], nv[b], nf[b]);
     if (st == SRM_OK) fill_members(ci, mt, a, uv, local);
     int failed = st != SRM_OK;
+    /* the bound is taken out of the loop: inside it `failed` is the reduction's private copy,
+     * which starts at 0 */
+    const uint32_t todo = failed ? 0 : nb;
 #pragma omp parallel for schedule(dynamic, 4) reduction(| : failed)
-    for (uint32_t b = 0; b < (failed ? 0 : nb); b++) {
+    for (uint32_t b = 0; b < todo; b++) {
         srm_chart_image *c = &ci->chart[b];
         failed |= srm_bvh2_build(&c->bvh, c->rho, c->vertex_count, c->tri, c->face_count, NULL, 0,
                                  NULL) != SRM_OK;
