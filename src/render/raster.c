@@ -117,10 +117,19 @@ void srm_raster_faces(srm_samples *s, const double *screen, const uint32_t *tria
 typedef struct edge_job {
     srm_samples *s;
     double half_width, bias;
-    uint32_t face; /* SRM_NONE: no face-id test */
+    const uint32_t *triangles; /* NULL: no test of the sample's face */
+    uint32_t a, b;             /* the edge's vertices */
     uint8_t mark;
     int row0, row1;
 } edge_job;
+
+/* Whether the face has both vertices of the edge, i.e. is one of the edge's own faces. */
+static int face_has_edge(const edge_job *job, uint32_t f)
+{
+    const uint32_t *t = job->triangles + 3 * (size_t)f;
+    int a = t[0] == job->a || t[1] == job->a || t[2] == job->a;
+    return a && (t[0] == job->b || t[1] == job->b || t[2] == job->b);
+}
 
 /* A segment prepared for the per-sample distance test. */
 typedef struct segment {
@@ -136,8 +145,8 @@ static void mark_sample(const edge_job *job, const segment *g, int x, int y)
     if (ex * ex + ey * ey > g->hw2) return;
     size_t i = (size_t)y * (size_t)job->s->width + (size_t)x;
     uint32_t f = job->s->face[i];
-    if (f == SRM_NONE || (job->face != SRM_NONE && f == job->face) ||
-        g->pz + t * g->dz + job->bias >= job->s->depth[i])
+    if (f == SRM_NONE || g->pz + t * g->dz + job->bias >= job->s->depth[i] ||
+        (job->triangles && face_has_edge(job, f)))
         job->s->wire[i] = job->mark;
 }
 
@@ -179,27 +188,62 @@ static void raster_segment(const edge_job *job, const double *p, const double *q
 }
 
 void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *triangles,
-                      size_t face_count, double half_width, double bias, int use_face_ids,
-                      uint8_t mark, int row0, int row1)
+                      size_t face_count, const uint8_t *owned, double half_width,
+                      double bias, uint8_t mark, int row0, int row1)
 {
-    edge_job job = {s, half_width, bias, SRM_NONE, mark, row0, row1};
+    edge_job job = {s, half_width, bias, triangles, 0, 0, mark, row0, row1};
     for (size_t f = 0; f < face_count; f++) {
+        if (!owned[f]) continue;
         const uint32_t *t = triangles + 3 * f;
         const double *v[3] = {screen + 3 * (size_t)t[0], screen + 3 * (size_t)t[1],
                               screen + 3 * (size_t)t[2]};
         double ymin = min2(v[0][1], min2(v[1][1], v[2][1])) - half_width;
         double ymax = max2(v[0][1], max2(v[1][1], v[2][1])) + half_width;
         if (ymax < row0 || ymin > row1) continue;
-        job.face = use_face_ids ? (uint32_t)f : SRM_NONE;
-        for (int k = 0; k < 3; k++) raster_segment(&job, v[k], v[(k + 1) % 3]);
+        for (int k = 0; k < 3; k++) {
+            if (!(owned[f] & (1u << k))) continue;
+            job.a = t[k];
+            job.b = t[(k + 1) % 3];
+            raster_segment(&job, v[k], v[(k + 1) % 3]);
+        }
     }
+}
+
+srm_status srm_edge_owners(const srm_mesh *m, uint8_t *owned, srm_error *err)
+{
+    uint32_t *first = NULL, *faces = NULL;
+    srm_status st = srm_vertex_faces(m, &first, &faces, err);
+    if (st == SRM_OK) {
+        long long n = (long long)m->face_count;
+#pragma omp parallel for schedule(static)
+        for (long long f = 0; f < n; f++) {
+            const uint32_t *t = m->triangles + 3 * f;
+            uint8_t bits = 0;
+            for (int k = 0; k < 3; k++) {
+                uint32_t a = t[k], b = t[(k + 1) % 3];
+                if (a == b) continue; /* a degenerate face's collapsed side */
+                /* the first face around a (faces are listed in index order) that has b */
+                for (uint32_t i = first[a]; i < first[a + 1]; i++) {
+                    const uint32_t *g = m->triangles + 3 * (size_t)faces[i];
+                    if (g[0] == b || g[1] == b || g[2] == b) {
+                        if (faces[i] == (uint32_t)f) bits |= (uint8_t)(1u << k);
+                        break;
+                    }
+                }
+            }
+            owned[f] = bits;
+        }
+    }
+    srm_free(first);
+    srm_free(faces);
+    return st;
 }
 
 void srm_raster_segments(srm_samples *s, const double *screen, const uint32_t *segments,
                          size_t segment_count, double half_width, double bias, uint8_t mark,
                          int row0, int row1)
 {
-    edge_job job = {s, half_width, bias, SRM_NONE, mark, row0, row1};
+    edge_job job = {s, half_width, bias, NULL, 0, 0, mark, row0, row1};
     for (size_t i = 0; i < segment_count; i++) {
         const double *p = screen + 3 * (size_t)segments[2 * i];
         const double *q = screen + 3 * (size_t)segments[2 * i + 1];

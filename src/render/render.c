@@ -154,6 +154,7 @@ typedef struct render_ctx {
     double *screen, *overlay_screen;
     srm_polylines overlay_lines;
     double checker_scale;
+    uint8_t *owned; /* wireframe: which face draws which edge */
 } render_ctx;
 
 static void bounding_box(const srm_mesh *m, double lo[3], double hi[3])
@@ -261,8 +262,8 @@ static void raster_band(const render_ctx *ctx, const srm_view *view, srm_samples
     const srm_mesh *m = ctx->mesh;
     srm_raster_faces(s, ctx->screen, m->triangles, m->face_count, r0, r1);
     if (o->wireframe)
-        srm_raster_edges(s, ctx->screen, m->triangles, m->face_count,
-                         0.5 * o->line_width * o->supersample, WIRE_BIAS * ctx->diagonal, 1,
+        srm_raster_edges(s, ctx->screen, m->triangles, m->face_count, ctx->owned,
+                         0.5 * o->line_width * o->supersample, WIRE_BIAS * ctx->diagonal,
                          SRM_WIRE_MESH, r0, r1);
     if (o->overlay)
         srm_raster_segments(s, ctx->overlay_screen, ctx->overlay_lines.segments,
@@ -337,6 +338,11 @@ static srm_status render_all(render_ctx *ctx, srm_image *img, srm_error *err)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for projected vertices");
 
     if (o->texture == SRM_TEXTURE_CHECKER) ctx->checker_scale = checker_scale(m, o);
+    if (o->wireframe) {
+        ctx->owned = srm_alloc(m->face_count + 1);
+        if (!ctx->owned) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the wireframe");
+        if ((st = srm_edge_owners(m, ctx->owned, err)) != SRM_OK) return st;
+    }
     int panel = srm_legend_width(o, ctx->scalar_min, ctx->scalar_max);
     int cw = o->width - panel, ch = o->height;
     if (!o->grid) {
@@ -379,6 +385,7 @@ srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_i
     render_ctx ctx = {.mesh = mesh, .opt = opt};
     st = render_all(&ctx, &img, err);
     srm_normals_free(&ctx.normals);
+    srm_free(ctx.owned);
     srm_free(ctx.vertex_rgb);
     srm_free(ctx.screen);
     srm_free(ctx.overlay_screen);

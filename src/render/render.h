@@ -48,12 +48,16 @@ void srm_samples_free(srm_samples *s);
 void srm_raster_faces(srm_samples *s, const double *screen, const uint32_t *triangles,
                       size_t face_count, int row0, int row1);
 
-/* Marks the samples within half_width of each face's edges with `mark` where the edge is
- * visible: the sample shows the edge's own face (when use_face_ids), shows nothing, or the
- * edge is at most `bias` behind the sample's depth. Rows [row0, row1) only. */
+/* Marks the samples within half_width of the mesh's edges with `mark` where the edge is
+ * visible: the sample shows one of the edge's own faces, shows nothing, or the edge is at
+ * most `bias` behind the sample's depth. Face f draws its side k (from corner k to k + 1)
+ * when bit k of owned[f] is set. Rows [row0, row1) only. */
 void srm_raster_edges(srm_samples *s, const double *screen, const uint32_t *triangles,
-                      size_t face_count, double half_width, double bias, int use_face_ids,
-                      uint8_t mark, int row0, int row1);
+                      size_t face_count, const uint8_t *owned, double half_width,
+                      double bias, uint8_t mark, int row0, int row1);
+/* Which face draws each edge: the lowest-numbered face having both its vertices (whatever the
+ * orientation), so every edge is drawn once. */
+srm_status srm_edge_owners(const srm_mesh *mesh, uint8_t *owned, srm_error *err);
 
 /* Marks the samples within half_width of the segments (pairs of indices into screen) where
  * they are at most `bias` behind the sample's depth or over the background. */
