@@ -186,11 +186,22 @@ static int sample_one(const srm_chart_images *ci, const srm_atlas *a, const doub
         for (int d = 0; d < 3; d++) out[d] = acc[d] / wsum;
         return wsum < wall ? 1 : 0;
     }
+    /* No chart with a positive weight holds the sample. A corner chart of weight 0 may still
+     * hold it (e.g. on a base boundary edge spanned by one long input edge of the far chart):
+     * its inverse is as exact as any. */
+    srm_bvh2_hit hit;
+    double q[2];
+    for (unsigned k = 0; k < 3; k++) {
+        const srm_chart_image *c = &ci->chart[a->tri[3 * (size_t)s->face + k]];
+        srm_chart_map_corner(a, s->face, k, bary, q);
+        if (srm_bvh2_locate(&c->bvh, q, LOCATE_TOL, &hit)) {
+            interpolate(c, &hit, positions, input_tri, out);
+            return 1;
+        }
+    }
     /* uncovered: the nearest triangle of the heaviest chart */
     const srm_chart_image *c = &ci->chart[a->tri[3 * (size_t)s->face + kmax]];
-    double q[2];
     srm_chart_map_corner(a, s->face, kmax, bary, q);
-    srm_bvh2_hit hit;
     if (srm_bvh2_nearest(&c->bvh, q, &hit))
         interpolate(c, &hit, positions, input_tri, out);
     else /* an empty chart: nothing to interpolate; reported as an error by the caller */

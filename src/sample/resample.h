@@ -5,8 +5,9 @@
  * indexed by a 2D BVH. A sample s of base face (b1, b2, b3) is mapped into the chart of every
  * corner with w_{b_k}(s) > 0, located in D_{b_k}, and the original 3D positions interpolated
  * there are blended with the weights w_{b_k}(s) over the charts that contain R_{b_k}(s).
- * A sample no chart covers is counted and falls back to the nearest triangle of its heaviest
- * chart. Samples on base edges and vertices are single output vertices (srm_refinement), so
+ * A sample no chart of positive weight covers is taken from a corner chart of weight 0 that
+ * covers it; one that no corner chart covers at all is counted (uncovered) and falls back to the
+ * nearest triangle of its heaviest chart. Samples on base edges and vertices are single output vertices (srm_refinement), so
  * the output is watertight. */
 #ifndef SRM_RESAMPLE_H
 #define SRM_RESAMPLE_H
@@ -40,7 +41,8 @@ void srm_chart_images_free(srm_chart_images *ci);
 typedef struct srm_resample_stats {
     uint32_t samples;           /* output vertices computed */
     uint32_t uncovered_samples; /* no chart with positive weight contained the sample */
-    uint32_t partial_samples;   /* some, not all, charts with positive weight contained it */
+    uint32_t partial_samples;   /* some, not all, charts with positive weight contained it (or
+                                   only a corner chart of weight 0 did) */
 } srm_resample_stats;
 
 /* Computes the output positions (3 per vertex of ref) from the original input positions. */
