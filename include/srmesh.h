@@ -404,8 +404,6 @@ typedef struct srm_render_options {
     int flat;                  /* 0: smooth shading (vertex normals); 1: flat (face normals) */
     double crease_angle;       /* smooth shading: faces meeting at a larger angle (degrees) are
                                 * not blended, so sharp features stay sharp: 60 (180: none) */
-    double crease_angle;       /* smooth shading: faces meeting at a larger angle (degrees) are
-                                * not blended, so sharp features stay sharp: 60 (180: none) */
     int wireframe;             /* 0; 1: draw the mesh's edges */
     double line_width;         /* width of drawn edges in pixels: 1.0 */
     srm_render_color color;    /* SRM_RENDER_SHADE */
