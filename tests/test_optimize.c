@@ -2,7 +2,7 @@
  * one pass lowers J on perturbed spheres and an open pyramid and leaves no flipped triangle;
  * on the flat torus (J = 0 exactly at the exact parameterization) it restores the perturbed
  * parameterization and leaves the exact one fixed; passes = 0 changes nothing; 1 and 2 threads
- * give bit-identical results; the statistics add up. */
+ * give bit-identical results; the statistics add up; allocation failures are reported cleanly. */
 #include "test_opt_fixture.h"
 
 static void run(opt_fixture *fx, uint32_t passes, int threads, srm_optimize_stats *st)
@@ -133,6 +133,72 @@ static void test_flat_torus_exact_stays(void **state)
     fx_free(&fx);
 }
 
+/* ---- allocation failures ---- */
+
+static long fail_countdown = -1; /* fail the allocation when it reaches 0 */
+static bool should_fail(void)
+{
+    if (fail_countdown < 0) return false;
+    return fail_countdown-- == 0;
+}
+static void *hook_malloc(size_t size, void *user)
+{
+    (void)user;
+    return should_fail() ? NULL : malloc(size);
+}
+static void *hook_realloc(void *ptr, size_t size, void *user)
+{
+    (void)user;
+    return should_fail() ? NULL : realloc(ptr, size);
+}
+static void hook_free(void *ptr, void *user)
+{
+    (void)user;
+    free(ptr);
+}
+
+/* Every allocation of a pass failing in turn: SRM_ERR_NOMEM with a message, no leak (ASan),
+ * and the parameterization stays valid with J not above its initial value (region steps are
+ * atomic). */
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_PYRAMID, 2, 1.0);
+    fx_perturb_all(&fx, 0.3);
+    srm_uv *start = malloc(fx.ref.vertex_count * sizeof *start);
+    memcpy(start, fx.uv, fx.ref.vertex_count * sizeof *start);
+    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+    const srm_allocator hooks = {hook_malloc, hook_realloc, hook_free, NULL};
+    srm_set_allocator(&hooks);
+    long n = 0;
+    for (;; n++) {
+        memcpy(fx.uv, start, fx.ref.vertex_count * sizeof *start);
+        fail_countdown = n;
+        srm_error err;
+        srm_error_clear(&err);
+        srm_status st = srm_param_optimize(&fx.topo, &fx.mvp, &fx.atlas, fx.uv, 1, 1, NULL, &err);
+        bool failed = fail_countdown < 0;
+        fail_countdown = -1;
+        if (!failed) {
+            SRM_ASSERT_OK(st);
+            break;
+        }
+        assert_int_equal(st, SRM_ERR_NOMEM);
+        assert_true(err.message[0] != '\0');
+        for (uint32_t v = 0; v < fx.topo.vertex_count; v++) {
+            double sum = fx.uv[v].bary[0] + fx.uv[v].bary[1] + fx.uv[v].bary[2];
+            SRM_ASSERT_NEAR(sum, 1.0, 1e-12);
+        }
+        assert_true(srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1) <= j0 * (1 + 1e-12));
+        assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
+    }
+    srm_set_allocator(NULL);
+    assert_true(n > 10);
+    free(start);
+    fx_free(&fx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -142,6 +208,7 @@ int main(void)
         cmocka_unit_test(test_threads_bit_identical),
         cmocka_unit_test(test_flat_torus_restored),
         cmocka_unit_test(test_flat_torus_exact_stays),
+        cmocka_unit_test(test_allocation_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
