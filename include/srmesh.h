@@ -408,8 +408,8 @@ typedef struct srm_render_options {
     double line_width;         /* width of drawn edges in pixels: 1.0 */
     srm_render_color color;    /* SRM_RENDER_SHADE */
     const double *scalars;     /* SRM_RENDER_SCALAR: one value per vertex (NULL otherwise) */
-    double scalar_min, scalar_max; /* colour-map range; both 0 (default): min(0, smallest) to
-                                    * the largest value */
+    double scalar_min, scalar_max; /* colour-map range; equal (default 0, 0): from
+                                    * min(0, smallest) to the largest finite value */
     const char *scalar_label;  /* colour-bar title, e.g. "distance": NULL (none) */
     srm_render_texture texture; /* SRM_TEXTURE_NONE */
     double checker_scale;      /* checker squares per unit of texture coordinate; 0 (default):
@@ -438,8 +438,9 @@ typedef struct srm_image {
 void srm_image_free(srm_image *image);
 
 /* Renders the mesh (white background) into a new image. Fails with SRM_ERR_INVALID on bad
- * options, out-of-range indices, non-finite positions, or a colour mode / texture whose data
- * the mesh lacks (colors, texcoords, scalars). Deterministic whatever the thread count. */
+ * options (also more than 2^28 samples: width x height x supersample^2), out-of-range indices,
+ * non-finite positions, or a colour mode / texture whose data the mesh lacks (colors,
+ * texcoords, scalars). Deterministic whatever the thread count. */
 srm_status srm_render(const srm_mesh *mesh, const srm_render_options *opt, srm_image *image,
                       srm_error *err);
 /* Writes the image as PNG (atomically: a temporary file renamed into place). */
