@@ -1,6 +1,7 @@
 /* srmesh parameterize MESH --base N -o OUT.obj: chartification (paper §2) and the initial
  * parameterization (paper §4.1, DESIGN §5.4), written as the input mesh with per-vertex texture
- * coordinates from each vertex's own chart ρ_b(v) = R_b(u(v)) (as in the paper's Figs. 1(e) and
+ * coordinates from each vertex's own chart (after --passes passes of the global optimization,
+ * paper §4.2-4.3) ρ_b(v) = R_b(u(v)) (as in the paper's Figs. 1(e) and
  * 6), one material group per tile, and the bijectivity counts. */
 #include "cli.h"
 
@@ -33,6 +34,8 @@ static void usage(FILE *f)
         "  --h H             shape of the charts near base vertices, 0..1 (default 1)\n"
         "  --seed S          random seed of the chartification (default 1)\n"
         "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.2)\n"
+        "  --passes P        global optimization passes after the initialization (default 1;\n"
+        "                    0 = the initial parameterization of paper 4.1 only)\n"
         "  -o, --output FILE the OBJ to write (required)\n"
         "  --json            print the statistics as JSON\n"
         "  -q, --quiet       print nothing but errors\n"
@@ -47,7 +50,7 @@ static void usage(FILE *f)
 
 typedef struct param_args {
     const char *mesh, *out;
-    long base, seed;
+    long base, seed, passes;
     double h, normal_eps;
     bool json, quiet;
 } param_args;
@@ -58,6 +61,7 @@ static int parse(int argc, char **argv, param_args *a)
     memset(a, 0, sizeof *a);
     a->base = -1;
     a->seed = 1;
+    a->passes = 1;
     a->h = 1.0;
     a->normal_eps = 0.2;
     for (int i = 1; i < argc; i++) {
@@ -76,6 +80,9 @@ static int parse(int argc, char **argv, param_args *a)
         } else if (!strcmp(s, "--seed")) {
             if (!has_value || !cli_parse_long(argv[++i], 0, 2147483647L, &a->seed))
                 return cli_usage_error(CMD, "--seed needs a whole number from 0 to 2147483647");
+        } else if (!strcmp(s, "--passes")) {
+            if (!has_value || !cli_parse_long(argv[++i], 0, 100, &a->passes))
+                return cli_usage_error(CMD, "--passes needs a whole number from 0 to 100");
         } else if (!strcmp(s, "--h")) {
             if (!has_value || !cli_parse_double(argv[++i], &a->h) || a->h < 0 || a->h > 1)
                 return cli_usage_error(CMD, "--h needs a number from 0 to 1");
@@ -108,6 +115,7 @@ typedef struct param_run {
     srm_mvp mvp;
     srm_uv *uv;
     srm_param_init_stats init;
+    srm_optimize_stats optimize;
     srm_flip_count all, tile;
     uint32_t invalid;
     double seconds_chartify, seconds_total;
@@ -150,6 +158,9 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     if (st == SRM_OK)
         st = srm_param_init(&r->topo, r->mesh.positions, &r->mvp, &r->tiling, &r->base, &r->atlas,
                             r->uv, &r->init, err);
+    if (st == SRM_OK)
+        st = srm_param_optimize(&r->topo, &r->mvp, &r->atlas, r->uv, (uint32_t)a->passes, 0,
+                                &r->optimize, err);
     if (st == SRM_OK) {
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, NULL, &r->all, NULL, NULL);
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, r->tiling.label, &r->tile, NULL, NULL);
@@ -240,8 +251,14 @@ static void print_json(const param_args *a, const param_run *r)
            (unsigned long long)r->all.triangles, (unsigned long long)r->all.flipped,
            (unsigned long long)r->all.degenerate, (unsigned long long)r->tile.triangles,
            (unsigned long long)r->tile.flipped, (unsigned long long)r->tile.degenerate);
-    printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds\": %.6f\n}\n",
-           r->seconds_chartify, s->seconds, r->seconds_total);
+    printf("  \"passes\": %ld,\n  \"energy_initial\": %.9g,\n  \"energy_final\": %.9g,\n"
+           "  \"rejected_regions\": %u,\n",
+           a->passes, r->optimize.energy_initial, r->optimize.energy_final,
+           r->optimize.rejected_regions);
+    printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds_optimize\": %.6f,\n"
+           "  \"seconds\": %.6f\n}\n",
+           r->seconds_chartify, s->seconds, r->optimize.seconds_edge + r->optimize.seconds_vertex,
+           r->seconds_total);
 }
 
 static void print_text(const param_args *a, const param_run *r)
@@ -254,6 +271,8 @@ static void print_text(const param_args *a, const param_run *r)
            "%u tiles reordered, %u relaxed (%u on the circle), %u tangled, %u boundary ears\n",
            s->free_vertices, s->curve_vertices, s->run_vertices, s->reordered_tiles,
            s->relaxed_tiles, s->circle_tiles, s->tangled_tiles, s->boundary_ears);
+    printf("optimization: %ld passes, energy %.6g -> %.6g, %u regions rejected\n", a->passes,
+           r->optimize.energy_initial, r->optimize.energy_final, r->optimize.rejected_regions);
     printf("in their tile's chart: %llu flipped, %llu degenerate of %llu triangles\n",
            (unsigned long long)r->tile.flipped, (unsigned long long)r->tile.degenerate,
            (unsigned long long)r->tile.triangles);
