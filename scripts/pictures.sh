@@ -44,11 +44,11 @@ picture input.png            @bumpy
 picture input-wire.png       @bumpy --wireframe
 picture input-valence.png    @bumpy --color valence
 picture input-grid.png       @bumpy --grid
-# ---- later stages. Provisional file names, matching what the demo would write with
+# ---- later stages: the files scripts/demo.sh writes with
 #   srmesh remesh @bumpy -o $out/bumpy-remesh.obj --level 4 --all-levels \
 #       --save-base $out/bumpy-base.obj --save-tiles $out/bumpy-tiles.ply
 #   srmesh parameterize @bumpy --base 100 -o $out/bumpy-param.obj
-# (fix them here if the demo writes other names) ----
+# ----
 picture tiles.png            "$out/bumpy-tiles.ply" --color tiles --overlay "$out/bumpy-base.obj"
 picture base-overlay.png     @bumpy --overlay "$out/bumpy-base.obj"
 picture param-checker.png    "$out/bumpy-param.obj" --texture checker
