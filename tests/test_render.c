@@ -724,6 +724,45 @@ static void test_invalid_inputs(void **state)
     srm_image_free(&img);
 }
 
+/* Degenerate faces (a repeated corner, collinear corners) and an unused far-away vertex are
+ * drawn without trouble in every mode (ASan/UBSan watch), and the far vertex does not shrink
+ * the fitted picture: the good triangle still spans the fitted width. */
+static void test_degenerate_faces(void **state)
+{
+    (void)state;
+    srm_mesh m = {0};
+    SRM_ASSERT_OK(srm_mesh_init(&m, 6, 4));
+    const double p[6][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {1e6, 1e6, 1e6}};
+    const uint32_t t[4][3] = {{0, 1, 2}, {0, 0, 1}, {1, 3, 4}, {2, 2, 2}};
+    memcpy(m.positions, p, sizeof p);
+    memcpy(m.triangles, t, sizeof t);
+    set_colors(&m, 10, 200, 10);
+    srm_render_options o;
+    srm_render_options_default(&o);
+    o.width = o.height = 80;
+    for (int mode = 0; mode < 5; mode++) {
+        o.color = (srm_render_color)mode;
+        double scalars[6] = {0, 1, 2, 3, 4, 5};
+        o.scalars = scalars;
+        o.wireframe = mode % 2;
+        o.overlay = mode == 3 ? &m : NULL;
+        srm_image img;
+        render_ok(&m, &o, &img);
+        int xmin = 80, xmax = -1;
+        for (int y = 0; y < 80; y++)
+            for (int x = 0; x < 80; x++)
+                if (!is_white(pixel(&img, x, y))) {
+                    if (x < xmin) xmin = x;
+                    if (x > xmax) xmax = x;
+                }
+        SRM_ASSERT_NEAR(xmin, 4, 2); /* the corners span x in [0, 3]: 72 px from 4 to 76 */
+        if (!o.wireframe) assert_true(xmax < 40); /* only the triangle over [0, 1] has area;
+                                                   * edges of the others are drawn though */
+        srm_image_free(&img);
+    }
+    srm_mesh_free(&m);
+}
+
 /* ---- font ----------------------------------------------------------------------------- */
 
 static void test_font(void **state)
@@ -782,6 +821,7 @@ int main(void)
         cmocka_unit_test(test_png_written),
         cmocka_unit_test(test_deterministic_across_threads),
         cmocka_unit_test(test_invalid_inputs),
+        cmocka_unit_test(test_degenerate_faces),
         cmocka_unit_test(test_font),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
