@@ -74,6 +74,26 @@ static void test_sphere_stays_on_sphere(void **state)
     srm_mesh_free(&in);
 }
 
+/* The anisotropic path keeps every invariant of the isotropic one. */
+static void test_anisotropic(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_procedural("@bumpy:4", &in, NULL));
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = 40;
+    opt.level = 2;
+    srm_result *aniso = NULL;
+    opt.aniso = 1.0;
+    srm_error err;
+    srm_error_clear(&err);
+    if (srm_remesh(&in, &opt, &aniso, &err) != SRM_OK) fail_msg("aniso remesh: %s", err.message);
+    check_remesh_invariants(&in, aniso);
+    srm_result_free(aniso);
+    srm_mesh_free(&in);
+}
+
 static void test_deterministic(void **state)
 {
     (void)state;
@@ -132,6 +152,7 @@ int main(void)
         cmocka_unit_test(test_disk),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),
+        cmocka_unit_test(test_anisotropic),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_rejects_non_manifold),
         cmocka_unit_test(test_rejects_bad_options),
