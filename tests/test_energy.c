@@ -67,7 +67,8 @@ static void test_threads_bit_identical(void **state)
     opt_fixture fx;
     fx_build(&fx, FX_ICOSA, 4, 1.0);
     fx_perturb_all(&fx, 0.3);
-    double a = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1), b = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 2),
+    double a = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1),
+           b = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 2),
            c = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 3);
     assert_memory_equal(&a, &b, sizeof a);
     assert_memory_equal(&a, &c, sizeof a);
@@ -100,7 +101,8 @@ static void test_step_check_is_exact(void **state)
     double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
     srm_step_check chk;
     SRM_ASSERT_OK(srm_step_check_begin(&chk, &fx.topo, &fx.mvp, &fx.atlas, fx.uv, moved, 4, NULL));
-    for (int i = 0; i < 4; i++) fx_perturb_vertex(&fx.uv[moved[i]], 0.1 / fx.ref.n);
+    for (int i = 0; i < 4; i++)
+        fx_perturb_vertex(&fx.uv[moved[i]], 0.1 / fx.ref.n);
     double after, j1 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
     assert_int_equal(srm_step_check_end(&chk, &fx.mvp, &fx.atlas, fx.uv, &after), 0);
     assert_true(j1 != j0);

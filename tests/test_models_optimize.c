@@ -26,9 +26,11 @@ static void pipeline_build(pipeline *p, const char *spec, uint32_t n)
 {
     memset(p, 0, sizeof *p);
     srm_error err;
-    if (srm_load_mesh(spec, &p->mesh, NULL, &err) != SRM_OK) fail_msg("load %s: %s", spec, err.message);
+    if (srm_load_mesh(spec, &p->mesh, NULL, &err) != SRM_OK)
+        fail_msg("load %s: %s", spec, err.message);
     SRM_ASSERT_OK(srm_mesh_clean(&p->mesh, NULL, NULL, &err));
-    SRM_ASSERT_OK(srm_topo_build(&p->topo, p->mesh.triangles, p->mesh.face_count, p->mesh.vertex_count, &err));
+    SRM_ASSERT_OK(srm_topo_build(&p->topo, p->mesh.triangles, p->mesh.face_count,
+                                 p->mesh.vertex_count, &err));
     srm_chart_options o;
     srm_chart_options_default(&o);
     o.base_vertices = n;
@@ -42,8 +44,8 @@ static void pipeline_build(pipeline *p, const char *spec, uint32_t n)
     SRM_ASSERT_OK(srm_mvp_build(&p->mvp, &p->topo, p->mesh.positions, &err));
     p->uv = malloc((p->mesh.vertex_count + 1) * sizeof *p->uv);
     assert_non_null(p->uv);
-    if (srm_param_init(&p->topo, p->mesh.positions, &p->mvp, &p->tiling, &p->base, &p->atlas, p->uv, NULL,
-                       &err) != SRM_OK)
+    if (srm_param_init(&p->topo, p->mesh.positions, &p->mvp, &p->tiling, &p->base, &p->atlas, p->uv,
+                       NULL, &err) != SRM_OK)
         fail_msg("init %s: %s", spec, err.message);
 }
 
@@ -77,14 +79,16 @@ static void check_model(const char *spec, uint32_t n)
            st.vertex_regions, st.rejected_regions, (unsigned long long)st.lbfgs_iterations,
            st.seconds_edge, st.seconds_vertex, flips0, flips1);
     assert_true(st.energy_final < st.energy_initial);
-    SRM_ASSERT_NEAR(st.energy_final, srm_energy(&p.mvp, &p.atlas, p.uv, 1), 1e-12 * st.energy_initial);
+    SRM_ASSERT_NEAR(st.energy_final, srm_energy(&p.mvp, &p.atlas, p.uv, 1),
+                    1e-12 * st.energy_initial);
     assert_true(flips1 <= flips0);
     assert_true(fc1.flipped <= fc0.flipped);
     assert_true(st.edge_regions > 0 && st.edge_regions <= p.base.topo.edge_count);
     assert_true(st.vertex_regions <= p.base.topo.vertex_count);
     uint32_t first;
     uint32_t bad = srm_param_count_invalid(&p.topo, p.base.topo.face_count, p.uv, 1e-12, &first);
-    if (bad) fail_msg("%s: %u vertices with an invalid u after optimizing (first %u)", spec, bad, first);
+    if (bad)
+        fail_msg("%s: %u vertices with an invalid u after optimizing (first %u)", spec, bad, first);
     pipeline_free(&p);
 }
 
@@ -164,9 +168,10 @@ static void test_3holes(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bumpy), cmocka_unit_test(test_torus), cmocka_unit_test(test_genus2),
-        cmocka_unit_test(test_threads_bit_identical), cmocka_unit_test(test_bunny),
-        cmocka_unit_test(test_horse), cmocka_unit_test(test_3holes),
+        cmocka_unit_test(test_bumpy),  cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_genus2), cmocka_unit_test(test_threads_bit_identical),
+        cmocka_unit_test(test_bunny),  cmocka_unit_test(test_horse),
+        cmocka_unit_test(test_3holes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,16 +27,19 @@ static double gradient_error(srm_edge_region *r, double amp)
 {
     uint32_t n = 2 * r->free_count;
     double *y = malloc(n * sizeof *y), *g = malloc(n * sizeof *g);
-    for (uint32_t i = 0; i < n; i++) y[i] = r->y0[i];
+    for (uint32_t i = 0; i < n; i++)
+        y[i] = r->y0[i];
     /* a random point near y0, kept in the diamond */
     for (uint32_t i = 0; i < r->free_count; i++) {
-        double t[2] = {y[2 * i] + amp * (2 * fx_rnd() - 1), y[2 * i + 1] + amp * (2 * fx_rnd() - 1)};
+        double t[2] = {y[2 * i] + amp * (2 * fx_rnd() - 1),
+                       y[2 * i + 1] + amp * (2 * fx_rnd() - 1)};
         if (srm_diamond_contains(&r->d, t, -1e-3)) y[2 * i] = t[0], y[2 * i + 1] = t[1];
     }
     double f = srm_edge_region_energy(r, y, g);
     assert_true(isfinite(f) && f > 0.0);
     double gmax = 0.0, emax = 0.0;
-    for (uint32_t i = 0; i < n; i++) gmax = fmax(gmax, fabs(g[i]));
+    for (uint32_t i = 0; i < n; i++)
+        gmax = fmax(gmax, fabs(g[i]));
     const double step = 1e-6;
     for (uint32_t i = 0; i < n; i++) {
         double yi = y[i];
@@ -72,7 +75,8 @@ static void test_gradient_matches_finite_differences(void **state)
                 boundary_seen += srm_diamond_is_boundary(&r.d);
                 double err = gradient_error(&r, 0.2 / fx.ref.n);
                 if (!(err < 1e-6))
-                    fail_msg("kind %d h %g edge %u: relative gradient error %g", ki, hs[hi], e, err);
+                    fail_msg("kind %d h %g edge %u: relative gradient error %g", ki, hs[hi], e,
+                             err);
                 srm_edge_region_free(&r);
             }
             if (kinds[ki] == FX_PYRAMID) assert_true(boundary_seen > 0);
@@ -99,10 +103,12 @@ static void test_energy_is_the_dependent_part_of_J(void **state)
         for (uint32_t i = 0; i < n; i++) {
             y[2 * i] = r.y0[2 * i] + 0.1 / fx.ref.n * (2 * fx_rnd() - 1);
             y[2 * i + 1] = r.y0[2 * i + 1] + 0.1 / fx.ref.n * (2 * fx_rnd() - 1);
-            if (!srm_diamond_contains(&r.d, y + 2 * i, -1e-3)) y[2 * i] = r.y0[2 * i], y[2 * i + 1] = r.y0[2 * i + 1];
+            if (!srm_diamond_contains(&r.d, y + 2 * i, -1e-3))
+                y[2 * i] = r.y0[2 * i], y[2 * i + 1] = r.y0[2 * i + 1];
         }
         double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
-        double f0 = srm_edge_region_energy(&r, r.y0, NULL), f1 = srm_edge_region_energy(&r, y, NULL);
+        double f0 = srm_edge_region_energy(&r, r.y0, NULL),
+               f1 = srm_edge_region_energy(&r, y, NULL);
         for (uint32_t i = 0; i < n; i++) {
             old[i] = fx.uv[r.free_vertex[i]];
             assert_true(srm_diamond_from_y(&r.d, y + 2 * i, &fx.uv[r.free_vertex[i]]));
@@ -110,7 +116,8 @@ static void test_energy_is_the_dependent_part_of_J(void **state)
         double j1 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
         SRM_ASSERT_NEAR(f1 - f0, j1 - j0, 1e-10 * j0);
         assert_true(f1 != f0);
-        for (uint32_t i = 0; i < n; i++) fx.uv[r.free_vertex[i]] = old[i];
+        for (uint32_t i = 0; i < n; i++)
+            fx.uv[r.free_vertex[i]] = old[i];
         free(y);
         free(old);
         srm_edge_region_free(&r);
@@ -165,7 +172,8 @@ static void test_steps_never_raise_energy(void **state)
             srm_opt_problem_index(&env.p);
         }
         assert_true(improved > 0);
-        for (uint32_t v = 0; v < fx.topo.vertex_count; v++) assert_int_equal(env.ws.local[v], SRM_NONE);
+        for (uint32_t v = 0; v < fx.topo.vertex_count; v++)
+            assert_int_equal(env.ws.local[v], SRM_NONE);
         env_free(&env);
         fx_free(&fx);
     }
@@ -182,7 +190,8 @@ static void test_flat_torus_diamond_restored(void **state)
     env_init(&env, &fx);
     srm_edge_region r;
     SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, 3, &env.ws, NULL));
-    for (uint32_t i = 0; i < r.free_count; i++) fx_perturb_vertex(&fx.uv[r.free_vertex[i]], 0.3 / fx.ref.n);
+    for (uint32_t i = 0; i < r.free_count; i++)
+        fx_perturb_vertex(&fx.uv[r.free_vertex[i]], 0.3 / fx.ref.n);
     srm_edge_region_free(&r);
     double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
     assert_true(fx_max_error(&fx) > 0.02 / fx.ref.n);

@@ -87,7 +87,8 @@ static inline void fx_icosa(srm_mesh *m)
                 nn[0] = e1[1] * e2[2] - e1[2] * e2[1];
                 nn[1] = e1[2] * e2[0] - e1[0] * e2[2];
                 nn[2] = e1[0] * e2[1] - e1[1] * e2[0];
-                for (int c = 0; c < 3; c++) dot += nn[c] * (p[i][c] + p[j][c] + p[k][c]);
+                for (int c = 0; c < 3; c++)
+                    dot += nn[c] * (p[i][c] + p[j][c] + p[k][c]);
                 uint32_t *t = m->triangles + 3 * f++;
                 t[0] = i;
                 t[1] = dot > 0 ? j : k;
@@ -158,10 +159,18 @@ static inline void fx_build(opt_fixture *fx, fx_kind kind, uint32_t K, double h)
     memset(fx, 0, sizeof *fx);
     fx->K = K;
     switch (kind) {
-    case FX_OCTA: fx_octa(&fx->base); break;
-    case FX_ICOSA: fx_icosa(&fx->base); break;
-    case FX_PYRAMID: fx_pyramid(&fx->base); break;
-    default: fx_torus(&fx->base); break;
+    case FX_OCTA:
+        fx_octa(&fx->base);
+        break;
+    case FX_ICOSA:
+        fx_icosa(&fx->base);
+        break;
+    case FX_PYRAMID:
+        fx_pyramid(&fx->base);
+        break;
+    default:
+        fx_torus(&fx->base);
+        break;
     }
     SRM_ASSERT_OK(srm_topo_build(&fx->base_topo, fx->base.triangles, fx->base.face_count,
                                  fx->base.vertex_count, NULL));
@@ -183,12 +192,15 @@ static inline void fx_build(opt_fixture *fx, fx_kind kind, uint32_t K, double h)
                           (double)s->j / fx->ref.n};
         double p[3] = {0, 0, 0};
         for (int k = 0; k < 3; k++)
-            for (int d = 0; d < 3; d++) p[d] += bary[k] * fx->base.positions[3 * c[k] + d];
+            for (int d = 0; d < 3; d++)
+                p[d] += bary[k] * fx->base.positions[3 * c[k] + d];
         double len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
         bool sphere = kind == FX_OCTA || kind == FX_ICOSA;
-        for (int d = 0; d < 3; d++) fx->input.positions[3 * v + d] = sphere ? p[d] / len : p[d];
+        for (int d = 0; d < 3; d++)
+            fx->input.positions[3 * v + d] = sphere ? p[d] / len : p[d];
         fx->uv[v].face = s->face;
-        for (int k = 0; k < 3; k++) fx->uv[v].bary[k] = bary[k];
+        for (int k = 0; k < 3; k++)
+            fx->uv[v].bary[k] = bary[k];
         fx->exact[v] = fx->uv[v];
     }
     SRM_ASSERT_OK(srm_topo_build(&fx->topo, fx->input.triangles, nf, nv, NULL));
@@ -197,7 +209,8 @@ static inline void fx_build(opt_fixture *fx, fx_kind kind, uint32_t K, double h)
         for (uint32_t v = 0; v < nv; v++) {
             fx->mvp.area[v] = 1.0;
             uint32_t s = fx->mvp.start[v], e = fx->mvp.start[v + 1];
-            for (uint32_t j = s; j < e; j++) fx->mvp.weight[j] = 1.0 / (double)(e - s);
+            for (uint32_t j = s; j < e; j++)
+                fx->mvp.weight[j] = 1.0 / (double)(e - s);
         }
 }
 
@@ -232,7 +245,8 @@ static inline void fx_perturb_vertex(srm_uv *s, double amp)
         double di = d[i] - mean;
         if (s->bary[pos[i]] + di < 0.0) t = fmin(t, 0.5 * s->bary[pos[i]] / -di);
     }
-    for (unsigned i = 0; i < n; i++) s->bary[pos[i]] += t * (d[i] - mean);
+    for (unsigned i = 0; i < n; i++)
+        s->bary[pos[i]] += t * (d[i] - mean);
 }
 
 /* Perturbs every vertex by up to frac of the grid spacing 1/2^K. */
@@ -259,7 +273,9 @@ static inline double fx_max_error(const opt_fixture *fx)
     double worst = 0.0;
     for (uint32_t v = 0; v < fx->ref.vertex_count; v++) {
         const srm_uv *e = &fx->exact[v];
-        unsigned k = e->bary[0] >= e->bary[1] && e->bary[0] >= e->bary[2] ? 0 : e->bary[1] >= e->bary[2] ? 1 : 2;
+        unsigned k = e->bary[0] >= e->bary[1] && e->bary[0] >= e->bary[2] ? 0
+                     : e->bary[1] >= e->bary[2]                           ? 1
+                                                                          : 2;
         uint32_t b = fx->atlas.tri[3 * e->face + k];
         double p[2], q[2];
         if (!srm_chart_map(&fx->atlas, b, &fx->uv[v], p)) return INFINITY;

@@ -86,7 +86,8 @@ static void test_steps_never_raise_energy(void **state)
             srm_opt_problem_index(&env.p);
         }
         assert_true(stepped > 0);
-        for (uint32_t v = 0; v < fx.topo.vertex_count; v++) assert_int_equal(env.ws.local[v], SRM_NONE);
+        for (uint32_t v = 0; v < fx.topo.vertex_count; v++)
+            assert_int_equal(env.ws.local[v], SRM_NONE);
         env_free(&env);
         fx_free(&fx);
     }

@@ -7,7 +7,8 @@
 
 static void run(opt_fixture *fx, uint32_t passes, int threads, srm_optimize_stats *st)
 {
-    SRM_ASSERT_OK(srm_param_optimize(&fx->topo, &fx->mvp, &fx->atlas, fx->uv, passes, threads, st, NULL));
+    SRM_ASSERT_OK(
+        srm_param_optimize(&fx->topo, &fx->mvp, &fx->atlas, fx->uv, passes, threads, st, NULL));
 }
 
 static void test_one_pass_lowers_energy(void **state)
@@ -35,7 +36,8 @@ static void test_one_pass_lowers_energy(void **state)
             for (uint32_t v = 0; v < fx.topo.vertex_count; v++) {
                 double s = fx.uv[v].bary[0] + fx.uv[v].bary[1] + fx.uv[v].bary[2];
                 SRM_ASSERT_NEAR(s, 1.0, 1e-12);
-                for (int k = 0; k < 3; k++) assert_true(fx.uv[v].bary[k] >= 0.0);
+                for (int k = 0; k < 3; k++)
+                    assert_true(fx.uv[v].bary[k] >= 0.0);
             }
             fx_free(&fx);
         }
@@ -109,7 +111,8 @@ static void test_flat_torus_restored(void **state)
     fx_build(&fx, FX_TORUS, 3, 1.0);
     fx_rng = 0x9E3779B97F4A7C15ull;
     for (uint32_t v = 0; v < fx.ref.vertex_count; v++)
-        if (srm_atlas_dist(&fx.atlas, &fx.uv[v], 7) < 0.6) fx_perturb_vertex(&fx.uv[v], 0.25 / fx.ref.n);
+        if (srm_atlas_dist(&fx.atlas, &fx.uv[v], 7) < 0.6)
+            fx_perturb_vertex(&fx.uv[v], 0.25 / fx.ref.n);
     double err0 = fx_max_error(&fx);
     assert_true(err0 > 0.05 / fx.ref.n);
     srm_optimize_stats st;

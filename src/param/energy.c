@@ -2,7 +2,8 @@
  * exact bookkeeping that lets a region step be accepted or undone: the change of the terms of J
  * it affects and the chart triangles it flips.
  *
- *     J(u) = Σ_v Σ_{b: v and its ring ⊂ u⁻¹(Ω_b)} σ(v) w_b(u(v)) |R_b(u(v)) − Σ_{v'} a_{vv'} R_b(u(v'))|²
+ *     J(u) = Σ_v Σ_{b: v and its ring ⊂ u⁻¹(Ω_b)} σ(v) w_b(u(v)) |R_b(u(v)) − Σ_{v'} a_{vv'}
+ * R_b(u(v'))|²
  *
  * over the input vertices with an MVP row (interior vertices). A chart b holding v is a corner
  * of v's face with a positive coordinate, so at most three charts are tried per vertex; terms
@@ -81,8 +82,8 @@ bool srm_chart_triangle_area(const srm_atlas *a, uint32_t b, const srm_uv *uv, c
     double p[3][2];
     for (int i = 0; i < 3; i++)
         if (!chart_image(a, b, &uv[v[i]], p[i])) return false;
-    *area = 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
-                   (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+    *area = 0.5 *
+            ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
     return true;
 }
 

@@ -166,7 +166,7 @@ static bool build_term(srm_edge_region *r, const srm_opt_problem *p, const srm_o
             if (!(t->fixed_ok >> k & 1u)) continue;
             if (fixed_image(a, r->d.b[k], &p->uv[c], t->zc[k]))
                 t->w[k] = srm_atlas_weight(a, &p->uv[c], r->d.b[k]);
-            if (t->w[k] == 0.0) t->fixed_ok &= (uint8_t)~(1u << k);
+            if (t->w[k] == 0.0) t->fixed_ok &= (uint8_t) ~(1u << k);
         }
     t->ring_start = t->ring_end = r->ring_count;
     for (uint32_t j = mvp->start[c]; j < mvp->start[c + 1] && t->fixed_ok; j++) {
@@ -181,7 +181,7 @@ static bool build_term(srm_edge_region *r, const srm_opt_problem *p, const srm_o
             double img[2];
             if (!(t->fixed_ok >> k & 1u)) continue;
             if (!fixed_image(a, r->d.b[k], &p->uv[x], img)) {
-                t->fixed_ok &= (uint8_t)~(1u << k);
+                t->fixed_ok &= (uint8_t) ~(1u << k);
                 continue;
             }
             t->fixed_sum[k][0] += aw * img[0];
@@ -268,7 +268,8 @@ static const double *zeta_of(srm_edge_region *r, const double *y, uint32_t i, un
     uint8_t *flag = &r->in_chart[4 * (size_t)i + k];
     double *z = r->zeta + 8 * (size_t)i + 2 * k;
     if (*flag == 1) {
-        srm_diamond_zeta(&r->d, k, y + 2 * (size_t)i, z, (double(*)[2])(r->jac + 16 * (size_t)i + 4 * k));
+        srm_diamond_zeta(&r->d, k, y + 2 * (size_t)i, z,
+                         (double(*)[2])(r->jac + 16 * (size_t)i + 4 * k));
         *flag = 2;
     }
     return z;

@@ -17,7 +17,8 @@
 #include <string.h>
 
 /* Members: vertices of u⁻¹(Λ'_b), found in the buckets of b's fan; local ids in ws->local. */
-static uint32_t collect(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws, uint32_t *vertex)
+static uint32_t collect(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws,
+                        uint32_t *vertex)
 {
     const srm_atlas *a = p->atlas;
     uint32_t n = 0;
@@ -46,13 +47,13 @@ static uint32_t bucket_capacity(const srm_opt_problem *p, uint32_t b)
 }
 
 typedef struct vsystem {
-    uint32_t n;      /* free vertices */
+    uint32_t n;       /* free vertices */
     uint32_t *vertex; /* member vertices, then var[] maps members to unknowns */
     uint32_t *var;
     uint32_t *free_vertex;
-    int *rp, *ci;    /* CSR of I − A_ff = CSC of its transpose */
+    int *rp, *ci; /* CSR of I − A_ff = CSC of its transpose */
     double *val;
-    double *rhs;     /* 2 columns of n */
+    double *rhs; /* 2 columns of n */
 } vsystem;
 
 static void vsystem_free(vsystem *s)
@@ -87,7 +88,8 @@ static uint32_t mark_free(const srm_opt_problem *p, const srm_opt_workspace *ws,
 }
 
 /* Fills the rows; fixed neighbours go to the right-hand side. */
-static void fill_system(const srm_opt_problem *p, uint32_t b, const srm_opt_workspace *ws, vsystem *s)
+static void fill_system(const srm_opt_problem *p, uint32_t b, const srm_opt_workspace *ws,
+                        vsystem *s)
 {
     const srm_mvp *mvp = p->mvp;
     uint32_t n = s->n, k = 0;

@@ -121,7 +121,6 @@ srm_status srm_opt_apply_step(const srm_opt_problem *p, const uint32_t *vertex, 
 
 /* ---- colouring ---- */
 
-
 /* The diamond corners of base edge e. */
 static uint32_t edge_corners(const srm_atlas *a, uint32_t e, uint32_t c[4])
 {
@@ -176,7 +175,8 @@ static srm_status colour_edges(const srm_atlas *a, uint32_t *colour, uint32_t *n
         for (uint32_t i = 0; i < n; i++)
             if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 1;
         uint32_t col = 0;
-        while (used[col]) col++;
+        while (used[col])
+            col++;
         colour[e] = col;
         if (col + 1 > *ncolours) *ncolours = col + 1;
         for (uint32_t i = 0; i < n; i++)
@@ -222,7 +222,8 @@ static srm_status colour_vertices(const srm_atlas *a, uint32_t *colour, uint32_t
         for (uint32_t i = 0; i < n; i++)
             if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 1;
         uint32_t col = 0;
-        while (used[col]) col++;
+        while (used[col])
+            col++;
         colour[b] = col;
         if (col + 1 > *ncolours) *ncolours = col + 1;
         for (uint32_t i = 0; i < n; i++)
@@ -274,8 +275,8 @@ static srm_status schedule_build(const srm_atlas *a, bool edges, schedule *s)
     uint32_t n = edges ? a->topo->edge_count : a->vertex_count;
     uint32_t *colour = srm_alloc_array(n, sizeof *colour);
     if (!colour) return SRM_ERR_NOMEM;
-    srm_status st = edges ? colour_edges(a, colour, &s->ncolours)
-                          : colour_vertices(a, colour, &s->ncolours);
+    srm_status st =
+        edges ? colour_edges(a, colour, &s->ncolours) : colour_vertices(a, colour, &s->ncolours);
     if (st == SRM_OK) st = group_by_colour(colour, n, s->ncolours, &s->start, &s->item);
     srm_free(colour);
     if (st != SRM_OK) schedule_free(s);
@@ -284,7 +285,7 @@ static srm_status schedule_build(const srm_atlas *a, bool edges, schedule *s)
 
 typedef struct run_state {
     srm_opt_problem *p;
-    srm_opt_workspace *ws; /* one per thread */
+    srm_opt_workspace *ws;  /* one per thread */
     srm_region_result *res; /* one per item of a colour */
     int threads;
 } run_state;
@@ -354,8 +355,8 @@ static srm_status optimize_passes(srm_opt_problem *p, uint32_t passes, int threa
     uint32_t nitems = a->topo->edge_count > a->vertex_count ? a->topo->edge_count : a->vertex_count;
     run_state rs = {p, srm_calloc((size_t)threads, sizeof *rs.ws),
                     srm_alloc_array(nitems, sizeof *rs.res), threads};
-    srm_status st = rs.ws && rs.res ? SRM_OK
-                                    : srm_fail(err, SRM_ERR_NOMEM, "out of memory for the optimizer");
+    srm_status st =
+        rs.ws && rs.res ? SRM_OK : srm_fail(err, SRM_ERR_NOMEM, "out of memory for the optimizer");
     for (int t = 0; t < threads && st == SRM_OK; t++)
         st = srm_opt_workspace_init(&rs.ws[t], p->mesh_topo->vertex_count, err);
     for (uint32_t pass = 0; pass < passes && st == SRM_OK; pass++) {
@@ -373,9 +374,9 @@ static srm_status optimize_passes(srm_opt_problem *p, uint32_t passes, int threa
     return st;
 }
 
-srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp,
-                              const srm_atlas *atlas, srm_uv *uv, uint32_t passes, int threads,
-                              srm_optimize_stats *stats, srm_error *err)
+srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp, const srm_atlas *atlas,
+                              srm_uv *uv, uint32_t passes, int threads, srm_optimize_stats *stats,
+                              srm_error *err)
 {
     srm_optimize_stats local;
     if (!stats) stats = &local;
