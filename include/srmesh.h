@@ -163,7 +163,7 @@ typedef enum srm_orientation {
     SRM_ORIENTATION_OPEN = 0, /* the mesh has boundary or non-manifold edges: not decided */
     SRM_ORIENTATION_OUT,      /* closed, consistently oriented, positive signed volume */
     SRM_ORIENTATION_IN,       /* closed, consistently oriented, negative signed volume */
-    SRM_ORIENTATION_UNKNOWN   /* closed but inconsistently oriented, or zero volume */
+    SRM_ORIENTATION_UNKNOWN   /* closed but inconsistently oriented, or zero (or overflowing) volume */
 } srm_orientation;
 /* "open", "out", "in", "unknown". */
 const char *srm_orientation_str(srm_orientation orientation);
@@ -629,6 +629,7 @@ typedef struct srm_remesh_stats {
     struct {
         double energy_initial, energy_final;
         uint32_t flipped_triangles, degenerate_triangles, uncovered_samples, rejected_regions;
+        uint32_t untangled_regions; /* local re-solves that removed chart flips */
     } param;
     srm_chart_stats chart;
     struct {

@@ -11,12 +11,16 @@
 #include "sample/refine.h"
 #include "sample/resample.h"
 
+#include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
 /* At most one base vertex per this many (used) input vertices; see stage_chartify. */
 #define SRM_VERTICES_PER_BASE_VERTEX 16
+/* Supported sizes of the input (bounding-box diagonal), far from double overflow/underflow. */
+#define SRM_REMESH_MIN_SIZE 1e-100
+#define SRM_REMESH_MAX_SIZE 1e100
 
 void srm_options_default(srm_options *opt)
 {
@@ -44,8 +48,11 @@ void srm_result_free(srm_result *r)
 
 /* Everything the stages hand to each other. */
 typedef struct pipeline {
-    const srm_mesh *in;
+    const srm_mesh *in;       /* the caller's mesh, then `work` once it exists */
     const srm_options *opt;
+    srm_mesh work;            /* the input moved and scaled to a diagonal in [0.5, 1) (own positions,
+                               * the caller's triangles): results do not depend on units */
+    double centre[3], scale;  /* input = centre + scale * work */
     srm_topo topo;            /* input half-edges */
     double *shape;            /* positions for chartification and MVP weights (exaggerated) */
     srm_tiling tiling;
@@ -68,7 +75,37 @@ static void pipeline_free(pipeline *p)
     srm_base_free(&p->base);
     srm_tiling_free(&p->tiling);
     if (p->shape != p->in->positions) srm_free(p->shape);
+    srm_free(p->work.positions);
     srm_topo_free(&p->topo);
+}
+
+/* The stages' tolerances are relative to a unit-sized mesh: the input is centred on its
+ * bounding box and divided by the power of two 2^e with diagonal = m 2^e, m in [0.5, 1), so that
+ * the same shape in millimetres or metres gives the same result (bit for bit for a power-of-two
+ * change of units) and only the final positions are mapped back. */
+static srm_status normalize_input(pipeline *p, const srm_mesh_report *rep, srm_error *err)
+{
+    const srm_mesh *in = p->in;
+    int e;
+    frexp(rep->bbox_diagonal, &e);
+    p->scale = ldexp(1.0, e);
+    for (int k = 0; k < 3; k++) p->centre[k] = 0.5 * (rep->bbox_min[k] + rep->bbox_max[k]);
+    memset(&p->work, 0, sizeof p->work);
+    p->work.positions = srm_alloc_array(in->vertex_count, 3 * sizeof(double));
+    if (!p->work.positions) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the normalized input");
+    for (size_t i = 0; i < 3 * in->vertex_count; i++)
+        p->work.positions[i] = (in->positions[i] - p->centre[i % 3]) / p->scale;
+    p->work.vertex_count = in->vertex_count;
+    p->work.face_count = in->face_count;
+    p->work.triangles = in->triangles;
+    p->in = &p->work;
+    return SRM_OK;
+}
+
+static void denormalize(const pipeline *p, srm_mesh *m)
+{
+    for (size_t i = 0; i < 3 * m->vertex_count; i++)
+        m->positions[i] = p->centre[i % 3] + p->scale * m->positions[i];
 }
 
 static void progress(const pipeline *p, const char *stage, double fraction)
@@ -96,6 +133,13 @@ static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_o
         return srm_fail(err, SRM_ERR_INVALID, "cannot remesh: vertex %u has a non-finite coordinate (NaN/Inf)",
                         rep->example_nonfinite_vertex);
     if (rep->face_count == 0) return srm_fail(err, SRM_ERR_TOPOLOGY, "cannot remesh: the mesh has no faces");
+    if (rep->bbox_diagonal == 0)
+        return srm_fail(err, SRM_ERR_TOPOLOGY, "cannot remesh: the mesh has no area (all its vertices are at one point)");
+    /* areas and energies are products of coordinates: keep them far from overflow/underflow */
+    if (!(rep->bbox_diagonal >= SRM_REMESH_MIN_SIZE && rep->bbox_diagonal <= SRM_REMESH_MAX_SIZE))
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "cannot remesh: the bounding-box diagonal %g is outside [%g, %g]; rescale the mesh",
+                        rep->bbox_diagonal, SRM_REMESH_MIN_SIZE, SRM_REMESH_MAX_SIZE);
     const size_t need = 3 * (size_t)(chart->min_tile_vertices ? chart->min_tile_vertices : 1);
     for (size_t c = 0; c < rep->component_count; c++) {
         const srm_component_report *k = &rep->components[c];
@@ -103,12 +147,17 @@ static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_o
         char what[64];
         if (rep->component_count > 1) snprintf(what, sizeof what, "connected component %zu", c);
         else snprintf(what, sizeof what, "the mesh");
+        /* a triangle soup (every face with its own corners) looks like many tiny components */
+        char soup[160] = "";
+        if (rep->coincident_vertex_count)
+            snprintf(soup, sizeof soup, "; %zu vertices repeat the exact position of another, so faces meant "
+                     "to share them may be disconnected: weld them first (srmesh remesh --weld)", rep->coincident_vertex_count);
         return srm_fail(err, SRM_ERR_TOPOLOGY,
                         "cannot remesh: %s has only %zu vertices (%zu faces), too coarse for a base mesh "
                         "(at least 3 tiles of %u vertices, so %zu vertices, per connected component); "
-                        "subdivide the input%s",
+                        "subdivide the input%s%s",
                         what, k->vertex_count, k->face_count, chart->min_tile_vertices, need,
-                        rep->component_count > 1 ? " or remove that component" : "");
+                        rep->component_count > 1 ? " or remove that component" : "", soup);
     }
     return SRM_OK;
 }
@@ -134,6 +183,7 @@ static srm_status stage_input(pipeline *p, srm_error *err)
                       "triangle mesh (srmesh info lists its defects): %s", sub.message);
     else
         st = check_remeshable(&rep, &p->opt->chart, err);
+    if (st == SRM_OK) st = normalize_input(p, &rep, err);
     srm_mesh_report_free(&rep);
     if (st != SRM_OK) return st;
     if (p->opt->aniso == 0.0) {
@@ -199,6 +249,10 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     s->param.energy_initial = os.energy_initial;
     s->param.energy_final = os.energy_final;
     s->param.rejected_regions = os.rejected_regions;
+    srm_untangle_stats us;
+    st = srm_param_untangle(&p->topo, &p->mvp, &p->atlas, p->uv, &us, err);
+    if (st != SRM_OK) return st;
+    s->param.untangled_regions = us.repaired_regions;
     srm_flip_count flips;
     srm_param_count_flips(&p->topo, &p->atlas, p->uv, NULL, &flips, NULL, NULL);
     s->param.flipped_triangles = (uint32_t)flips.flipped;
@@ -259,6 +313,8 @@ static srm_status finish(pipeline *p, srm_error *err)
     r->tile_of_vertex = srm_alloc_array(p->in->vertex_count, sizeof *r->tile_of_vertex);
     if (st != SRM_OK || !r->tile_of_vertex) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the result");
     memcpy(r->tile_of_vertex, p->tiling.label, p->in->vertex_count * sizeof *r->tile_of_vertex);
+    denormalize(p, &r->mesh);
+    denormalize(p, &r->base);
     return count_irregular(&r->mesh, &r->stats.output.irregular_vertices, err);
 }
 

@@ -545,4 +545,25 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp,
 
 /* SRM_PARAM_SECTION_OPTIMIZE */
 
+/* ------------------------------------------------------------------------------------------ */
+/* Untangling (untangle.c)                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+#define SRM_UNTANGLE_MAX_RINGS 4 /* largest neighbourhood re-solved around a flipped triangle */
+#define SRM_UNTANGLE_SWEEPS 4    /* passes over the mesh while some repair succeeds */
+
+typedef struct srm_untangle_stats {
+    uint32_t flips_before;     /* (triangle, chart) pairs with area <= 0 (srm_count_chart_flips) */
+    uint32_t flips_after;
+    uint32_t repaired_regions; /* local re-solves kept */
+    uint32_t sweeps;
+} srm_untangle_stats;
+
+/* Repairs flipped chart triangles by local mean-value re-solves (see untangle.c); a repair is
+ * kept only when it lowers the flips around it. Fails only with SRM_ERR_NOMEM (uv stays a
+ * valid parameterization). */
+srm_status srm_param_untangle(const srm_topo *mesh_topo, const srm_mvp *mvp,
+                              const srm_atlas *atlas, srm_uv *uv, srm_untangle_stats *stats,
+                              srm_error *err);
+
 #endif

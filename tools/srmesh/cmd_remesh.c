@@ -13,7 +13,7 @@ static const char *const CMD = "remesh";
 
 typedef struct remesh_args {
     const char *input, *output, *save_base, *save_tiles, *stats;
-    bool all_levels, quiet, json;
+    bool all_levels, quiet, json, weld;
     srm_options opt;
 } remesh_args;
 
@@ -40,6 +40,8 @@ static void usage(FILE *f)
             "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
             "  --seed S               random seed of the chartification (default %llu)\n"
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
+            "  --weld                 first merge vertices with exactly equal positions (triangle\n"
+            "                         soups, exports with split seams)\n"
             "  --all-levels           also write level l as OUT-NAME.l.EXT for l = 0..L\n"
             "  --save-base FILE       write the base mesh (vertices at the tile seeds)\n"
             "  --save-tiles FILE.ply  write the input with one colour per tile\n"
@@ -118,6 +120,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         return 0;
     }
     if (!strcmp(name, "--all-levels")) a->all_levels = true;
+    else if (!strcmp(name, "--weld")) a->weld = true;
     else if (!strcmp(name, "--json")) a->json = true;
     else if (!strcmp(name, "--quiet") || !strcmp(name, "-q")) a->quiet = true;
     else return cli_usage_error(CMD, "unknown option '%s'", name);
@@ -203,9 +206,9 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
     fprintf(f, ", \"energy_final\": ");
     json_real(f, s->param.energy_final);
     fprintf(f, ", \"flipped_triangles\": %u, \"degenerate_triangles\": %u, \"uncovered_samples\": %u, "
-               "\"rejected_regions\": %u},\n",
+               "\"rejected_regions\": %u, \"untangled_regions\": %u},\n",
             s->param.flipped_triangles, s->param.degenerate_triangles, s->param.uncovered_samples,
-            s->param.rejected_regions);
+            s->param.rejected_regions, s->param.untangled_regions);
     fprintf(f, "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
                "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f},\n",
             read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
@@ -300,8 +303,21 @@ static int load_input(const remesh_args *a, srm_mesh *mesh)
         return EXIT_FAILURE_INPUT;
     }
     srm_clean_report cr;
+    srm_clean_options co;
+    srm_clean_options_default(&co);
+    co.weld_coincident_vertices = a->weld;
+    if (a->weld) {
+        st = srm_mesh_clean(mesh, &co, &cr, &err); /* welding first can make faces repeat a vertex */
+        if (st != SRM_OK) {
+            cli_report(CMD, st, &err);
+            srm_mesh_free(mesh);
+            return EXIT_FAILURE_INPUT;
+        }
+        if (!a->quiet && cr.welded_vertices)
+            cli_error(CMD, "%s: welded %zu vertices into others at the same position", a->input, cr.welded_vertices);
+    }
     size_t repeated = drop_repeated_index_faces(mesh);
-    st = srm_mesh_clean(mesh, NULL, &cr, &err);
+    st = srm_mesh_clean(mesh, &co, &cr, &err);
     if (st != SRM_OK) {
         cli_report(CMD, st, &err);
         srm_mesh_free(mesh);

@@ -1,0 +1,237 @@
+/* Untangling: removes the chart flips the initialization left and the optimizer could not
+ * remove (it only refuses new flips). A flipped triangle of chart b is repaired by re-solving
+ * the mean-value system ρ(v) = Σ a_{vv'} ρ(v') in the plane of R_b for the vertices within k
+ * rings of it (k = 1, 2, … SRM_UNTANGLE_MAX_RINGS), the ring beyond held fixed: with positive
+ * weights such a local Tutte-like solve is fold-free wherever its fixed boundary is convex, and
+ * in practice it straightens the fold. A repair is kept only when it lowers the number of
+ * flipped (triangle, chart) pairs around it; J may rise a little, which is the price of a
+ * bijective parameterization (paper §4.2: "a proper parameterization should also be
+ * bijective"). Regions are processed one after the other in triangle order: deterministic. */
+#include "param.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct untangle_work {
+    uint32_t *mark;     /* V: region stamp */
+    uint32_t *region;   /* region vertices */
+    uint32_t count, capacity;
+    uint32_t *faces;    /* faces touching the region */
+    uint32_t face_count, face_capacity;
+    srm_uv *saved;      /* old parameters of the region vertices */
+    double *rho;        /* 2 per region vertex */
+    uint8_t *is_free;
+    uint32_t saved_capacity, rho_capacity, free_capacity;
+    uint32_t *local;    /* V: region-local index (valid where mark == stamp) */
+    uint32_t stamp;
+} untangle_work;
+
+static bool grow(void **p, uint32_t *cap, uint32_t need, size_t size)
+{
+    if (need <= *cap) return true;
+    uint32_t c = *cap ? *cap : 64;
+    while (c < need) c *= 2;
+    void *q = srm_realloc_array(*p, c, size);
+    if (!q) return false;
+    *p = q;
+    *cap = c;
+    return true;
+}
+
+static bool add_vertex(untangle_work *w, uint32_t v)
+{
+    if (w->mark[v] == w->stamp) return true;
+    if (!grow((void **)&w->region, &w->capacity, w->count + 1, sizeof *w->region)) return false;
+    w->mark[v] = w->stamp;
+    w->region[w->count++] = v;
+    return true;
+}
+
+/* The vertices within `rings` rings of face f that lie in Ω_b. */
+static bool collect_region(untangle_work *w, const srm_topo *mt, const srm_atlas *a,
+                           const srm_uv *uv, uint32_t f, uint32_t b, uint32_t rings)
+{
+    w->stamp++;
+    w->count = 0;
+    for (int k = 0; k < 3; k++)
+        if (!add_vertex(w, mt->tri[3 * (size_t)f + k])) return false;
+    uint32_t begin = 0;
+    for (uint32_t r = 0; r < rings; r++) {
+        uint32_t end = w->count;
+        for (uint32_t i = begin; i < end; i++) {
+            uint32_t v = w->region[i], h0 = mt->out[v];
+            for (uint32_t h = h0; h != SRM_NONE;) {
+                uint32_t n = srm_he_dst(mt, h), m = srm_he_src(mt, srm_he_prev(h));
+                if (srm_uv_in_chart(a->tri, &uv[n], b) && !add_vertex(w, n)) return false;
+                if (srm_uv_in_chart(a->tri, &uv[m], b) && !add_vertex(w, m)) return false;
+                h = srm_topo_ccw(mt, h);
+                if (h == h0) break;
+            }
+        }
+        begin = end;
+    }
+    return true;
+}
+
+/* The faces touching the region (each once). */
+static bool collect_faces(untangle_work *w, const srm_topo *mt)
+{
+    w->face_count = 0;
+    for (uint32_t i = 0; i < w->count; i++) {
+        uint32_t h0 = mt->out[w->region[i]];
+        for (uint32_t h = h0; h != SRM_NONE;) {
+            uint32_t f = h / 3;
+            bool seen = false;
+            for (uint32_t j = 0; j < w->face_count && !seen; j++) seen = w->faces[j] == f;
+            if (!seen) {
+                if (!grow((void **)&w->faces, &w->face_capacity, w->face_count + 1, sizeof *w->faces))
+                    return false;
+                w->faces[w->face_count++] = f;
+            }
+            h = srm_topo_ccw(mt, h);
+            if (h == h0) break;
+        }
+    }
+    return true;
+}
+
+/* Flipped (triangle, chart) pairs among the given faces, over the charts holding them. */
+static uint32_t count_flips(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv,
+                            const uint32_t *faces, uint32_t n)
+{
+    uint32_t flips = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const uint32_t *t = mt->tri + 3 * (size_t)faces[i];
+        const srm_uv *q = &uv[t[0]];
+        if (q->face == SRM_NONE) continue;
+        for (unsigned k = 0; k < 3; k++) {
+            double area;
+            if (q->bary[k] > 0.0 &&
+                srm_chart_triangle_area(a, a->tri[3 * (size_t)q->face + k], uv, t, &area) && area <= 0.0)
+                flips++;
+        }
+    }
+    return flips;
+}
+
+/* Free: an MVP row whose whole ring is in the region (so every neighbour has a ρ). */
+static void mark_free(untangle_work *w, const srm_mvp *mvp)
+{
+    for (uint32_t i = 0; i < w->count; i++) {
+        uint32_t v = w->region[i];
+        bool ok = mvp->start[v + 1] > mvp->start[v];
+        for (uint32_t j = mvp->start[v]; ok && j < mvp->start[v + 1]; j++)
+            ok = w->mark[mvp->nbr[j]] == w->stamp;
+        w->is_free[i] = ok;
+    }
+}
+
+/* Gauss–Seidel on the mean-value system: the rows sum to 1 with positive weights and the
+ * region has fixed vertices, so it converges; the regions are a few dozen vertices. */
+static void solve(untangle_work *w, const srm_mvp *mvp)
+{
+    for (int it = 0; it < 500; it++) {
+        double change = 0.0;
+        for (uint32_t i = 0; i < w->count; i++) {
+            if (!w->is_free[i]) continue;
+            uint32_t v = w->region[i];
+            double x = 0.0, y = 0.0;
+            for (uint32_t j = mvp->start[v]; j < mvp->start[v + 1]; j++) {
+                uint32_t l = w->local[mvp->nbr[j]];
+                x += mvp->weight[j] * w->rho[2 * l];
+                y += mvp->weight[j] * w->rho[2 * l + 1];
+            }
+            change = fmax(change, fabs(x - w->rho[2 * i]) + fabs(y - w->rho[2 * i + 1]));
+            w->rho[2 * i] = x;
+            w->rho[2 * i + 1] = y;
+        }
+        if (change < 1e-14) break;
+    }
+}
+
+/* Tries to repair the flip of face f in chart b with `rings` rings; true when kept. */
+static bool repair(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp, const srm_atlas *a,
+                   srm_uv *uv, uint32_t f, uint32_t b, uint32_t rings, bool *nomem)
+{
+    if (!collect_region(w, mt, a, uv, f, b, rings) || !collect_faces(w, mt) ||
+        !grow((void **)&w->saved, &w->saved_capacity, w->count, sizeof *w->saved) ||
+        !grow((void **)&w->rho, &w->rho_capacity, 2 * w->count, sizeof *w->rho) ||
+        !grow((void **)&w->is_free, &w->free_capacity, w->count, 1)) {
+        *nomem = true;
+        return false;
+    }
+    mark_free(w, mvp);
+    uint32_t nfree = 0;
+    for (uint32_t i = 0; i < w->count; i++) {
+        w->local[w->region[i]] = i;
+        w->saved[i] = uv[w->region[i]];
+        srm_chart_map(a, b, &uv[w->region[i]], w->rho + 2 * i);
+        nfree += w->is_free[i];
+    }
+    if (!nfree) return false;
+    uint32_t before = count_flips(mt, a, uv, w->faces, w->face_count);
+    solve(w, mvp);
+    bool inside = true;
+    for (uint32_t i = 0; i < w->count && inside; i++) {
+        if (!w->is_free[i]) continue;
+        srm_uv s;
+        inside = srm_chart_unmap(a, b, w->rho + 2 * i, &s) == SRM_CHART_INSIDE;
+        srm_uv_normalize(&s);
+        uv[w->region[i]] = s;
+    }
+    if (inside && count_flips(mt, a, uv, w->faces, w->face_count) < before) return true;
+    for (uint32_t i = 0; i < w->count; i++) uv[w->region[i]] = w->saved[i];
+    return false;
+}
+
+/* The first chart in which face f is flipped, or SRM_NONE. */
+static uint32_t flipped_chart(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f)
+{
+    const uint32_t *t = mt->tri + 3 * (size_t)f;
+    const srm_uv *q = &uv[t[0]];
+    if (q->face == SRM_NONE) return SRM_NONE;
+    for (unsigned k = 0; k < 3; k++) {
+        double area;
+        uint32_t b = a->tri[3 * (size_t)q->face + k];
+        if (q->bary[k] > 0.0 && srm_chart_triangle_area(a, b, uv, t, &area) && area <= 0.0) return b;
+    }
+    return SRM_NONE;
+}
+
+srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_atlas *a,
+                              srm_uv *uv, srm_untangle_stats *stats, srm_error *err)
+{
+    srm_untangle_stats local_stats;
+    srm_untangle_stats *st = stats ? stats : &local_stats;
+    memset(st, 0, sizeof *st);
+    st->flips_before = srm_count_chart_flips(mt, a, uv);
+    untangle_work w;
+    memset(&w, 0, sizeof w);
+    w.mark = srm_calloc(mt->vertex_count, sizeof *w.mark);
+    w.local = srm_alloc_array(mt->vertex_count, sizeof *w.local);
+    bool nomem = !w.mark || !w.local;
+    for (uint32_t sweep = 0; !nomem && sweep < SRM_UNTANGLE_SWEEPS; sweep++) {
+        uint32_t repaired = 0;
+        for (uint32_t f = 0; f < mt->face_count && !nomem; f++) {
+            uint32_t b = flipped_chart(mt, a, uv, f);
+            if (b == SRM_NONE) continue;
+            for (uint32_t r = 1; r <= SRM_UNTANGLE_MAX_RINGS && !nomem; r++)
+                if (repair(&w, mt, mvp, a, uv, f, b, r, &nomem)) {
+                    repaired++;
+                    break;
+                }
+        }
+        st->repaired_regions += repaired;
+        st->sweeps = sweep + 1;
+        if (!repaired) break;
+    }
+    srm_free(w.mark);
+    srm_free(w.local);
+    srm_free(w.region);
+    srm_free(w.faces);
+    srm_free(w.saved);
+    srm_free(w.rho);
+    srm_free(w.is_free);
+    st->flips_after = srm_count_chart_flips(mt, a, uv);
+    return nomem ? srm_fail(err, SRM_ERR_NOMEM, "out of memory untangling the parameterization") : SRM_OK;
+}
