@@ -2,9 +2,12 @@
  * seed, srm_remesh gives bit-identical results — output positions and faces, the base mesh, the
  * tile labels, the level offsets and every statistic but the timings — across repeated runs and
  * across one and two worker threads. A different seed must change the chartification (else the
- * comparison could not tell anything). */
+ * comparison could not tell anything). Units do not matter: the same mesh scaled by a power of
+ * two gives exactly the scaled result, and in other units (x 1e-3, x 1e3) a result on the same
+ * surface. */
 #include "testutil.h"
 
+#include <math.h>
 #include <stdbool.h>
 
 static srm_result *run(const srm_mesh *in, uint32_t base, uint64_t seed, int threads)
@@ -84,11 +87,60 @@ static void test_torus(void **state)
     check_model("@torus:1,0.4,48,24", 20);
 }
 
+static void scale_mesh(srm_mesh *m, double s)
+{
+    for (size_t i = 0; i < 3 * m->vertex_count; i++) m->positions[i] *= s;
+}
+
+static void test_power_of_two_units(void **state)
+{
+    (void)state;
+    srm_mesh in, big;
+    SRM_ASSERT_OK(srm_procedural("@bumpy:3", &in, NULL));
+    SRM_ASSERT_OK(srm_mesh_copy(&big, &in));
+    scale_mesh(&big, 1024.0);
+    srm_result *a = run(&in, 20, 3, 2), *b = run(&big, 20, 3, 2);
+    scale_mesh(&a->mesh, 1024.0);
+    scale_mesh(&a->base, 1024.0);
+    assert_true(same_mesh(&a->mesh, &b->mesh));
+    assert_true(same_mesh(&a->base, &b->base));
+    assert_memory_equal(a->tile_of_vertex, b->tile_of_vertex, in.vertex_count * sizeof(uint32_t));
+    srm_result_free(a);
+    srm_result_free(b);
+    srm_mesh_free(&in);
+    srm_mesh_free(&big);
+}
+
+/* Every output vertex of a sphere of radius s lies on it (level 2 of @icosphere:3: the input's
+ * flat faces sag by ~1.2e-2 s at most, the samples are on them) */
+static void test_other_units(void **state)
+{
+    (void)state;
+    const double scales[] = {1e-3, 1e3, 1e-60, 1e60};
+    for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++) {
+        srm_mesh in;
+        SRM_ASSERT_OK(srm_procedural("@icosphere:3", &in, NULL));
+        scale_mesh(&in, scales[k]);
+        srm_result *r = run(&in, 20, 1, 2);
+        for (size_t v = 0; v < r->mesh.vertex_count; v++) {
+            const double *p = r->mesh.positions + 3 * v;
+            double x = p[0] / scales[k], y = p[1] / scales[k], z = p[2] / scales[k];
+            double radius = sqrt(x * x + y * y + z * z);
+            if (!(radius > 1 - 2e-2 && radius <= 1 + 1e-9))
+                fail_msg("scale %g: output vertex %zu at radius %.17g of the unit sphere", scales[k], v, radius);
+        }
+        srm_result_free(r);
+        srm_mesh_free(&in);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bumpy),
         cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_power_of_two_units),
+        cmocka_unit_test(test_other_units),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

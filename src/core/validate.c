@@ -570,7 +570,7 @@ static srm_status summarize(analysis *a)
     r->genus = r->genus_defined ? r->components[0].genus : -1;
     if (!r->closed || r->non_manifold_edge_count)
         r->orientation = SRM_ORIENTATION_OPEN;
-    else if (!r->oriented || volume == 0)
+    else if (!r->oriented || volume == 0 || !isfinite(volume)) /* overflow says nothing */
         r->orientation = SRM_ORIENTATION_UNKNOWN;
     else
         r->orientation = volume > 0 ? SRM_ORIENTATION_OUT : SRM_ORIENTATION_IN;

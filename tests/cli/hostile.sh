@@ -184,6 +184,22 @@ w("sphere_quads.obj", "".join("v %.17g %.17g %.17g\n" % v for v in QV) + "".join
 w("sphere_quads.off", "OFF\n%d %d 0\n" % (len(QV), len(QF)) + "".join("%.17g %.17g %.17g\n" % v for v in QV) + "".join("4 " + " ".join(map(str, q)) + "\n" for q in QF))
 # a sphere with a tetrahedron floating beside it: a component too small to remesh
 w("small_component.obj", obj(V + [(x + 3, y, z) for x, y, z in TV], F + [tuple(i + len(V) for i in f) for f in TF]))
+# the same sphere in extreme units: 1e30 and 1e-30 remesh, 1e200 overflows (areas, diagonal)
+for s in (1e30, 1e-30, 1e200):
+    w("scaled_%g.obj" % s, obj([tuple(c * s for c in v) for v in V], F))
+# a triangle soup: every face with its own three corners (an unwelded export)
+w("soup.obj", obj([V[i] for f in F for i in f], [(3 * k, 3 * k + 1, 3 * k + 2) for k in range(len(F))]))
+# a Moebius strip: manifold edges, but not orientable
+n = 40; MV = []; MF = []
+for i in range(n):
+    t = 2 * math.pi * i / n
+    for s in (-0.3, 0.3):
+        MV.append(((1 + s * math.cos(t / 2)) * math.cos(t), (1 + s * math.cos(t / 2)) * math.sin(t), s * math.sin(t / 2)))
+for i in range(n):
+    a, b, c, e = 2 * i, 2 * i + 1, (2 * i + 2) % (2 * n), (2 * i + 3) % (2 * n)
+    if i == n - 1: c, e = 1, 0
+    MF += [(a, c, b), (b, c, e)]
+w("moebius.obj", obj(MV, MF))
 # every vertex at the same point: no area at all
 w("zero_area.off", off([(1, 2, 3)] * len(V), F))
 PY
@@ -329,7 +345,8 @@ done
 for f in nonmanifold_edge.off pinched.off pinched_spheres.obj inconsistent.obj tiny_tunnel.obj \
     tetra.off single.obj single.stl no_faces.obj zero_area.off small_component.obj cube_quads.obj \
     index_relative.obj degenerate_repeated.obj degenerate_sliver.obj duplicate.obj unreferenced.obj \
-    two_components.obj inward.obj sphere_quads.obj; do
+    two_components.obj inward.obj sphere_quads.obj scaled_1e+30.obj scaled_1e-30.obj \
+    scaled_1e+200.obj soup.obj moebius.obj; do
     info_ok "$f"
 done
 run info "$corpus/nonmanifold_edge.off" --json
@@ -351,6 +368,17 @@ remesh_error index_relative.obj "too coarse"
 remesh_error small_component.obj "component 1 has only 4 vertices"
 remesh_error no_faces.obj "no faces"
 remesh_error zero_area.off "no area"
+remesh_error moebius.obj "inconsistent orientation"
+# a triangle soup is 320 components of one face; the message points at welding, --weld does it
+remesh_error soup.obj "weld them first"
+remesh_ok soup.obj "welded 798 vertices" 1 0 --base 8 --weld
+# units: the remesher works on the mesh scaled to unit size; 1e200 overflows and is refused
+run info "$corpus/scaled_1e+200.obj" --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["orientation"] == "unknown", d["orientation"]' \
+    "$tmp/stdout" || fail "info: an overflowing volume must not decide the orientation"
+remesh_error scaled_1e+200.obj "rescale the mesh"
+remesh_ok scaled_1e+30.obj - 1 0 --base 8
+remesh_ok scaled_1e-30.obj - 1 0 --base 8
 
 # ---- cleaned with a warning, then remeshed ------------------------------------------------
 remesh_ok degenerate_repeated.obj "dropped 1 faces that repeat a vertex" 1 0 --base 8
