@@ -647,7 +647,12 @@ typedef struct srm_result {
 } srm_result;
 
 /* Remeshes a manifold, consistently oriented mesh (clean it first with srm_mesh_clean).
- * On success *out owns the result (free with srm_result_free). */
+ * On success *out owns the result (free with srm_result_free). The stages run on the mesh
+ * centred and scaled to a bounding-box diagonal in [0.5, 1) (by a power of two), so results do
+ * not depend on units; the energies in stats are those of that scaled mesh. Refused with a
+ * message: non-finite positions, no faces, a diagonal outside [1e-100, 1e100], a component of
+ * fewer than 3 * chart.min_tile_vertices vertices. chart.base_vertices is lowered to one per 16
+ * used vertices when it is larger (stats.chart.initial_seeds tells). */
 srm_status srm_remesh(const srm_mesh *in, const srm_options *opt, srm_result **out,
                       srm_error *err);
 /* Level l <= L of a result as a mesh of its own (the first V_l vertices, faces merged 4:1). */
