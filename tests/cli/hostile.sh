@@ -365,7 +365,7 @@ remesh_error single.obj "only 3 vertices"
 remesh_error single.stl "only 3 vertices"
 remesh_error cube_quads.obj "too coarse"
 remesh_error index_relative.obj "too coarse"
-remesh_error small_component.obj "component 1 has only 4 vertices"
+remesh_error small_component.obj "component 1 has only 4 vertices.*--small-components"
 remesh_error no_faces.obj "no faces"
 remesh_error zero_area.off "no area"
 remesh_error moebius.obj "inconsistent orientation"
@@ -390,6 +390,36 @@ remesh_ok sphere_quads.obj - 1 0 --base 10
 remesh_ok sphere_quads.off - 1 0 --base 10
 # two components: one output, the base vertices distributed by area (each gets some)
 remesh_ok two_components.obj - 2 0 --base 16
+# small components set aside: dropped, or copied unchanged after the remeshed ones
+remesh_ok small_component.obj "1 of 2 connected components have fewer than 64 vertices.*left out" 1 0 \
+    --base 8 --small-components drop
+run remesh "$corpus/small_component.obj" -o "$out/k.obj" --base 8 --level 1 --small-components keep \
+    --all-levels --stats "$out/k.json"
+[ "$rc" -eq 0 ] || { fail "remesh --small-components keep: exit $rc"; show; }
+python3 - "$out" "$corpus/small_component.obj" <<'PY' || fail "remesh --small-components keep: wrong output"
+import json, os, sys
+d, src = sys.argv[1], sys.argv[2]
+s = json.load(open(os.path.join(d, "k.json")))
+assert s["small_components"] == {"mode": "keep", "min_vertices": 64, "components": 1, "vertices": 4, "faces": 4}, s
+def read(path):
+    lines = open(path).read().split("\n")
+    v = [tuple(float(x) for x in l.split()[1:4]) for l in lines if l.startswith("v ")]
+    f = [tuple(int(x.split("/")[0]) for x in l.split()[1:]) for l in lines if l.startswith("f ")]
+    return v, f
+tv, tf = read(src)
+for name in ("k.obj", "k.0.obj", "k.1.obj"):
+    v, f = read(os.path.join(d, name))
+    assert v[-4:] == tv[-4:], name                      # the tetrahedron, bit for bit, at the end
+    n = len(v) - 4
+    assert [tuple(i - n for i in t) for t in f[-4:]] == [tuple(i - len(tv) + 4 for i in t) for t in tf[-4:]], name
+    assert all(max(t) <= n for t in f[:-4]), name       # the remeshed part does not use them
+PY
+rm -rf "${out:?}"/*
+run remesh "$corpus/small_component.obj" -o "$out/x.ply" --small-components sometimes
+[ "$rc" -eq 2 ] || fail "--small-components with a bad mode: exit $rc, expected 2"
+run remesh "$corpus/tetra.off" -o "$out/x.ply" --small-components drop
+error_expected remesh tetra.off "fewer than 64 vertices: nothing to remesh"
+[ -z "$(ls -A "$out")" ] || fail "remesh with nothing to remesh wrote $(ls -A "$out")"
 # more base vertices than the mesh can hold: lowered to one per 16 vertices, with a warning
 remesh_ok unreferenced.obj "--base 100 is too many for 162 vertices; started from 10" 1 0 --base 100
 # fewer than the topology needs: the chart repairs add seeds (the stats count them)

@@ -2,6 +2,7 @@
  * finest level, optionally every level, the base mesh, the tiles and a statistics JSON. */
 #include "cli.h"
 
+#include "components.h"
 #include "core/atomic.h"
 
 #include <math.h>
@@ -11,9 +12,18 @@
 
 static const char *const CMD = "remesh";
 
+/* --small-components: components with fewer used vertices than this are "small" (a base mesh
+ * needs a few tiles per component, and the chartifier gets one base vertex per 16 vertices). */
+#define SMALL_COMPONENT_VERTICES 64
+enum { SMALL_ERROR = 0, SMALL_DROP, SMALL_KEEP };
+static const char *const SMALL_MODE_NAMES[] = {"error", "drop", "keep"};
+
 typedef struct remesh_args {
     const char *input, *output, *save_base, *save_tiles, *stats;
     bool all_levels, quiet, json, weld;
+    int small_mode;              /* SMALL_ERROR, SMALL_DROP, SMALL_KEEP */
+    srm_mesh small;              /* the components set aside (SMALL_KEEP writes them unchanged) */
+    cli_component_split split;
     srm_options opt;
 } remesh_args;
 
@@ -42,6 +52,9 @@ static void usage(FILE *f)
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
             "  --weld                 first merge vertices with exactly equal positions (triangle\n"
             "                         soups, exports with split seams)\n"
+            "  --small-components M   connected components of fewer than %d vertices: 'error'\n"
+            "                         (default: remeshed with the rest, refused if too coarse),\n"
+            "                         'drop' (left out), 'keep' (copied unchanged into every output)\n"
             "  --all-levels           also write level l as OUT-NAME.l.EXT for l = 0..L\n"
             "  --save-base FILE       write the base mesh (vertices at the tile seeds)\n"
             "  --save-tiles FILE.ply  write the input with one colour per tile\n"
@@ -51,7 +64,8 @@ static void usage(FILE *f)
             "  -h, --help             this help\n\n"
             "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
             d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1,
-            d.chart.normal_eps, d.passes, d.aniso, (unsigned long long)d.chart.seed, d.threads);
+            d.chart.normal_eps, d.passes, d.aniso, (unsigned long long)d.chart.seed, d.threads,
+            SMALL_COMPONENT_VERTICES);
 }
 
 /* Value of option argv[*i] (advancing *i); NULL and a usage error when it is missing. */
@@ -99,6 +113,15 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
         *path = v;
         return 0;
+    }
+    if (!strcmp(name, "--small-components")) {
+        if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
+        for (int m = 0; m < 3; m++)
+            if (!strcmp(v, SMALL_MODE_NAMES[m])) {
+                a->small_mode = m;
+                return 0;
+            }
+        return cli_usage_error(CMD, "--small-components: '%s' is not one of error, drop, keep", v);
     }
     for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
         if (!strcmp(name, reals[k].name)) {
@@ -213,6 +236,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
                "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f},\n",
             read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
             s->seconds.resample, write_s, total_s);
+    fprintf(f, "  \"small_components\": {\"mode\": \"%s\", \"min_vertices\": %d, \"components\": %zu, "
+               "\"vertices\": %zu, \"faces\": %zu},\n",
+            SMALL_MODE_NAMES[a->small_mode], SMALL_COMPONENT_VERTICES, a->split.small_components,
+            a->split.small_vertices, a->split.small_faces);
     fprintf(f, "  \"peak_rss_mb\": %.1f\n}\n", peak_rss_mb());
 }
 
@@ -227,18 +254,59 @@ static void level_path(const char *out, uint32_t level, char *buf, size_t size)
     snprintf(buf, size, "%.*s.%u%s", (int)(dot - out), out, level, dot);
 }
 
+/* Writes m, followed by the small components set aside when they are kept. */
+static srm_status write_output(const remesh_args *a, const char *path, const srm_mesh *m, srm_error *err)
+{
+    if (a->small_mode != SMALL_KEEP || a->small.face_count == 0) return srm_write_mesh(path, m, NULL, err);
+    srm_mesh joined;
+    srm_status st = cli_join_meshes(m, &a->small, &joined, err);
+    if (st == SRM_OK) st = srm_write_mesh(path, &joined, NULL, err);
+    srm_mesh_free(&joined);
+    return st;
+}
+
 static srm_status write_levels(const remesh_args *a, const srm_result *r, srm_error *err)
 {
-    srm_status st = srm_write_mesh(a->output, &r->mesh, NULL, err);
+    srm_status st = write_output(a, a->output, &r->mesh, err);
     for (uint32_t l = 0; st == SRM_OK && a->all_levels && l <= r->level; l++) {
         char path[4096];
         srm_mesh m;
         level_path(a->output, l, path, sizeof path);
         st = srm_result_level(r, l, &m);
-        if (st == SRM_OK) st = srm_write_mesh(path, &m, NULL, err);
+        if (st == SRM_OK) st = write_output(a, path, &m, err);
         srm_mesh_free(&m);
     }
     return st;
+}
+
+/* --small-components drop|keep: the mesh keeps its large components, the rest goes aside. */
+static int set_aside_small_components(remesh_args *a, srm_mesh *mesh)
+{
+    if (a->small_mode == SMALL_ERROR) return 0;
+    srm_mesh big;
+    srm_error err;
+    srm_error_clear(&err);
+    srm_status st = cli_split_components(mesh, SMALL_COMPONENT_VERTICES, &big, &a->small, &a->split, &err);
+    if (st != SRM_OK) {
+        cli_report(CMD, st, &err);
+        srm_mesh_free(mesh);
+        return EXIT_FAILURE_INPUT;
+    }
+    srm_mesh_free(mesh);
+    *mesh = big;
+    if (mesh->face_count == 0) {
+        cli_error(CMD, "%s: all %zu connected components have fewer than %d vertices: nothing to remesh",
+                  a->input, a->split.components, SMALL_COMPONENT_VERTICES);
+        srm_mesh_free(mesh);
+        srm_mesh_free(&a->small);
+        return EXIT_FAILURE_INPUT;
+    }
+    if (!a->quiet && a->split.small_components)
+        cli_error(CMD, "warning: %s: %zu of %zu connected components have fewer than %d vertices (%zu vertices, "
+                  "%zu faces in all); they are %s", a->input, a->split.small_components, a->split.components,
+                  SMALL_COMPONENT_VERTICES, a->split.small_vertices, a->split.small_faces,
+                  a->small_mode == SMALL_KEEP ? "copied unchanged into the output" : "left out of the output");
+    return 0;
 }
 
 /* Deterministic, well separated tile colours (golden-ratio hue walk). */
@@ -345,14 +413,18 @@ int cmd_remesh(int argc, char **argv)
     double t0 = srm_now();
     srm_mesh mesh;
     if ((r = load_input(&a, &mesh))) return r;
+    if ((r = set_aside_small_components(&a, &mesh))) return r;
     double read_s = srm_now() - t0;
     srm_result *res = NULL;
     srm_error err;
     srm_error_clear(&err);
     srm_status st = srm_remesh(&mesh, &a.opt, &res, &err);
     if (st != SRM_OK) {
-        cli_error(CMD, "%s: %s", a.input, err.message[0] ? err.message : srm_status_str(st));
+        cli_error(CMD, "%s: %s%s", a.input, err.message[0] ? err.message : srm_status_str(st),
+                  a.small_mode == SMALL_ERROR && strstr(err.message, "component")
+                      ? " (--small-components drop|keep sets small components aside)" : "");
         srm_mesh_free(&mesh);
+        srm_mesh_free(&a.small);
         return EXIT_FAILURE_INPUT;
     }
     double t1 = srm_now();
@@ -372,5 +444,6 @@ int cmd_remesh(int argc, char **argv)
     if (st != SRM_OK) cli_report(CMD, st, &err);
     srm_result_free(res);
     srm_mesh_free(&mesh);
+    srm_mesh_free(&a.small);
     return st == SRM_OK ? EXIT_OK : EXIT_FAILURE_INPUT;
 }
