@@ -229,6 +229,7 @@ srm_status srm_read_off(const char *data, size_t size, const char *name, srm_mes
     off_reader r;
     memset(&r, 0, sizeof r);
     srm_text_init(&r.t, data, size, name);
+    if (size >= 3 && !memcmp(data, "\xEF\xBB\xBF", 3)) r.t.p += 3; /* a UTF-8 byte-order mark */
     r.report = report;
     r.err = err;
     srm_status st = parse(&r);

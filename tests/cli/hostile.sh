@@ -200,6 +200,9 @@ for i in range(n):
     if i == n - 1: c, e = 1, 0
     MF += [(a, c, b), (b, c, e)]
 w("moebius.obj", obj(MV, MF))
+# a UTF-8 byte-order mark before the first statement (Windows editors)
+wb("bom.obj", b"\xef\xbb\xbf" + obj(V, F).encode())
+wb("bom.off", b"\xef\xbb\xbf" + off(V, F).encode())
 # every vertex at the same point: no area at all
 w("zero_area.off", off([(1, 2, 3)] * len(V), F))
 PY
@@ -388,6 +391,8 @@ remesh_ok unreferenced.obj "dropped 2 vertices no face uses" 1 0 --base 8
 remesh_ok inward.obj "faced inward" 1 0 --base 8
 remesh_ok sphere_quads.obj - 1 0 --base 10
 remesh_ok sphere_quads.off - 1 0 --base 10
+remesh_ok bom.obj - 1 0 --base 8
+remesh_ok bom.off - 1 0 --base 8
 # two components: one output, the base vertices distributed by area (each gets some)
 remesh_ok two_components.obj - 2 0 --base 16
 # small components set aside: dropped, or copied unchanged after the remeshed ones
