@@ -564,6 +564,8 @@ typedef struct srm_chart_stats {
     uint32_t iterations;                       /* flood/check/re-seed rounds run */
     uint32_t seeds_added[SRM_CHART_CONDITIONS];/* new seeds per condition */
     uint32_t lloyd_moves;                      /* seed moves by re-seeding, summed */
+    uint32_t small_tiles_removed;              /* tiles far below the median size whose seed was
+                                                * dropped after convergence (tiling.c) */
     int converged;              /* 1: labels stable and no seed added; 0: cap hit, the last
                                  * valid tiling was used (see reason) */
     char reason[256];           /* why the iteration stopped, one sentence */

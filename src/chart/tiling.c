@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *srm_chart_condition_name(srm_chart_condition c)
@@ -310,6 +311,94 @@ static srm_status finish(driver *d, const srm_chart_options *opt, bool converged
     return check_tile_sizes(d, opt, stats, err);
 }
 
+/* Whether the tiling flooded from seeds[0..count) passes every check; on success d->tiling holds
+ * it. The trial uses a fresh flood (not the incremental one) and leaves is_seed as it found it. */
+static srm_status trial_tiling(driver *d, const srm_chart_options *opt, const uint32_t *seeds,
+                               uint32_t count, bool *valid)
+{
+    srm_status st = srm_flood(&d->graph, seeds, count, &d->heap, d->tiling.label, d->tiling.dist);
+    if (st == SRM_OK) st = index_tiles(&d->tiling, seeds, count);
+    if (st != SRM_OK) return st;
+    srm_tile_curves curves;
+    if ((st = srm_tile_curves_build(d->topo, d->p, d->tiling.label, d->tiling.tile_count, &curves)) != SRM_OK)
+        return st;
+    st = srm_chart_check_run(d->topo, &d->graph, d->p, &d->tiling, &curves, opt->normal_eps, d->total_area,
+                             d->is_seed, &d->check);
+    srm_tile_curves_free(&curves);
+    for (uint32_t i = 0; i < d->check.new_seed_count; i++) d->is_seed[d->check.new_seeds[i]] = 0;
+    *valid = st == SRM_OK && total_failures(&d->check) == 0;
+    return st;
+}
+
+static int compare_u32(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* (size, seed) pairs: by size, then seed, so the order never depends on qsort's stability. */
+static int compare_pair(const void *a, const void *b)
+{
+    const uint32_t *x = a, *y = b;
+    return x[0] != y[0] ? (x[0] < y[0] ? -1 : 1) : (x[1] < y[1] ? -1 : x[1] > y[1]);
+}
+
+/* Repairs add seeds in crowded places (MN, SC next to short curves), and Lloyd cannot always
+ * grow such a tile afterwards: it may end with a handful of vertices next to tiles of hundreds.
+ * Its chart then has a few huge input triangles, the charts around it disagree about which
+ * input triangle a base point lies in, and the blended samples fold. So, once converged, each
+ * tile smaller than SRM_CHART_SMALL_TILE_FRACTION of the median tile is removed (its seed
+ * dropped) when the tiling without it still passes every check; smallest first, and only while
+ * there are more tiles than initial seeds (the count stays >= the requested one). */
+#define SRM_CHART_SMALL_TILE_FRACTION 0.125
+
+static srm_status prune_small_tiles(driver *d, const srm_chart_options *opt, srm_chart_stats *stats)
+{
+    const uint32_t nt = d->tiling.tile_count;
+    uint32_t *size = srm_alloc_array((size_t)nt + 1, sizeof *size);
+    uint32_t *keyed = srm_alloc_array(2 * (size_t)nt + 1, sizeof(uint32_t));
+    uint32_t *trial = srm_alloc_array((size_t)d->seed_count + 1, sizeof *trial);
+    srm_status st = size && keyed && trial ? SRM_OK : SRM_ERR_NOMEM;
+    uint32_t small = 0;
+    if (st == SRM_OK) {
+        for (uint32_t T = 0; T < nt; T++) size[T] = d->tiling.tile_start[T + 1] - d->tiling.tile_start[T];
+        memcpy(keyed, size, nt * sizeof *size);
+        qsort(keyed, nt, sizeof *keyed, compare_u32);
+        const double limit = SRM_CHART_SMALL_TILE_FRACTION * keyed[nt / 2];
+        for (uint32_t T = 0; T < nt; T++) /* (size, seed vertex) pairs of the small tiles */
+            if (size[T] < limit) {
+                keyed[2 * small] = size[T];
+                keyed[2 * small + 1] = d->tiling.seed[T];
+                small++;
+            }
+        qsort(keyed, small, 2 * sizeof *keyed, compare_pair);
+    }
+    /* never below the requested count: small tiles are pruned only among those repairs added */
+    for (uint32_t i = 0; st == SRM_OK && i < small && d->seed_count > stats->initial_seeds; i++) {
+        uint32_t drop = keyed[2 * i + 1], n = 0;
+        for (uint32_t j = 0; j < d->seed_count; j++)
+            if (d->seeds[j] != drop) trial[n++] = d->seeds[j];
+        bool valid = false;
+        d->is_seed[drop] = 0;
+        if ((st = trial_tiling(d, opt, trial, n, &valid)) != SRM_OK) break;
+        if (valid) {
+            memcpy(d->seeds, trial, n * sizeof *trial);
+            d->seed_count = n;
+            stats->small_tiles_removed++;
+        } else {
+            d->is_seed[drop] = 1;
+        }
+    }
+    /* the tiling of the final seeds (the last trial may have been a rejected one) */
+    bool valid = true;
+    if (st == SRM_OK && small) st = trial_tiling(d, opt, d->seeds, d->seed_count, &valid);
+    if (st == SRM_OK && !valid) st = SRM_ERR_INTERNAL;
+    srm_free(size);
+    srm_free(keyed);
+    srm_free(trial);
+    return st;
+}
+
 srm_status srm_chart_tile(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
                           srm_tiling *out, srm_chart_stats *stats, srm_error *err)
 {
@@ -350,6 +439,11 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, 
                       "chartification is stuck at iteration %u: %s, and no free vertex is left to repair it "
                       "(the mesh is probably too coarse for that many tiles, or has topological noise there)",
                       it, d.check.first_failure);
+        goto done;
+    }
+    if (converged && (st = prune_small_tiles(&d, opt, stats)) != SRM_OK) {
+        st = srm_fail(err, st, st == SRM_ERR_NOMEM ? "out of memory removing small tiles"
+                                                   : "internal error: the tiling without small tiles failed its check");
         goto done;
     }
     if ((st = finish(&d, opt, converged, stuck, it, stats, err)) != SRM_OK) goto done;

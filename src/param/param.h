@@ -549,7 +549,7 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp,
 /* Untangling (untangle.c)                                                                    */
 /* ------------------------------------------------------------------------------------------ */
 
-#define SRM_UNTANGLE_MAX_RINGS 4 /* largest neighbourhood re-solved around a flipped triangle */
+#define SRM_UNTANGLE_MAX_RINGS 12/* largest neighbourhood re-solved around a flipped triangle */
 #define SRM_UNTANGLE_SWEEPS 4    /* passes over the mesh while some repair succeeds */
 
 typedef struct srm_untangle_stats {

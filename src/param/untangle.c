@@ -215,11 +215,20 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
         for (uint32_t f = 0; f < mt->face_count && !nomem; f++) {
             uint32_t b = flipped_chart(mt, a, uv, f);
             if (b == SRM_NONE) continue;
-            for (uint32_t r = 1; r <= SRM_UNTANGLE_MAX_RINGS && !nomem; r++)
-                if (repair(&w, mt, mvp, a, uv, f, b, r, &nomem)) {
-                    repaired++;
-                    break;
-                }
+            /* the flipped chart first, then the other charts of the triangle's first vertex:
+             * a long sliver may be positive in one chart and not in its neighbour, and is best
+             * re-solved where its neighbourhood is central */
+            uint32_t charts[4] = {b, SRM_NONE, SRM_NONE, SRM_NONE};
+            const srm_uv *q = &uv[mt->tri[3 * (size_t)f]];
+            for (unsigned k = 0; k < 3; k++)
+                if (q->bary[k] > 0.0 && a->tri[3 * (size_t)q->face + k] != b)
+                    charts[1 + k] = a->tri[3 * (size_t)q->face + k];
+            bool done = false;
+            for (uint32_t r = 1; r <= SRM_UNTANGLE_MAX_RINGS && !nomem && !done; r++)
+                for (int c = 0; c < 4 && !nomem && !done; c++)
+                    if (charts[c] != SRM_NONE && repair(&w, mt, mvp, a, uv, f, charts[c], r, &nomem))
+                        done = true;
+            repaired += done;
         }
         st->repaired_regions += repaired;
         st->sweeps = sweep + 1;
