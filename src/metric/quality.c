@@ -31,7 +31,8 @@ static void value_stats(double *values, size_t n, double lo, double hi, srm_valu
     for (size_t i = 0; i < n; i++) {
         sum += values[i];
         double x = (values[i] - lo) / w;
-        int bin = x < 0 ? 0 : (x >= SRM_HISTOGRAM_BINS ? SRM_HISTOGRAM_BINS - 1 : (int)x);
+        /* !(x > 0): NaN (from overflowing coordinates) too, whose (int) cast is undefined */
+        int bin = !(x > 0) ? 0 : (x >= SRM_HISTOGRAM_BINS ? SRM_HISTOGRAM_BINS - 1 : (int)x);
         st->hist.count[bin]++;
     }
     st->min = values[0];

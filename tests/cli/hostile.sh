@@ -444,6 +444,15 @@ run remesh "$corpus/unreferenced.obj" -o "$out/adir" --base 8 --level 1 -q
 [ "$(ls -A "$out")" = "adir" ] || fail "remesh onto a directory left files: $(ls -A "$out")"
 rm -rf "${out:?}"/*
 
+# ---- other commands over the whole corpus: exit 0 or 1, never a crash --------------------
+for f in "$corpus"/*; do
+    for cmd in quality convert; do
+        if [ "$cmd" = convert ]; then run convert "$f" "$out/c.ply"; else run quality "$f"; fi
+        [ "$rc" -le 1 ] || fail "srmesh $cmd $(basename "$f"): exit $rc"
+    done
+done
+rm -rf "${out:?}"/*
+
 # ---- determinism: same seed, same bytes, whatever the run or thread count -------------------
 for model in @icosphere:3 @torus:1,0.4,48,24; do
     for t in 1 1b 2; do
