@@ -10,10 +10,11 @@
 #include <math.h>
 #include <stdbool.h>
 
-static srm_result *run(const srm_mesh *in, uint32_t base, uint64_t seed, int threads)
+static srm_result *run_aniso(const srm_mesh *in, uint32_t base, uint64_t seed, int threads, double aniso)
 {
     srm_options opt;
     srm_options_default(&opt);
+    opt.aniso = aniso;
     opt.chart.base_vertices = base;
     opt.chart.seed = seed;
     opt.level = 2;
@@ -24,6 +25,11 @@ static srm_result *run(const srm_mesh *in, uint32_t base, uint64_t seed, int thr
     srm_status st = srm_remesh(in, &opt, &r, &err);
     if (st != SRM_OK) fail_msg("srm_remesh (seed %llu, %d threads): %s", (unsigned long long)seed, threads, err.message);
     return r;
+}
+
+static srm_result *run(const srm_mesh *in, uint32_t base, uint64_t seed, int threads)
+{
+    return run_aniso(in, base, seed, threads, 0.0);
 }
 
 static bool same_mesh(const srm_mesh *a, const srm_mesh *b)
@@ -56,16 +62,16 @@ static void assert_same_result(const srm_result *a, const srm_result *b, size_t 
     assert_memory_equal(&sa.chart, &sb.chart, sizeof sa.chart);
 }
 
-static void check_model(const char *spec, uint32_t base)
+static void check_model(const char *spec, uint32_t base, double aniso)
 {
     srm_mesh in;
     SRM_ASSERT_OK(srm_procedural(spec, &in, NULL));
-    srm_result *one = run(&in, base, 3, 1);
-    srm_result *again = run(&in, base, 3, 1);
-    srm_result *two = run(&in, base, 3, 2);
+    srm_result *one = run_aniso(&in, base, 3, 1, aniso);
+    srm_result *again = run_aniso(&in, base, 3, 1, aniso);
+    srm_result *two = run_aniso(&in, base, 3, 2, aniso);
     assert_same_result(one, again, in.vertex_count, "two runs on 1 thread");
     assert_same_result(one, two, in.vertex_count, "1 thread against 2 threads");
-    srm_result *other = run(&in, base, 4, 2);
+    srm_result *other = run_aniso(&in, base, 4, 2, aniso);
     assert_false(same_mesh(&one->base, &other->base) &&
                  !memcmp(one->tile_of_vertex, other->tile_of_vertex, in.vertex_count * sizeof(uint32_t)));
     srm_result_free(one);
@@ -78,13 +84,20 @@ static void check_model(const char *spec, uint32_t base)
 static void test_bumpy(void **state)
 {
     (void)state;
-    check_model("@bumpy:3", 20);
+    check_model("@bumpy:3", 20, 0.0);
 }
 
 static void test_torus(void **state)
 {
     (void)state;
-    check_model("@torus:1,0.4,48,24", 20);
+    check_model("@torus:1,0.4,48,24", 20, 0.0);
+}
+
+/* The exaggerated positions (a Cholesky-based flow) feed the chartification and MVP weights. */
+static void test_bumpy_anisotropic(void **state)
+{
+    (void)state;
+    check_model("@bumpy:3", 20, 1.0);
 }
 
 static void scale_mesh(srm_mesh *m, double s)
@@ -139,6 +152,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bumpy),
         cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_bumpy_anisotropic),
         cmocka_unit_test(test_power_of_two_units),
         cmocka_unit_test(test_other_units),
     };
