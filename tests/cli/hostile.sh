@@ -437,6 +437,10 @@ rm -rf "${out:?}"/*
 # ---- outputs that cannot be written --------------------------------------------------------
 run remesh "$corpus/unreferenced.obj" -o "$tmp/no/such/dir/x.ply" --base 8 --level 1 -q
 error_expected remesh "no/such/dir/x.ply" "."
+# one unwritable output among several: refused before remeshing, so nothing at all is written
+run remesh "$corpus/unreferenced.obj" -o "$out/x.ply" --stats "$tmp/no/such/dir/s.json" --base 8 --level 1 -q
+error_expected remesh "no/such/dir/s.json" "cannot write"
+[ -z "$(ls -A "$out")" ] || fail "remesh with an unwritable --stats wrote $(ls -A "$out")"
 mkdir "$out/adir"
 run remesh "$corpus/unreferenced.obj" -o "$out/adir" --base 8 --level 1 -q
 [ "$rc" -eq 1 ] || { fail "remesh onto a directory: exit $rc, expected 1"; show; }

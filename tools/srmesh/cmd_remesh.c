@@ -5,10 +5,13 @@
 #include "components.h"
 #include "core/atomic.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static const char *const CMD = "remesh";
 
@@ -279,6 +282,35 @@ static srm_status write_levels(const remesh_args *a, const srm_result *r, srm_er
     return st;
 }
 
+/* An output must be creatable: its directory exists and is writable, and it is not itself a
+ * directory. Checked before the (long) remesh so that a typo does not cost the run, and so that a
+ * late failure cannot leave some outputs written and others not. */
+static bool output_writable(const char *path)
+{
+    if (!path) return true;
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        cli_error(CMD, "%s: cannot write the output: it is a directory", path);
+        return false;
+    }
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, sizeof dir, ".");
+    else if (slash == path) snprintf(dir, sizeof dir, "/");
+    else snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    if (access(dir, W_OK) != 0) {
+        cli_error(CMD, "%s: cannot write the output: directory '%s': %s", path, dir, strerror(errno));
+        return false;
+    }
+    return true;
+}
+
+static bool outputs_writable(const remesh_args *a)
+{
+    return output_writable(a->output) && output_writable(a->save_base) && output_writable(a->save_tiles) &&
+           output_writable(a->stats);
+}
+
 /* --small-components drop|keep: the mesh keeps its large components, the rest goes aside. */
 static int set_aside_small_components(remesh_args *a, srm_mesh *mesh)
 {
@@ -410,6 +442,7 @@ int cmd_remesh(int argc, char **argv)
     int r = parse_args(argc, argv, &a);
     if (r) return r < 0 ? EXIT_OK : r;
     if (!a.quiet && cli_stderr_is_tty()) a.opt.progress = show_progress;
+    if (!outputs_writable(&a)) return EXIT_FAILURE_INPUT;
     double t0 = srm_now();
     srm_mesh mesh;
     if ((r = load_input(&a, &mesh))) return r;
