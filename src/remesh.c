@@ -102,6 +102,31 @@ static srm_status normalize_input(pipeline *p, const srm_mesh_report *rep, srm_e
     return SRM_OK;
 }
 
+/* The stages name positions of the scaled mesh in their messages ("seed vertex 5 at (x, y, z)"):
+ * rewrite every "at (x, y, z)" into the caller's units. */
+static void denormalize_message(const pipeline *p, srm_error *err)
+{
+    if (!err || !p->work.positions) return;
+    char out[sizeof err->message];
+    size_t w = 0;
+    const char *s = err->message;
+    while (*s && w + 1 < sizeof out) {
+        double x[3];
+        int used = 0;
+        if (!strncmp(s, "at (", 4) && sscanf(s + 4, "%lf, %lf, %lf)%n", &x[0], &x[1], &x[2], &used) == 3 && used > 0) {
+            for (int k = 0; k < 3; k++) x[k] = p->centre[k] + p->scale * x[k];
+            int n = snprintf(out + w, sizeof out - w, "at (%g, %g, %g)", x[0], x[1], x[2]);
+            if (n < 0 || (size_t)n >= sizeof out - w) break;
+            w += (size_t)n;
+            s += 4 + used;
+        } else {
+            out[w++] = *s++;
+        }
+    }
+    out[w] = '\0';
+    memcpy(err->message, out, w + 1);
+}
+
 static void denormalize(const pipeline *p, srm_mesh *m)
 {
     for (size_t i = 0; i < 3 * m->vertex_count; i++)
@@ -344,6 +369,7 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
     if (st == SRM_OK) st = stage_resample(&p, err);
     if (st == SRM_OK) st = finish(&p, err);
     if (opt.threads > 0) omp_set_num_threads(saved_threads);
+    if (st != SRM_OK) denormalize_message(&p, err);
     pipeline_free(&p);
     if (st != SRM_OK) {
         srm_result_free(p.result);

@@ -203,6 +203,12 @@ w("moebius.obj", obj(MV, MF))
 # a UTF-8 byte-order mark before the first statement (Windows editors)
 wb("bom.obj", b"\xef\xbb\xbf" + obj(V, F).encode())
 wb("bom.off", b"\xef\xbb\xbf" + off(V, F).encode())
+# sharp features: a double cone (two apexes of valence 400) and a sphere with one long spike
+nc = 400
+CV2 = [(math.cos(2 * math.pi * i / nc), math.sin(2 * math.pi * i / nc), 0) for i in range(nc)] + [(0, 0, 1), (0, 0, -1)]
+w("double_cone.obj", obj(CV2, [(i, (i + 1) % nc, nc) for i in range(nc)] + [((i + 1) % nc, i, nc + 1) for i in range(nc)]))
+SV3 = list(V3); SV3[5] = tuple(20 * c for c in V3[5])
+w("spike.obj", obj(SV3, F3))
 # every vertex at the same point: no area at all
 w("zero_area.off", off([(1, 2, 3)] * len(V), F))
 PY
@@ -267,25 +273,11 @@ remesh_error() {
     rm -rf "${out:?}"/*
 }
 
-# remesh_ok NAME WARNING COMPONENTS GENUS [ARGS]: exit 0; stderr matches WARNING (or is free of
-# warnings when it is '-'); the output is a manifold, oriented, closed mesh that faces outward
-# with the given component count and genus (per component), with the counts of the stats.
-remesh_ok() {
-    local name=$1 warning=$2 comps=$3 genus=$4
-    shift 4
-    run remesh "$corpus/$name" -o "$out/r.ply" --stats "$out/r.json" --base 20 --level 2 "$@"
-    if [ "$rc" -ne 0 ]; then
-        fail "remesh $name: exit $rc, expected 0"
-        show
-        rm -rf "${out:?}"/*
-        return
-    fi
-    if [ "$warning" = "-" ]; then
-        grep -q "warning" "$tmp/stderr" && fail "remesh $name: unexpected warning: $(cat "$tmp/stderr")"
-    elif ! grep -qiE -- "$warning" "$tmp/stderr"; then
-        fail "remesh $name: no warning saying '$warning'"
-        show
-    fi
+# check_output NAME COMPONENTS GENUS: $out/r.ply is a manifold, oriented, closed mesh that faces
+# outward with the given component count and genus (per component), with the counts of the
+# stats $out/r.json.
+check_output() {
+    local name=$1 comps=$2 genus=$3
     if ! "$bin" info "$out/r.ply" --json >"$out/info.json" 2>"$tmp/stderr"; then
         fail "remesh $name: srmesh info cannot read the output"
     else
@@ -308,6 +300,42 @@ check(V0 - E0 + F0 == comps * (2 - 2 * genus), "base Euler characteristic")
 check(s["input"]["components"] == comps, "input components in the stats")
 check(i["faces"] == F0 * 4 ** s["output"]["level"], "faces = base faces * 4^level")
 PY
+    fi
+}
+
+# remesh_ok NAME WARNING COMPONENTS GENUS [ARGS]: exit 0, stderr matches WARNING (or is free of
+# warnings when it is '-'), and check_output.
+remesh_ok() {
+    local name=$1 warning=$2 comps=$3 genus=$4
+    shift 4
+    run remesh "$corpus/$name" -o "$out/r.ply" --stats "$out/r.json" --base 20 --level 2 "$@"
+    if [ "$rc" -ne 0 ]; then
+        fail "remesh $name: exit $rc, expected 0"
+        show
+        rm -rf "${out:?}"/*
+        return
+    fi
+    if [ "$warning" = "-" ]; then
+        grep -q "warning" "$tmp/stderr" && fail "remesh $name: unexpected warning: $(cat "$tmp/stderr")"
+    elif ! grep -qiE -- "$warning" "$tmp/stderr"; then
+        fail "remesh $name: no warning saying '$warning'"
+        show
+    fi
+    check_output "$name" "$comps" "$genus"
+    rm -rf "${out:?}"/*
+}
+
+# remesh_either NAME PATTERN COMPONENTS GENUS [ARGS]: input the remesher may or may not handle
+# yet: a correct output (check_output), or exit 1 with a message naming the file and PATTERN.
+remesh_either() {
+    local name=$1 pattern=$2 comps=$3 genus=$4
+    shift 4
+    run remesh "$corpus/$name" -o "$out/r.ply" --stats "$out/r.json" --base 20 --level 2 "$@"
+    if [ "$rc" -eq 0 ]; then
+        check_output "$name" "$comps" "$genus"
+    else
+        error_expected remesh "$name" "$pattern"
+        [ -z "$(ls -A "$out")" ] || fail "remesh $name: a failed run wrote $(ls -A "$out")"
     fi
     rm -rf "${out:?}"/*
 }
@@ -346,7 +374,7 @@ done
 
 # ---- readable but not remeshable: info reports, remesh refuses naming the first defect ------
 for f in nonmanifold_edge.off pinched.off pinched_spheres.obj inconsistent.obj tiny_tunnel.obj \
-    tetra.off single.obj single.stl no_faces.obj zero_area.off small_component.obj cube_quads.obj \
+    double_cone.obj spike.obj tetra.off single.obj single.stl no_faces.obj zero_area.off small_component.obj cube_quads.obj \
     index_relative.obj degenerate_repeated.obj degenerate_sliver.obj duplicate.obj unreferenced.obj \
     two_components.obj inward.obj sphere_quads.obj scaled_1e+30.obj scaled_1e-30.obj \
     scaled_1e+200.obj soup.obj moebius.obj; do
@@ -362,6 +390,13 @@ remesh_error inconsistent.obj "inconsistent orientation"
 # topological noise: the chart repairs cannot separate the handle; the error names the tile,
 # its seed vertex and position
 remesh_error tiny_tunnel.obj "seed vertex [0-9]+ at \("
+# the position in the message is the vertex's own, in the file's units
+python3 - "$tmp/stderr" "$corpus/tiny_tunnel.obj" <<'PY' || fail "remesh tiny_tunnel.obj: the message does not give the seed vertex's position"
+import re, sys
+m = re.search(r"seed vertex (\d+) at \(([^,]+), ([^,]+), ([^)]+)\)", open(sys.argv[1]).read())
+v = [l.split()[1:4] for l in open(sys.argv[2]) if l.startswith("v ")][int(m.group(1))]
+assert all(abs(float(a) - float(b)) <= 1e-5 for a, b in zip(m.groups()[1:], v)), (m.groups(), v)
+PY
 # too coarse for any base mesh: at least 3 tiles of 4 vertices per component
 remesh_error tetra.off "too coarse"
 remesh_error single.obj "only 3 vertices"
@@ -382,6 +417,11 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["orientati
 remesh_error scaled_1e+200.obj "rescale the mesh"
 remesh_ok scaled_1e+30.obj - 1 0 --base 8
 remesh_ok scaled_1e-30.obj - 1 0 --base 8
+
+# sharp features: one-vertex tiles at the apexes today (the normal condition cannot be met
+# there); a correct remesh or a message naming the tile's seed vertex
+remesh_either double_cone.obj "seed vertex 40[01] at \(0, 0, (-)?1\)" 1 0
+remesh_either spike.obj "seed vertex" 1 0
 
 # ---- cleaned with a warning, then remeshed ------------------------------------------------
 remesh_ok degenerate_repeated.obj "dropped 1 faces that repeat a vertex" 1 0 --base 8
