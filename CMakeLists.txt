@@ -92,6 +92,8 @@ install(TARGETS srmesh_static srmesh_shared srmesh EXPORT srmeshTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/srmesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# prefix relative to the .pc file, so `cmake --install --prefix DIR` gives a working file
+file(RELATIVE_PATH SRM_PC_TO_PREFIX "/root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/root")
 configure_file(cmake/srmesh.pc.in ${CMAKE_BINARY_DIR}/srmesh.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/srmesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT srmeshTargets NAMESPACE srmesh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/srmesh)
