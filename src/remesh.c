@@ -48,6 +48,7 @@ void srm_result_free(srm_result *r)
 
 /* Everything the stages hand to each other. */
 typedef struct pipeline {
+    const srm_mesh *caller;   /* the caller's mesh */
     const srm_mesh *in;       /* the caller's mesh, then `work` once it exists */
     const srm_options *opt;
     srm_mesh work;            /* the input moved and scaled to a diagonal in [0.5, 1) (own positions,
@@ -314,21 +315,15 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     return SRM_OK;
 }
 
-/* Vertices whose valence is not the regular one (6 inside, 4 on the boundary). */
-static srm_status count_irregular(const srm_mesh *m, uint32_t *count, srm_error *err)
+/* Output vertices whose valence is not the regular one (6 inside, 4 on the boundary): 1-to-4
+ * refinement gives every new vertex the regular valence and keeps a base vertex's, so they are
+ * the irregular base vertices (test_refine and remesh_check verify it on the output itself). */
+static uint32_t count_irregular(const srm_topo *base)
 {
-    srm_topo t;
-    srm_error sub;
-    srm_error_clear(&sub);
-    srm_status st = srm_topo_build(&t, m->triangles, m->face_count, m->vertex_count, &sub);
-    if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory counting irregular vertices");
-    if (st != SRM_OK) return srm_fail(err, SRM_ERR_INTERNAL, "the output mesh is not manifold: %s", sub.message);
     uint32_t n = 0;
-    for (uint32_t v = 0; v < t.vertex_count; v++)
-        n += srm_topo_valence(&t, v) != (srm_topo_is_boundary_vertex(&t, v) ? 4u : 6u);
-    srm_topo_free(&t);
-    *count = n;
-    return SRM_OK;
+    for (uint32_t v = 0; v < base->vertex_count; v++)
+        n += srm_topo_valence(base, v) != (srm_topo_is_boundary_vertex(base, v) ? 4u : 6u);
+    return n;
 }
 
 static srm_status finish(pipeline *p, srm_error *err)
@@ -339,8 +334,11 @@ static srm_status finish(pipeline *p, srm_error *err)
     if (st != SRM_OK || !r->tile_of_vertex) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the result");
     memcpy(r->tile_of_vertex, p->tiling.label, p->in->vertex_count * sizeof *r->tile_of_vertex);
     denormalize(p, &r->mesh);
-    denormalize(p, &r->base);
-    return count_irregular(&r->mesh, &r->stats.output.irregular_vertices, err);
+    for (uint32_t b = 0; b < p->tiling.tile_count; b++) /* exactly the seeds' input positions */
+        memcpy(r->base.positions + 3 * (size_t)b, p->caller->positions + 3 * (size_t)p->tiling.seed[b],
+               3 * sizeof(double));
+    r->stats.output.irregular_vertices = count_irregular(&p->base.topo);
+    return SRM_OK;
 }
 
 srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result **out, srm_error *err)
@@ -357,7 +355,7 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
     if (st != SRM_OK) return st;
     pipeline p;
     memset(&p, 0, sizeof p);
-    p.in = in;
+    p.in = p.caller = in;
     p.opt = &opt;
     p.result = srm_calloc(1, sizeof *p.result);
     if (!p.result) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");

@@ -41,6 +41,10 @@ static inline void check_remesh_invariants_flips(const srm_mesh *in, const srm_r
     SRM_ASSERT_OK(srm_topo_build(&t, r->mesh.triangles, r->mesh.face_count, r->mesh.vertex_count, NULL));
     for (uint32_t v = (uint32_t)V0; v < t.vertex_count; v++)
         assert_int_equal(srm_topo_valence(&t, v), srm_topo_is_boundary_vertex(&t, v) ? 4 : 6);
+    uint32_t irregular = 0;
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        irregular += srm_topo_valence(&t, v) != (srm_topo_is_boundary_vertex(&t, v) ? 4u : 6u);
+    assert_int_equal(s->output.irregular_vertices, irregular);
     srm_topo_free(&t);
     /* hierarchy: level l is the first V_l vertices, faces merged 4:1 */
     for (uint32_t l = 0; l < r->level; l++) {

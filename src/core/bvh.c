@@ -291,7 +291,7 @@ static double segment_param3(const double p[3], const double a[3], const double 
 }
 
 /* A degenerate triangle is the union of its three edges. */
-static double closest_on_edges3(const double p[3], const double a[3], const double b[3],
+double srm_closest_on_edges3(const double p[3], const double a[3], const double b[3],
                                 const double c[3], double closest[3], double bary[3])
 {
     double q[3], w[3];
@@ -322,7 +322,7 @@ double srm_closest_point_triangle3(const double p[3], const double a[3], const d
     sub3(ac, c, a);
     double ab2 = dot3(ab, ab), ac2 = dot3(ac, ac), abac = dot3(ab, ac);
     double n2 = ab2 * ac2 - abac * abac; /* |ab x ac|^2 */
-    if (!(n2 > 1e-24 * ab2 * ac2)) return closest_on_edges3(p, a, b, c, closest, bary);
+    if (!(n2 > 1e-24 * ab2 * ac2)) return srm_closest_on_edges3(p, a, b, c, closest, bary);
 
     sub3(ap, p, a);
     double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
@@ -350,7 +350,7 @@ double srm_closest_point_triangle3(const double p[3], const double a[3], const d
         return finish3(p, a, b, c, 1 - t, t, closest, bary);
     }
     double den = va + vb + vc;
-    if (!(den > 0)) return closest_on_edges3(p, a, b, c, closest, bary);
+    if (!(den > 0)) return srm_closest_on_edges3(p, a, b, c, closest, bary);
     return finish3(p, a, b, c, vb / den, vc / den, closest, bary);
 }
 

@@ -116,6 +116,12 @@ bool srm_bvh2_nearest(const srm_bvh2 *bvh, const double q[2], srm_bvh2_hit *hit)
 /* Internal to bvh.c / bvh2.c: the shared builder.                                          */
 /* ---------------------------------------------------------------------------------------- */
 
+/* Closest point of p on the three edges of (a, b, c) (a degenerate triangle is the union of
+ * its edges; outside a 2D triangle the closest point lies on an edge), with the barycentric
+ * coordinates of that point; returns the squared distance. 2D callers pass z = 0. */
+double srm_closest_on_edges3(const double p[3], const double a[3], const double b[3],
+                             const double c[3], double closest[3], double bary[3]);
+
 /* Builds the node hierarchy over n items of dimension dim (2 or 3) given their boxes
  * (box[2*dim*i .. ]: dim lows then dim highs). Writes the item order of the leaf slots into
  * order (n entries) and the nodes (at most 2n - 1, in srm_bvh_node3 layout; for dim 2 the z

@@ -55,30 +55,6 @@ static bool bary2(const double *q, const double *a, const double *b, const doubl
     return true;
 }
 
-static double segment_param2(const double p[2], const double a[2], const double b[2])
-{
-    double ab[2] = {b[0] - a[0], b[1] - a[1]};
-    double len2 = ab[0] * ab[0] + ab[1] * ab[1];
-    double t = (p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1];
-    if (!(len2 > 0) || t <= 0) return 0;
-    return t >= len2 ? 1 : t / len2;
-}
-
-static double finish2(const double p[2], const double a[2], const double b[2], const double c[2],
-                      double s, double t, double closest[2], double bary[3])
-{
-    bary[0] = 1 - s - t;
-    bary[1] = s;
-    bary[2] = t;
-    double d2 = 0;
-    for (int k = 0; k < 2; k++) {
-        closest[k] = bary[0] * a[k] + s * b[k] + t * c[k];
-        double d = p[k] - closest[k];
-        d2 += d * d;
-    }
-    return d2;
-}
-
 double srm_closest_point_triangle2(const double p[2], const double a[2], const double b[2],
                                    const double c[2], double closest[2], double bary[3])
 {
@@ -87,25 +63,14 @@ double srm_closest_point_triangle2(const double p[2], const double a[2], const d
         closest[1] = p[1];
         return 0;
     }
-    /* Outside (or degenerate): the closest point lies on an edge. */
-    double q[2], w[3];
-    double t = segment_param2(p, a, b);
-    double best = finish2(p, a, b, c, t, 0, closest, bary);
-    t = segment_param2(p, b, c);
-    double d2 = finish2(p, a, b, c, 1 - t, t, q, w);
-    if (d2 < best) {
-        best = d2;
-        memcpy(closest, q, sizeof q);
-        memcpy(bary, w, sizeof w);
-    }
-    t = segment_param2(p, c, a);
-    d2 = finish2(p, a, b, c, 0, 1 - t, q, w);
-    if (d2 < best) {
-        best = d2;
-        memcpy(closest, q, sizeof q);
-        memcpy(bary, w, sizeof w);
-    }
-    return best;
+    /* Outside (or degenerate): the closest point lies on an edge; the 3D search in z = 0. */
+    const double p3[3] = {p[0], p[1], 0}, a3[3] = {a[0], a[1], 0}, b3[3] = {b[0], b[1], 0},
+                 c3[3] = {c[0], c[1], 0};
+    double q[3];
+    double d2 = srm_closest_on_edges3(p3, a3, b3, c3, q, bary);
+    closest[0] = q[0];
+    closest[1] = q[1];
+    return d2;
 }
 
 void srm_bvh2_free(srm_bvh2 *bvh)

@@ -87,10 +87,8 @@ bool srm_chart_triangle_area(const srm_atlas *a, uint32_t b, const srm_uv *uv, c
     return true;
 }
 
-/* The charts holding all three vertices of input face f (candidates: the corners of its first
- * vertex's face with a positive coordinate), with the sign of the area in each. */
-static void face_charts(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f,
-                        uint32_t chart[3], uint8_t positive[3])
+void srm_face_charts(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f,
+                     uint32_t chart[3], uint8_t positive[3])
 {
     const uint32_t *v = mt->tri + 3 * (size_t)f;
     const srm_uv *q = &uv[v[0]];
@@ -112,7 +110,7 @@ uint32_t srm_count_chart_flips(const srm_topo *mesh_topo, const srm_atlas *atlas
     for (uint32_t f = 0; f < mesh_topo->face_count; f++) {
         uint32_t chart[3];
         uint8_t positive[3];
-        face_charts(mesh_topo, atlas, uv, f, chart, positive);
+        srm_face_charts(mesh_topo, atlas, uv, f, chart, positive);
         bool flipped = false;
         for (int k = 0; k < 3; k++)
             flipped = flipped || (chart[k] != SRM_NONE && !positive[k]);
@@ -193,7 +191,7 @@ srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo, co
     c->flipped = srm_calloc(c->face_count, sizeof *c->flipped);
     if (!c->chart || !c->positive || !c->flipped) goto nomem;
     for (uint32_t i = 0; i < c->face_count; i++)
-        face_charts(mesh_topo, atlas, uv, c->face[i], c->chart[i], c->positive[i]);
+        srm_face_charts(mesh_topo, atlas, uv, c->face[i], c->chart[i], c->positive[i]);
     double e = 0.0;
     for (uint32_t i = 0; i < c->centre_count; i++)
         e += srm_energy_vertex(mvp, atlas, uv, c->centre[i]);
@@ -223,7 +221,7 @@ uint32_t srm_step_check_end(srm_step_check *c, const srm_mvp *mvp, const srm_atl
     for (uint32_t i = 0; i < c->face_count; i++) {
         uint32_t chart[3];
         uint8_t positive[3];
-        face_charts(c->mesh_topo, atlas, uv, c->face[i], chart, positive);
+        srm_face_charts(c->mesh_topo, atlas, uv, c->face[i], chart, positive);
         c->flipped[i] = 0;
         for (int k = 0; k < 3; k++)
             if (chart[k] != SRM_NONE && !positive[k] && !was_flipped_in(c, i, chart[k])) {

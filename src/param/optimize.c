@@ -153,6 +153,23 @@ static uint32_t max_fan(const srm_atlas *a)
     return m;
 }
 
+/* Greedy colouring step: the smallest colour none of the n already coloured neighbours nb[]
+ * has (used[] is all zero on entry and on return; colours above cap cannot be taken by a
+ * neighbour, since it has at most cap of them); raises *ncolours to cover it. */
+static uint32_t smallest_free_colour(const uint32_t *colour, const uint32_t *nb, uint32_t n,
+                                     uint8_t *used, size_t cap, uint32_t *ncolours)
+{
+    for (uint32_t i = 0; i < n; i++)
+        if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 1;
+    uint32_t col = 0;
+    while (used[col])
+        col++;
+    if (col + 1 > *ncolours) *ncolours = col + 1;
+    for (uint32_t i = 0; i < n; i++)
+        if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 0;
+    return col;
+}
+
 /* Colours base edges so that diamonds of one colour share no base vertex. */
 static srm_status colour_edges(const srm_atlas *a, uint32_t *colour, uint32_t *ncolours)
 {
@@ -172,15 +189,7 @@ static srm_status colour_edges(const srm_atlas *a, uint32_t *colour, uint32_t *n
         uint32_t c[4], n = 0, nc = edge_corners(a, e, c);
         for (uint32_t i = 0; i < nc; i++)
             n += vertex_diamonds(a, c[i], nb + n);
-        for (uint32_t i = 0; i < n; i++)
-            if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 1;
-        uint32_t col = 0;
-        while (used[col])
-            col++;
-        colour[e] = col;
-        if (col + 1 > *ncolours) *ncolours = col + 1;
-        for (uint32_t i = 0; i < n; i++)
-            if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 0;
+        colour[e] = smallest_free_colour(colour, nb, n, used, cap, ncolours);
     }
     srm_free(nb);
     srm_free(used);
@@ -219,15 +228,7 @@ static srm_status colour_vertices(const srm_atlas *a, uint32_t *colour, uint32_t
         uint32_t n1 = base_neighbours(a, b, nb), n = n1;
         for (uint32_t i = 0; i < n1; i++)
             n += base_neighbours(a, nb[i], nb + n);
-        for (uint32_t i = 0; i < n; i++)
-            if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 1;
-        uint32_t col = 0;
-        while (used[col])
-            col++;
-        colour[b] = col;
-        if (col + 1 > *ncolours) *ncolours = col + 1;
-        for (uint32_t i = 0; i < n; i++)
-            if (colour[nb[i]] != SRM_NONE && colour[nb[i]] <= cap) used[colour[nb[i]]] = 0;
+        colour[b] = smallest_free_colour(colour, nb, n, used, cap, ncolours);
     }
     srm_free(nb);
     srm_free(used);

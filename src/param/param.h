@@ -411,6 +411,11 @@ void srm_step_check_free(srm_step_check *c);
  * false when some vertex is not in Ω_b. */
 bool srm_chart_triangle_area(const srm_atlas *a, uint32_t b, const srm_uv *uv,
                              const uint32_t v[3], double *area);
+/* The charts holding all three vertices of input face f (candidates: the corners of its first
+ * vertex's face with a positive coordinate; SRM_NONE in unused slots), and whether the face's
+ * area is positive in each. */
+void srm_face_charts(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
+                     uint32_t f, uint32_t chart[3], uint8_t positive[3]);
 /* Input triangles with a non-positive area in some chart that holds all three vertices (a
  * flipped triangle of the parameterization), over the whole mesh. */
 uint32_t srm_count_chart_flips(const srm_topo *mesh_topo, const srm_atlas *atlas,

@@ -14,6 +14,7 @@
 
 typedef struct untangle_work {
     uint32_t *mark;     /* V: region stamp */
+    uint32_t *face_mark; /* F: stamp of the faces collected for the region */
     uint32_t *region;   /* region vertices */
     uint32_t count, capacity;
     uint32_t *faces;    /* faces touching the region */
@@ -81,9 +82,8 @@ static bool collect_faces(untangle_work *w, const srm_topo *mt)
         uint32_t h0 = mt->out[w->region[i]];
         for (uint32_t h = h0; h != SRM_NONE;) {
             uint32_t f = h / 3;
-            bool seen = false;
-            for (uint32_t j = 0; j < w->face_count && !seen; j++) seen = w->faces[j] == f;
-            if (!seen) {
+            if (w->face_mark[f] != w->stamp) {
+                w->face_mark[f] = w->stamp;
                 if (!grow((void **)&w->faces, &w->face_capacity, w->face_count + 1, sizeof *w->faces))
                     return false;
                 w->faces[w->face_count++] = f;
@@ -101,15 +101,10 @@ static uint32_t count_flips(const srm_topo *mt, const srm_atlas *a, const srm_uv
 {
     uint32_t flips = 0;
     for (uint32_t i = 0; i < n; i++) {
-        const uint32_t *t = mt->tri + 3 * (size_t)faces[i];
-        const srm_uv *q = &uv[t[0]];
-        if (q->face == SRM_NONE) continue;
-        for (unsigned k = 0; k < 3; k++) {
-            double area;
-            if (q->bary[k] > 0.0 &&
-                srm_chart_triangle_area(a, a->tri[3 * (size_t)q->face + k], uv, t, &area) && area <= 0.0)
-                flips++;
-        }
+        uint32_t chart[3];
+        uint8_t positive[3];
+        srm_face_charts(mt, a, uv, faces[i], chart, positive);
+        for (int k = 0; k < 3; k++) flips += chart[k] != SRM_NONE && !positive[k];
     }
     return flips;
 }
@@ -187,14 +182,11 @@ static bool repair(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp, con
 /* The first chart in which face f is flipped, or SRM_NONE. */
 static uint32_t flipped_chart(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f)
 {
-    const uint32_t *t = mt->tri + 3 * (size_t)f;
-    const srm_uv *q = &uv[t[0]];
-    if (q->face == SRM_NONE) return SRM_NONE;
-    for (unsigned k = 0; k < 3; k++) {
-        double area;
-        uint32_t b = a->tri[3 * (size_t)q->face + k];
-        if (q->bary[k] > 0.0 && srm_chart_triangle_area(a, b, uv, t, &area) && area <= 0.0) return b;
-    }
+    uint32_t chart[3];
+    uint8_t positive[3];
+    srm_face_charts(mt, a, uv, f, chart, positive);
+    for (int k = 0; k < 3; k++)
+        if (chart[k] != SRM_NONE && !positive[k]) return chart[k];
     return SRM_NONE;
 }
 
@@ -209,7 +201,8 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     memset(&w, 0, sizeof w);
     w.mark = srm_calloc(mt->vertex_count, sizeof *w.mark);
     w.local = srm_alloc_array(mt->vertex_count, sizeof *w.local);
-    bool nomem = !w.mark || !w.local;
+    w.face_mark = srm_calloc(mt->face_count, sizeof *w.face_mark);
+    bool nomem = !w.mark || !w.local || !w.face_mark;
     for (uint32_t sweep = 0; !nomem && sweep < SRM_UNTANGLE_SWEEPS; sweep++) {
         uint32_t repaired = 0;
         for (uint32_t f = 0; f < mt->face_count && !nomem; f++) {
@@ -235,6 +228,7 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
         if (!repaired) break;
     }
     srm_free(w.mark);
+    srm_free(w.face_mark);
     srm_free(w.local);
     srm_free(w.region);
     srm_free(w.faces);
