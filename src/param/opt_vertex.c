@@ -10,15 +10,28 @@
  * it back. The weights of the neighbouring charts are not exactly zero (DESIGN §5.2) and the
  * terms centred outside the free set change too, so the step is checked against the exact J
  * like every other, and shortened (halved up to three times in the chart plane) when the full
- * step would raise J. */
+ * step would raise J.
+ *
+ * Beyond the paper: a vertex whose ring reaches out of every closed diamond of its face's edges
+ * and out of Λ'_c of every corner c (a long input edge, typically across a narrow tile neck)
+ * is free in no region of the paper's schedule, and neither are its neighbours that the long
+ * edge holds out of their regions: such distortions were never reduced and folded the
+ * resampled surface. The region of b therefore also frees every such vertex of Ω_b whose ring
+ * lies in Ω_b, solved in the plane of R_b with the same linear system (the rest of u⁻¹(Ω_b)
+ * fixed). Ω_b's image is not convex in general, so a solution point may fall outside it;
+ * R_b⁻¹ clamps it to the star and the step check refuses what that would flip. Measured at
+ * level 3 (one pass): J 1.06e-4 → 8.3e-5 on 3holes and 3.96e-5 → 2.78e-5 on horse; output faces
+ * folded against the input 2 → 1 and 10 → 5. */
 #include "param.h"
 
 #include <klu.h>
+#include <math.h>
 #include <string.h>
 
-/* Members: vertices of u⁻¹(Λ'_b), found in the buckets of b's fan; local ids in ws->local. */
+/* Members: the vertices of u⁻¹(Ω_b), found in the buckets of b's fan, with near[i] telling
+ * those of Λ'_b; local ids in ws->local. */
 static uint32_t collect(const srm_opt_problem *p, uint32_t b, srm_opt_workspace *ws,
-                        uint32_t *vertex)
+                        uint32_t *vertex, uint8_t *near)
 {
     const srm_atlas *a = p->atlas;
     uint32_t n = 0;
@@ -26,13 +39,42 @@ static uint32_t collect(const srm_opt_problem *p, uint32_t b, srm_opt_workspace 
         uint32_t f = a->fan_he[i] / 3;
         for (uint32_t j = p->face_start[f]; j < p->face_start[f + 1]; j++) {
             uint32_t x = p->face_vertex[j];
-            if (srm_atlas_dist(a, &p->uv[x], b) < a->params.delta0) {
-                ws->local[x] = n;
-                vertex[n++] = x;
-            }
+            double d = srm_atlas_dist(a, &p->uv[x], b);
+            if (!(d < INFINITY)) continue;
+            ws->local[x] = n;
+            near[n] = d < a->params.delta0;
+            vertex[n++] = x;
         }
     }
     return n;
+}
+
+/* Whether v with its ring lies in the closed diamond of an edge of its face or in Λ'_c of a
+ * corner c of it: the regions of the paper's schedule that can free v. */
+static bool in_paper_region(const srm_opt_problem *p, uint32_t v)
+{
+    const srm_atlas *a = p->atlas;
+    const srm_mvp *mvp = p->mvp;
+    const uint32_t f = p->uv[v].face, st = mvp->start[v], en = mvp->start[v + 1];
+    for (unsigned k = 0; k < 3; k++) {
+        const uint32_t c = a->tri[3 * (size_t)f + k];
+        bool inside = srm_atlas_dist(a, &p->uv[v], c) < a->params.delta0;
+        for (uint32_t j = st; j < en && inside; j++)
+            inside = srm_atlas_dist(a, &p->uv[mvp->nbr[j]], c) < a->params.delta0;
+        if (inside) return true;
+    }
+    for (unsigned k = 0; k < 3; k++) {
+        const uint32_t o = a->topo->twin[3 * (size_t)f + k], g = o == SRM_NONE ? SRM_NONE : o / 3;
+        bool inside = true;
+        for (uint32_t j = st; j < en && inside; j++) {
+            srm_uv in;
+            const srm_uv *x = &p->uv[mvp->nbr[j]];
+            inside = srm_uv_in_face(a->tri, x, f, SRM_UV_TOL, &in) ||
+                     (g != SRM_NONE && srm_uv_in_face(a->tri, x, g, SRM_UV_TOL, &in));
+        }
+        if (inside) return true;
+    }
+    return false;
 }
 
 static uint32_t bucket_capacity(const srm_opt_problem *p, uint32_t b)
@@ -49,6 +91,7 @@ static uint32_t bucket_capacity(const srm_opt_problem *p, uint32_t b)
 typedef struct vsystem {
     uint32_t n;       /* free vertices */
     uint32_t *vertex; /* member vertices, then var[] maps members to unknowns */
+    uint8_t *near;    /* member in Λ'_b */
     uint32_t *var;
     uint32_t *free_vertex;
     int *rp, *ci; /* CSR of I − A_ff = CSC of its transpose */
@@ -59,6 +102,7 @@ typedef struct vsystem {
 static void vsystem_free(vsystem *s)
 {
     srm_free(s->vertex);
+    srm_free(s->near);
     srm_free(s->var);
     srm_free(s->free_vertex);
     srm_free(s->rp);
@@ -67,6 +111,8 @@ static void vsystem_free(vsystem *s)
     srm_free(s->rhs);
 }
 
+/* Free: an MVP row (not on the surface boundary) and the whole ring in Λ'_b (the paper), or
+ * the whole ring in Ω_b for a vertex no region of the paper's schedule frees. */
 static uint32_t mark_free(const srm_opt_problem *p, const srm_opt_workspace *ws, vsystem *s,
                           uint32_t count, size_t *nnz)
 {
@@ -75,11 +121,14 @@ static uint32_t mark_free(const srm_opt_problem *p, const srm_opt_workspace *ws,
     *nnz = 0;
     for (uint32_t i = 0; i < count; i++) {
         uint32_t v = s->vertex[i], st = mvp->start[v], en = mvp->start[v + 1];
-        bool free_v = st < en;
-        for (uint32_t j = st; j < en && free_v; j++)
-            free_v = ws->local[mvp->nbr[j]] != SRM_NONE;
+        bool in_star = st < en, near = s->near[i];
+        for (uint32_t j = st; j < en && in_star; j++) {
+            uint32_t l = ws->local[mvp->nbr[j]];
+            in_star = l != SRM_NONE;
+            near = near && in_star && s->near[l];
+        }
         s->var[i] = SRM_NONE;
-        if (!free_v) continue;
+        if (!in_star || !(near || !in_paper_region(p, v))) continue;
         s->var[i] = n;
         s->free_vertex[n++] = v;
         *nnz += 1 + en - st;
@@ -107,7 +156,7 @@ static void fill_system(const srm_opt_problem *p, uint32_t b, const srm_opt_work
                 continue;
             }
             double r[2] = {0.0, 0.0};
-            srm_chart_map(p->atlas, b, &p->uv[x], r); /* x ∈ Λ'_b ⊂ Ω_b */
+            srm_chart_map(p->atlas, b, &p->uv[x], r); /* x ∈ Ω_b */
             s->rhs[i] += mvp->weight[j] * r[0];
             s->rhs[n + i] += mvp->weight[j] * r[1];
         }
@@ -172,11 +221,12 @@ srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_w
     memset(&s, 0, sizeof s);
     uint32_t cap = bucket_capacity(p, b), count = 0;
     s.vertex = srm_alloc_array(cap, sizeof *s.vertex);
+    s.near = srm_alloc_array(cap, sizeof *s.near);
     s.var = srm_alloc_array(cap, sizeof *s.var);
     s.free_vertex = srm_alloc_array(cap, sizeof *s.free_vertex);
     srm_status st = SRM_OK;
-    if (!s.vertex || !s.var || !s.free_vertex) goto nomem;
-    count = collect(p, b, ws, s.vertex);
+    if (!s.vertex || !s.near || !s.var || !s.free_vertex) goto nomem;
+    count = collect(p, b, ws, s.vertex, s.near);
     size_t nnz;
     s.n = mark_free(p, ws, &s, count, &nnz);
     res->free_count = s.n;
