@@ -28,78 +28,164 @@ int srm_format_double(char *buf, double v)
     return n;
 }
 
-/* Writes `count` doubles, each preceded by a space except the first when !lead. */
-static void put_numbers(FILE *f, const double *v, int count, bool lead)
+/* Appends `count` doubles to out, each preceded by a space except the first when !lead;
+ * returns the bytes written (at most 25 per number). */
+static size_t put_numbers(char *out, const double *v, int count, bool lead)
 {
-    char line[40 * 4];
     size_t n = 0;
     for (int k = 0; k < count; k++) {
-        if (k || lead) line[n++] = ' ';
-        n += (size_t)srm_format_double(line + n, v[k]);
+        if (k || lead) out[n++] = ' ';
+        n += (size_t)srm_format_double(out + n, v[k]);
     }
-    fwrite(line, 1, n, f);
+    return n;
 }
 
-/* " a b c ..." */
-static void put_doubles(FILE *f, const double *v, int count)
+/* Appends " a b c" (decimal); returns the bytes written. */
+static size_t put_indices(char *out, const uint32_t t[3], unsigned long offset, bool twice)
 {
-    put_numbers(f, v, count, true);
+    size_t n = 0;
+    for (int k = 0; k < 3; k++) {
+        char digits[12];
+        int d = 0;
+        unsigned long x = t[k] + offset;
+        do digits[d++] = (char)('0' + x % 10); while ((x /= 10) > 0);
+        for (int rep = 0; rep < (twice ? 2 : 1); rep++) {
+            out[n++] = rep ? '/' : ' ';
+            for (int j = d - 1; j >= 0; j--) out[n++] = digits[j];
+        }
+    }
+    return n;
+}
+
+static size_t put_colour(char *out, const uint8_t *c)
+{
+    return (size_t)snprintf(out, 16, " %u %u %u", c[0], c[1], c[2]);
+}
+
+/* One text line of an element: line i of a mesh into out (at most LINE_BYTES), its length. */
+typedef size_t (*line_writer)(const srm_mesh *m, size_t i, char *out);
+#define LINE_BYTES 256
+
+/* Writes lines 0..count-1: formatting (the shortest round-trip digits, the bulk of the time)
+ * runs in parallel over chunks, the chunks go out in order. Each thread formats in the C
+ * locale (uselocale is per thread). Without memory for the chunk buffers: one line at a time. */
+static void put_lines(FILE *f, const srm_mesh *m, size_t count, line_writer fn)
+{
+    enum { CHUNK = 4096, MAX_CHUNKS = 16 };
+    char *buf = count > CHUNK ? srm_alloc_array(MAX_CHUNKS, (size_t)CHUNK * LINE_BYTES) : NULL;
+    size_t len[MAX_CHUNKS];
+    if (!buf) {
+        char line[LINE_BYTES];
+        for (size_t i = 0; i < count; i++) fwrite(line, 1, fn(m, i, line), f);
+        return;
+    }
+    for (size_t start = 0; start < count; start += (size_t)CHUNK * MAX_CHUNKS) {
+        const int chunks = (int)((count - start + CHUNK - 1) / CHUNK < MAX_CHUNKS ? (count - start + CHUNK - 1) / CHUNK
+                                                                                 : MAX_CHUNKS);
+#pragma omp parallel
+        {
+            srm_c_locale loc;
+            srm_c_locale_enter(&loc);
+#pragma omp for schedule(static)
+            for (int c = 0; c < chunks; c++) {
+                char *out = buf + (size_t)c * CHUNK * LINE_BYTES;
+                size_t n = 0, first = start + (size_t)c * CHUNK;
+                size_t last = first + CHUNK < count ? first + CHUNK : count;
+                for (size_t i = first; i < last; i++) n += fn(m, i, out + n);
+                len[c] = n;
+            }
+            srm_c_locale_leave(&loc);
+        }
+        for (int c = 0; c < chunks; c++) fwrite(buf + (size_t)c * CHUNK * LINE_BYTES, 1, len[c], f);
+    }
+    srm_free(buf);
 }
 
 /* ---------------------------------------------------------------- OBJ */
+
+static size_t obj_vertex(const srm_mesh *m, size_t i, char *out)
+{
+    size_t n = 0;
+    out[n++] = 'v';
+    n += put_numbers(out + n, m->positions + 3 * i, 3, true);
+    if (m->colors) {
+        double c[3];
+        for (int k = 0; k < 3; k++) c[k] = m->colors[3 * i + (size_t)k] / 255.0;
+        n += put_numbers(out + n, c, 3, true);
+    }
+    out[n++] = '\n';
+    return n;
+}
+
+static size_t obj_texcoord(const srm_mesh *m, size_t i, char *out)
+{
+    size_t n = 0;
+    out[n++] = 'v';
+    out[n++] = 't';
+    n += put_numbers(out + n, m->texcoords + 2 * i, 2, true);
+    out[n++] = '\n';
+    return n;
+}
+
+static size_t obj_face(const srm_mesh *m, size_t i, char *out)
+{
+    size_t n = 0;
+    out[n++] = 'f';
+    n += put_indices(out + n, m->triangles + 3 * i, 1, m->texcoords != NULL);
+    out[n++] = '\n';
+    return n;
+}
 
 static void write_obj(FILE *f, const srm_mesh *m)
 {
     fprintf(f, "# srmesh %s: %zu vertices, %zu triangles\n", SRM_VERSION_STRING, m->vertex_count,
             m->face_count);
-    for (size_t i = 0; i < m->vertex_count; i++) {
-        fputc('v', f);
-        put_doubles(f, m->positions + 3 * i, 3);
-        if (m->colors) {
-            double c[3];
-            for (int k = 0; k < 3; k++) c[k] = m->colors[3 * i + (size_t)k] / 255.0;
-            put_doubles(f, c, 3);
-        }
-        fputc('\n', f);
-    }
-    if (m->texcoords)
-        for (size_t i = 0; i < m->vertex_count; i++) {
-            fputs("vt", f);
-            put_doubles(f, m->texcoords + 2 * i, 2);
-            fputc('\n', f);
-        }
-    for (size_t i = 0; i < m->face_count; i++) {
-        const uint32_t *t = m->triangles + 3 * i;
-        if (m->texcoords)
-            fprintf(f, "f %lu/%lu %lu/%lu %lu/%lu\n", (unsigned long)t[0] + 1,
-                    (unsigned long)t[0] + 1, (unsigned long)t[1] + 1, (unsigned long)t[1] + 1,
-                    (unsigned long)t[2] + 1, (unsigned long)t[2] + 1);
-        else
-            fprintf(f, "f %lu %lu %lu\n", (unsigned long)t[0] + 1, (unsigned long)t[1] + 1,
-                    (unsigned long)t[2] + 1);
-    }
+    put_lines(f, m, m->vertex_count, obj_vertex);
+    if (m->texcoords) put_lines(f, m, m->vertex_count, obj_texcoord);
+    put_lines(f, m, m->face_count, obj_face);
 }
 
-/* ---------------------------------------------------------------- OFF */
+/* ---------------------------------------------------------------- OFF and ASCII PLY */
+
+/* "3 a b c": the face line of OFF and of ASCII PLY */
+static size_t indexed_face(const srm_mesh *m, size_t i, char *out)
+{
+    size_t n = 0;
+    out[n++] = '3';
+    n += put_indices(out + n, m->triangles + 3 * i, 0, false);
+    out[n++] = '\n';
+    return n;
+}
+
+static size_t off_vertex(const srm_mesh *m, size_t i, char *out)
+{
+    /* [ST][C]OFF: per vertex x y z [r g b a] [s t], the order of Geomview's format */
+    size_t n = put_numbers(out, m->positions + 3 * i, 3, false);
+    if (m->colors) {
+        n += put_colour(out + n, m->colors + 3 * i);
+        memcpy(out + n, " 255", 4);
+        n += 4;
+    }
+    if (m->texcoords) n += put_numbers(out + n, m->texcoords + 2 * i, 2, true);
+    out[n++] = '\n';
+    return n;
+}
 
 static void write_off(FILE *f, const srm_mesh *m)
 {
-    /* [ST][C]OFF: per vertex x y z [r g b a] [s t], the order of Geomview's format */
     fprintf(f, "%s%sOFF\n%zu %zu 0\n", m->texcoords ? "ST" : "", m->colors ? "C" : "",
             m->vertex_count, m->face_count);
-    for (size_t i = 0; i < m->vertex_count; i++) {
-        put_numbers(f, m->positions + 3 * i, 3, false);
-        if (m->colors)
-            fprintf(f, " %u %u %u 255", m->colors[3 * i], m->colors[3 * i + 1],
-                    m->colors[3 * i + 2]);
-        if (m->texcoords) put_doubles(f, m->texcoords + 2 * i, 2);
-        fputc('\n', f);
-    }
-    for (size_t i = 0; i < m->face_count; i++) {
-        const uint32_t *t = m->triangles + 3 * i;
-        fprintf(f, "3 %lu %lu %lu\n", (unsigned long)t[0], (unsigned long)t[1],
-                (unsigned long)t[2]);
-    }
+    put_lines(f, m, m->vertex_count, off_vertex);
+    put_lines(f, m, m->face_count, indexed_face);
+}
+
+static size_t ply_vertex(const srm_mesh *m, size_t i, char *out)
+{
+    size_t n = put_numbers(out, m->positions + 3 * i, 3, false);
+    if (m->colors) n += put_colour(out + n, m->colors + 3 * i);
+    if (m->texcoords) n += put_numbers(out + n, m->texcoords + 2 * i, 2, true);
+    out[n++] = '\n';
+    return n;
 }
 
 /* ---------------------------------------------------------------- PLY */
@@ -125,15 +211,13 @@ static void write_ply(FILE *f, const srm_mesh *m, bool ascii)
     if (m->texcoords) fputs("property double s\nproperty double t\n", f);
     fprintf(f, "element face %zu\nproperty list uchar uint vertex_indices\nend_header\n",
             m->face_count);
+    if (ascii) {
+        put_lines(f, m, m->vertex_count, ply_vertex);
+        put_lines(f, m, m->face_count, indexed_face);
+        return;
+    }
     for (size_t i = 0; i < m->vertex_count; i++) {
         const uint8_t *c = m->colors ? m->colors + 3 * i : NULL;
-        if (ascii) {
-            put_numbers(f, m->positions + 3 * i, 3, false);
-            if (c) fprintf(f, " %u %u %u", c[0], c[1], c[2]);
-            if (m->texcoords) put_doubles(f, m->texcoords + 2 * i, 2);
-            fputc('\n', f);
-            continue;
-        }
         unsigned char rec[8 * 5 + 3];
         size_t n = 0;
         for (int k = 0; k < 3; k++, n += 8) put_le_double(rec + n, m->positions[3 * i + (size_t)k]);
@@ -146,11 +230,6 @@ static void write_ply(FILE *f, const srm_mesh *m, bool ascii)
     }
     for (size_t i = 0; i < m->face_count; i++) {
         const uint32_t *t = m->triangles + 3 * i;
-        if (ascii) {
-            fprintf(f, "3 %lu %lu %lu\n", (unsigned long)t[0], (unsigned long)t[1],
-                    (unsigned long)t[2]);
-            continue;
-        }
         unsigned char rec[13] = {3};
         for (int k = 0; k < 3; k++) put_le(rec + 1 + 4 * k, t[k], 4);
         fwrite(rec, 1, sizeof rec, f);
