@@ -228,6 +228,18 @@ void srm_diamond_zeta(const srm_diamond *d, unsigned k, const double y[2], doubl
     const double *A = d->A[k];
     double dy0 = y[0] - srm_diamond_corner_y[k][0], dy1 = y[1] - srm_diamond_corner_y[k][1];
     double w[2] = {A[0] * dy0 - A[1] * dy1, A[0] * dy1 + A[1] * dy0};
+    if (d->alpha[k] == 1.0) { /* valence 6: ζ_k = e^{iθ} W is affine (no power, no angle) */
+        const double *R = d->rot[k];
+        zeta[0] = R[0] * w[0] - R[1] * w[1];
+        zeta[1] = R[1] * w[0] + R[0] * w[1];
+        if (jac) {
+            double c0 = R[0] * A[0] - R[1] * A[1], c1 = R[0] * A[1] + R[1] * A[0];
+            jac[0][0] = jac[1][1] = c0;
+            jac[0][1] = -c1;
+            jac[1][0] = c1;
+        }
+        return;
+    }
     double rho2 = w[0] * w[0] + w[1] * w[1];
     double phi = rho2 > 0.0 ? atan2(w[1], w[0]) : 0.0;
     double rad = rho2 > 0.0 ? pow(rho2, 0.5 * d->expo[k]) : 0.0;

@@ -197,6 +197,14 @@ void srm_chart_map_corner(const srm_atlas *a, uint32_t f, unsigned k, const doub
 {
     uint32_t h = 3 * f + k, b = a->tri[h];
     double gm = bary[(k + 1) % 3], gp = bary[(k + 2) % 3];
+    if (a->n[b] == 6) { /* α = 1: R_b is the rotation of z by fan index · π/3 (no angle, no power) */
+        static const double turn[6][2] = {{1.0, 0.0},      {0.5, SQRT3_2},   {-0.5, SQRT3_2},
+                                          {-1.0, 0.0},     {-0.5, -SQRT3_2}, {0.5, -SQRT3_2}};
+        const double *c = turn[a->fan_index[h] % 6], z[2] = {gm + 0.5 * gp, gp * SQRT3_2};
+        r[0] = c[0] * z[0] - c[1] * z[1];
+        r[1] = c[1] * z[0] + c[0] * z[1];
+        return;
+    }
     /* z = gm + gp e^{iπ/3}: |z|² = gm² + gm gp + gp², arg z = atan2(gp √3/2, gm + gp/2) */
     double z2 = gm * gm + gm * gp + gp * gp;
     double t = z2 > 0.0 ? atan2(gp * SQRT3_2, gm + 0.5 * gp) * (3.0 / PI) : 0.0;
