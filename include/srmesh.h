@@ -324,11 +324,13 @@ srm_status srm_vertex_distances(const srm_mesh *from, const srm_mesh *to, int th
                                 double *dist, srm_error *err);
 
 /* Output triangles whose normal disagrees with the input surface (DESIGN.md §7): for every
- * face of `output` with positive area, the input face closest to its centroid is found and the
- * face counts as flipped when the two unit normals have a negative dot product. Degenerate
- * faces on either side are never counted. flags (nullable, output->face_count entries) gets 1
- * for flipped faces, else 0. Near sharp creases the closest input face may lie on the other
- * side of the crease: count flips on smooth regions, or read small numbers with care. */
+ * face of `output` with positive area, the input faces closest to its three vertices are found
+ * and the face counts as flipped when the cosines between its unit normal and theirs sum below
+ * 0 (for a remesh, whose vertices lie on the input, these are the faces the vertices lie on, so
+ * a thin feature narrower than the face does not confuse the test). Degenerate faces on either
+ * side are never counted. flags (nullable, output->face_count entries) gets 1 for flipped
+ * faces, else 0. An output face spanning a sharp crease can legitimately disagree with all
+ * three: read small numbers on CAD models with care. */
 srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input, int threads,
                                    size_t *flipped, uint8_t *flags, srm_error *err);
 
@@ -549,10 +551,11 @@ typedef struct srm_chart_options {
     uint64_t seed;              /* random seed: 1 */
     srm_chart_seeding seeding;  /* SRM_SEEDING_RANDOM */
     double normal_eps;          /* ε of the normal condition on the unit-area mesh; 0 disables:
-                                 * 0.2. On a sphere a tile of area fraction a has error exactly
-                                 * 2a², so 0.2 only splits tiles larger than 1/7 of a round
-                                 * surface, i.e. it refines large, strongly curved tiles and
-                                 * leaves the usual base counts (N >= 12) alone. */
+                                 * 0.05. On a sphere a tile of area fraction a has error exactly
+                                 * 2a², so a round surface of 28 tiles or more passes; tiles on
+                                 * protrusions and sharp features are split (tiles of fewer than
+                                 * 32 vertices are exempt), which keeps protrusion tips the
+                                 * near-conformal parameterization would squeeze (README). */
     uint32_t max_iterations;    /* flood/check/re-seed rounds before giving up: 200 */
     uint32_t min_tile_vertices; /* smaller tiles are an error (topological noise): 4 */
 } srm_chart_options;
@@ -627,6 +630,10 @@ typedef struct srm_remesh_stats {
     } base;
     struct {
         uint32_t level, vertices, faces, irregular_vertices;
+        uint32_t folded_faces_resampled; /* faces facing against the input triangles their
+                                          * vertices were sampled from, after resampling */
+        uint32_t folded_faces;           /* ... after unfolding (sample/unfold.c) */
+        uint32_t unfolded_vertices;      /* vertex moves of the unfolding */
     } output;
     struct {
         double energy_initial, energy_final;

@@ -10,6 +10,7 @@
 #include "param/param.h"
 #include "sample/refine.h"
 #include "sample/resample.h"
+#include "sample/unfold.h"
 
 #include <math.h>
 #include <omp.h>
@@ -301,9 +302,17 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     if (st != SRM_OK) return st == SRM_ERR_NOMEM ? srm_fail(err, st, "out of memory for the output mesh") : st;
     srm_refine_faces(&p->ref, p->opt->level, r->mesh.triangles);
     srm_resample_stats rs;
+    uint32_t *source = srm_alloc_array(p->ref.vertex_count, sizeof *source);
+    if (!source) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the output mesh");
     st = srm_resample(&p->charts, &p->atlas, p->in->positions, p->in->triangles, &p->ref,
-                      r->mesh.positions, &rs, err);
+                      r->mesh.positions, source, &rs, err);
+    srm_unfold_stats us;
+    if (st == SRM_OK) st = srm_unfold(p->in, &r->mesh, source, p->ref.base_vertex_count, &us, err);
+    srm_free(source);
     if (st != SRM_OK) return st;
+    s->output.folded_faces_resampled = us.folded_before;
+    s->output.folded_faces = us.folded_after;
+    s->output.unfolded_vertices = us.moved;
     r->level = p->opt->level;
     memcpy(r->level_vertex_count, p->ref.level_vertex_count, sizeof r->level_vertex_count);
     s->param.uncovered_samples = rs.uncovered_samples;

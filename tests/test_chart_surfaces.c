@@ -194,6 +194,38 @@ static void test_two_components(void **state)
     srm_mesh_free(&s);
 }
 
+/* A spike (one vertex pulled out to three times the radius) gives even a one-vertex tile a
+ * large normal error; such small tiles are exempt from the normal condition, so chartification
+ * still succeeds at small ε (it used to get stuck with nothing left to split). */
+static void test_spike_small_normal_eps(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@icosphere:4", &m);
+    uint32_t top = 0;
+    for (uint32_t v = 0; v < m.vertex_count; v++)
+        if (m.positions[3 * (size_t)v + 2] > m.positions[3 * (size_t)top + 2]) top = v;
+    for (int k = 0; k < 3; k++) m.positions[3 * (size_t)top + k] *= 3.0;
+    const double eps[] = {0.05, 0.01};
+    uint32_t *label = malloc(m.vertex_count * sizeof *label);
+    assert_non_null(label);
+    for (int i = 0; i < 2; i++) {
+        srm_chart_options o;
+        srm_chart_options_default(&o);
+        o.base_vertices = 40;
+        o.normal_eps = eps[i];
+        srm_mesh base;
+        srm_chart_stats st;
+        srm_error err;
+        if (srm_chartify(&m, &o, &base, label, &st, &err) != SRM_OK) fail_msg("eps %g: %s", eps[i], err.message);
+        tcu_check_base(&m, &base, label);
+        assert_true(st.seeds_added[SRM_CHART_NORMAL] > 0); /* the condition is active */
+        srm_mesh_free(&base);
+    }
+    free(label);
+    srm_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +240,7 @@ int main(void)
         cmocka_unit_test(test_orientation_follows_input),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_two_components),
+        cmocka_unit_test(test_spike_small_normal_eps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,7 +16,8 @@ static void check_surface(const char *spec, uint32_t n, uint64_t seed)
     tiu_run r;
     tiu_run_init(&r, spec, n, seed);
     tiu_check_valid(&r);
-    uint32_t eligible = tiu_check_corners(&r);
+    uint32_t misplaced, eligible = tiu_check_corners(&r, &misplaced);
+    assert_int_equal(misplaced, 0);
     /* most corners belong to their triangle's vertices alone on these meshes */
     assert_true(2 * eligible >= r.base.topo.face_count);
     tiu_check_tile_flips(&r, spec);
@@ -64,7 +65,9 @@ static void test_other_h(void **state)
             tiu_run r;
             tiu_run_init_h(&r, specs[k], 20, 1, hs[i]);
             tiu_check_valid(&r);
-            (void)tiu_check_corners(&r);
+            uint32_t misplaced;
+            (void)tiu_check_corners(&r, &misplaced);
+            assert_int_equal(misplaced, 0);
             tiu_check_tile_flips(&r, specs[k]);
             assert_int_equal(r.stats.tangled_tiles, 0);
             tiu_run_free(&r);
@@ -113,7 +116,7 @@ static void check_resample_covers(const char *spec, uint32_t n)
     assert_non_null(out);
     srm_resample_stats rs;
     SRM_ASSERT_OK(
-        srm_resample(&ci, &r.atlas, r.mesh.positions, r.mesh.triangles, &ref, out, &rs, &err));
+        srm_resample(&ci, &r.atlas, r.mesh.positions, r.mesh.triangles, &ref, out, NULL, &rs, &err));
     assert_int_equal(rs.samples, ref.vertex_count);
     if (rs.uncovered_samples)
         fail_msg("%s: %u of %u samples uncovered", spec, rs.uncovered_samples, rs.samples);

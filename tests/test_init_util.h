@@ -91,10 +91,14 @@ static inline void tiu_check_valid(const tiu_run *r)
 /* Tile corners land on base face barycenters. For every base face F whose corner triangle's three
  * vertices are off the surface boundary and at no other corner triangle (so that the corner is
  * theirs alone), their u lie in the closure of F and the triangle they span in F's barycentric
- * plane contains c(F) = (1/3, 1/3, 1/3). Returns the number of such faces. */
-static inline uint32_t tiu_check_corners(const tiu_run *r)
+ * plane contains c(F) = (1/3, 1/3, 1/3). Returns the number of such faces; *misplaced gets
+ * the number of them that fail. A corner fails when the tile's loop meets two corner vertices
+ * in the wrong angular order (a convoluted tile boundary): the angles must increase along the
+ * loop, so one of the two is moved off its barycenter (init.c, make_increasing). */
+static inline uint32_t tiu_check_corners(const tiu_run *r, uint32_t *misplaced)
 {
     uint32_t nf = r->base.topo.face_count, eligible = 0;
+    *misplaced = 0;
     uint32_t *at = calloc(r->topo.vertex_count + 1, sizeof *at);
     assert_non_null(at);
     for (uint32_t F = 0; F < nf; F++)
@@ -108,9 +112,12 @@ static inline uint32_t tiu_check_corners(const tiu_run *r)
         if (!alone) continue;
         eligible++;
         srm_uv in[3];
-        for (int k = 0; k < 3; k++)
-            if (!srm_uv_in_face(r->atlas.tri, r->uv + v[k], F, 1e-9, in + k))
-                fail_msg("corner vertex %u of base face %u has u outside the face", v[k], F);
+        bool inside = true;
+        for (int k = 0; k < 3; k++) inside = inside && srm_uv_in_face(r->atlas.tri, r->uv + v[k], F, 1e-9, in + k);
+        if (!inside) {
+            (*misplaced)++;
+            continue;
+        }
         /* barycentric coordinates of c(F) in the triangle of the three points (using (β1, β2)) */
         double ax = in[0].bary[1], ay = in[0].bary[2], bx = in[1].bary[1], by = in[1].bary[2];
         double cx = in[2].bary[1], cy = in[2].bary[2], px = 1.0 / 3.0, py = 1.0 / 3.0;
@@ -118,10 +125,7 @@ static inline uint32_t tiu_check_corners(const tiu_run *r)
         double l1 = ((bx - px) * (cy - py) - (by - py) * (cx - px)) / d;
         double l2 = ((cx - px) * (ay - py) - (cy - py) * (ax - px)) / d;
         double l3 = 1.0 - l1 - l2;
-        if (!(d > 0.0 && l1 > 0.0 && l2 > 0.0 && l3 > 0.0))
-            fail_msg("the corner triangle of base face %u does not contain the face's barycenter "
-                     "(%g %g %g)",
-                     F, l1, l2, l3);
+        *misplaced += !(d > 0.0 && l1 > 0.0 && l2 > 0.0 && l3 > 0.0);
     }
     free(at);
     return eligible;

@@ -3,7 +3,11 @@
  * parameter of each input vertex is its refinement site on the octahedron base mesh.
  * Then (a) resampling at level K reproduces the input vertices exactly (each sample is an
  * input vertex, whatever chart locates it), (b) at finer levels every sample lies on the input
- * surface between the inscribed radius of its triangles and 1, and (c) no sample is uncovered. */
+ * surface between the inscribed radius of its triangles and 1, and (c) no sample is uncovered.
+ * (d) At K = 1 the middle input triangle of every base face has its corners on the three base
+ * edges, so no star holds it (D_b has a hole at every face centre); the rim of the chart
+ * images (corners on the star's edge or across it) covers it, and every sample is found in a
+ * chart of positive weight, still on the surface. */
 #include "testutil.h"
 
 #include "core/topo.h"
@@ -79,7 +83,7 @@ static double *resample_level(fixture *fx, uint32_t L, srm_refinement *ref, srm_
     SRM_ASSERT_OK(srm_refine_build(ref, &fx->base_topo, L, NULL));
     double *out = malloc(3 * sizeof(double) * ref->vertex_count);
     SRM_ASSERT_OK(srm_resample(&fx->charts, &fx->atlas, fx->input.positions, fx->input.triangles,
-                               ref, out, st, NULL));
+                               ref, out, NULL, st, NULL));
     return out;
 }
 
@@ -125,11 +129,33 @@ static void test_finer_samples_stay_on_surface(void **state)
     fixture_free(&fx);
 }
 
+static void test_rim_covers_triangles_out_of_every_star(void **state)
+{
+    (void)state;
+    fixture fx;
+    fixture_build(&fx, 1, 1.0);
+    srm_refinement ref;
+    srm_resample_stats st;
+    double *out = resample_level(&fx, 4, &ref, &st);
+    assert_int_equal(st.uncovered_samples, 0);
+    assert_int_equal(st.partial_samples, 0);
+    const double inner = 1.0 / sqrt(3.0); /* the centre of the level-1 flat triangles */
+    for (uint32_t v = 0; v < ref.vertex_count; v++) {
+        double r = sqrt(out[3 * v] * out[3 * v] + out[3 * v + 1] * out[3 * v + 1] + out[3 * v + 2] * out[3 * v + 2]);
+        assert_true(r <= 1.0 + 1e-12);
+        assert_true(r >= inner - 1e-12);
+    }
+    free(out);
+    srm_refine_free(&ref);
+    fixture_free(&fx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reproduces_input_vertices),
         cmocka_unit_test(test_finer_samples_stay_on_surface),
+        cmocka_unit_test(test_rim_covers_triangles_out_of_every_star),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

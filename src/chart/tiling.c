@@ -21,7 +21,7 @@ void srm_chart_options_default(srm_chart_options *opt)
     opt->base_vertices = 100;
     opt->seed = 1;
     opt->seeding = SRM_SEEDING_RANDOM;
-    opt->normal_eps = 0.2;
+    opt->normal_eps = 0.05;
     opt->max_iterations = 200;
     opt->min_tile_vertices = 4;
 }

@@ -283,6 +283,9 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
     return st;
 }
 
+/* Tiles smaller than this are exempt from the normal condition (see below). */
+#define SRM_CHART_NORMAL_MIN_VERTICES 32
+
 srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, const double *p,
                                const srm_tiling *t, const srm_tile_curves *c, double normal_eps,
                                double total_area, uint8_t *is_seed, srm_chart_check *k)
@@ -323,6 +326,10 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
     for (uint32_t T = 0; T < nt && st == SRM_OK; T++) {
         if (nerr[T] > k->max_normal_error) k->max_normal_error = nerr[T];
         if (failed[T] || normal_eps <= 0 || nerr[T] < normal_eps * normal_eps) continue;
+        /* a tile too small to split into two useful tiles is exempt: at a sharp crease or a
+         * spike even a one-vertex tile can have a large normal error, and splitting towards it
+         * only ends in a tile below the minimum size */
+        if (t->tile_start[T + 1] - t->tile_start[T] < SRM_CHART_NORMAL_MIN_VERTICES) continue;
         k->failures[SRM_CHART_NORMAL]++;
         char what[160];
         snprintf(what, sizeof what, "has normal error %g, above eps^2 = %g (normal)", nerr[T],

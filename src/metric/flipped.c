@@ -1,6 +1,9 @@
 /* Flipped output triangles (DESIGN.md §7): an output face whose normal points against the
- * input surface it approximates. The input face closest to the output face's centroid (3D
- * BVH) stands for the surface there. */
+ * input surface it approximates. The surface there is seen at the points of the input closest
+ * to the face's three vertices (3D BVH; for a remesh, whose vertices lie on the input, the
+ * input faces they lie on): the face is flipped when the cosines between its normal and those
+ * three faces' normals sum below 0. (The face closest to the centroid instead would often lie
+ * on the far side of a thin feature, an ear or a fin, narrower than the output face.) */
 #include "srmesh.h"
 
 #include <math.h>
@@ -28,6 +31,13 @@ static bool degenerate(const double *p, const uint32_t *t)
     return srm_face_repeats_index(t) || srm_face_has_zero_area(p, t);
 }
 
+static double cosine(const double a[3], const double b[3])
+{
+    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    double l = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+    return l > 0.0 ? d / l : 0.0;
+}
+
 srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input, int threads,
                                    size_t *flipped, uint8_t *flags, srm_error *err)
 {
@@ -35,35 +45,46 @@ srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input
     srm_status rc = srm_metric_check_mesh(output, "output mesh", err);
     if (rc == SRM_OK) rc = srm_metric_check_mesh(input, "input mesh", err);
     if (rc != SRM_OK) return rc;
+    uint32_t *closest = srm_alloc_array(output->vertex_count + 1, sizeof *closest);
+    if (!closest) return srm_fail(err, SRM_ERR_NOMEM, "out of memory counting flipped faces");
     srm_bvh3 bvh;
     rc = srm_bvh3_build(&bvh, input->positions, input->vertex_count, input->triangles,
                         input->face_count, NULL, 0, err);
-    if (rc != SRM_OK) return rc;
-    long nf = (long)output->face_count;
+    if (rc != SRM_OK) {
+        srm_free(closest);
+        return rc;
+    }
+    const int nt = srm_metric_threads(threads);
+    const long nv = (long)output->vertex_count, nf = (long)output->face_count;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
+    for (long v = 0; v < nv; v++) {
+        srm_bvh3_hit h;
+        closest[v] = srm_bvh3_closest(&bvh, output->positions + 3 * (size_t)v, INFINITY, &h) &&
+                             !degenerate(input->positions, input->triangles + 3 * (size_t)h.face)
+                         ? h.face
+                         : SRM_NONE;
+    }
     size_t count = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : count) num_threads(srm_metric_threads(threads))
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : count) num_threads(nt)
     for (long f = 0; f < nf; f++) {
         const uint32_t *t = output->triangles + 3 * (size_t)f;
         uint8_t bad = 0;
         if (!degenerate(output->positions, t)) {
-            double c[3] = {0, 0, 0}, n[3], m[3];
-            for (int j = 0; j < 3; j++)
-                for (int k = 0; k < 3; k++)
-                    c[k] += output->positions[3 * (size_t)t[j] + k] / 3;
-            srm_bvh3_hit h;
-            if (srm_bvh3_closest(&bvh, c, INFINITY, &h)) {
-                const uint32_t *s = input->triangles + 3 * (size_t)h.face;
-                if (!degenerate(input->positions, s)) {
-                    face_normal(output->positions, t, n);
-                    face_normal(input->positions, s, m);
-                    bad = n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < 0;
-                }
+            double n[3], sum = 0.0;
+            face_normal(output->positions, t, n);
+            for (int k = 0; k < 3; k++) {
+                if (closest[t[k]] == SRM_NONE) continue;
+                double m[3];
+                face_normal(input->positions, input->triangles + 3 * (size_t)closest[t[k]], m);
+                sum += cosine(n, m);
             }
+            bad = sum < 0.0;
         }
         if (flags) flags[f] = bad;
         count += bad;
     }
     srm_bvh3_free(&bvh);
+    srm_free(closest);
     *flipped = count;
     return SRM_OK;
 }

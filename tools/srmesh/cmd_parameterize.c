@@ -33,7 +33,7 @@ static void usage(FILE *f)
         "  --base N          initial number of tiles (required; the result may have more)\n"
         "  --h H             shape of the charts near base vertices, 0..1 (default 1)\n"
         "  --seed S          random seed of the chartification (default 1)\n"
-        "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.2)\n"
+        "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.05)\n"
         "  --passes P        global optimization passes after the initialization (default 1;\n"
         "                    0 = the initial parameterization of paper 4.1 only)\n"
         "  -o, --output FILE the OBJ to write (required)\n"
@@ -63,7 +63,7 @@ static int parse(int argc, char **argv, param_args *a)
     a->seed = 1;
     a->passes = 1;
     a->h = 1.0;
-    a->normal_eps = 0.2;
+    a->normal_eps = 0.05;
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         bool has_value = i + 1 < argc;

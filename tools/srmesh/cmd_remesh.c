@@ -225,8 +225,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
         fprintf(f, "%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
                 s->chart.seeds_added[c]);
     fprintf(f, "}},\n  \"output\": {\"level\": %u, \"vertices\": %u, \"faces\": %u, "
-               "\"irregular_vertices\": %u},\n",
-            s->output.level, s->output.vertices, s->output.faces, s->output.irregular_vertices);
+               "\"irregular_vertices\": %u, \"folded_faces_resampled\": %u, \"folded_faces\": %u, "
+               "\"unfolded_vertices\": %u},\n",
+            s->output.level, s->output.vertices, s->output.faces, s->output.irregular_vertices,
+            s->output.folded_faces_resampled, s->output.folded_faces, s->output.unfolded_vertices);
     fprintf(f, "  \"param\": {\"energy_initial\": ");
     json_real(f, s->param.energy_initial);
     fprintf(f, ", \"energy_final\": ");

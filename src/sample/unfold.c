@@ -1,0 +1,292 @@
+/* Unfolding the resampled mesh (see unfold.h). */
+#include "unfold.h"
+
+#include "core/bvh.h"
+
+#include <math.h>
+#include <string.h>
+
+#define SRM_UNFOLD_ROUNDS 20
+
+static void face_normal(const double *p, const uint32_t *t, double n[3])
+{
+    const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+static double cosine(const double a[3], const double b[3])
+{
+    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    double l = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+    return l > 0.0 ? d / l : 0.0;
+}
+
+/* The sum of the cosines between output face f's normal and the normals of its vertices'
+ * source triangles: f is folded when it is negative (a degenerate face, or one without
+ * sources, gives 0 and does not count). */
+static double agreement(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)
+{
+    const uint32_t *t = out->triangles + 3 * f;
+    double n[3], sum = 0.0;
+    face_normal(out->positions, t, n);
+    for (int k = 0; k < 3; k++) {
+        if (source[t[k]] == SRM_NONE) continue;
+        double m[3];
+        face_normal(in->positions, in->triangles + 3 * (size_t)source[t[k]], m);
+        sum += cosine(n, m);
+    }
+    return sum;
+}
+
+static bool folded(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)
+{
+    return agreement(in, out, source, f) < 0.0;
+}
+
+/* Faces around each output vertex (CSR), and which vertices lie on the surface boundary. */
+typedef struct adjacency {
+    uint32_t *start, *face;
+    uint8_t *boundary;
+} adjacency;
+
+static void adjacency_free(adjacency *a)
+{
+    srm_free(a->start);
+    srm_free(a->face);
+    srm_free(a->boundary);
+}
+
+/* A vertex is on the boundary when the faces around it do not close a fan: some neighbour
+ * occurs in only one of them. */
+static void mark_boundary(const srm_mesh *out, adjacency *a, uint32_t v)
+{
+    for (uint32_t i = a->start[v]; i < a->start[v + 1] && !a->boundary[v]; i++) {
+        const uint32_t *t = out->triangles + 3 * (size_t)a->face[i];
+        for (int k = 0; k < 3; k++) {
+            uint32_t w = t[k], seen = 0;
+            if (w == v) continue;
+            for (uint32_t j = a->start[v]; j < a->start[v + 1]; j++) {
+                const uint32_t *s = out->triangles + 3 * (size_t)a->face[j];
+                seen += s[0] == w || s[1] == w || s[2] == w;
+            }
+            if (seen < 2) a->boundary[v] = 1;
+        }
+    }
+}
+
+static bool adjacency_build(const srm_mesh *out, adjacency *a)
+{
+    const size_t nv = out->vertex_count, nf = out->face_count;
+    a->start = srm_calloc(nv + 1, sizeof *a->start);
+    a->face = srm_alloc_array(3 * nf + 1, sizeof *a->face);
+    a->boundary = srm_calloc(nv + 1, 1);
+    if (!a->start || !a->face || !a->boundary) return false;
+    for (size_t i = 0; i < 3 * nf; i++) a->start[out->triangles[i] + 1]++;
+    for (size_t v = 0; v < nv; v++) a->start[v + 1] += a->start[v];
+    for (size_t f = 0; f < nf; f++)
+        for (int k = 0; k < 3; k++) a->face[a->start[out->triangles[3 * f + k]]++] = (uint32_t)f;
+    for (size_t v = nv; v > 0; v--) a->start[v] = a->start[v - 1];
+    a->start[0] = 0;
+    return true;
+}
+
+/* How deep the faces around v are folded: the sum of their negative agreements (0: none). */
+static double fold_depth(const srm_mesh *in, const srm_mesh *out, const uint32_t *source,
+                         const adjacency *a, uint32_t v)
+{
+    double d = 0.0;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++) d += fmin(0.0, agreement(in, out, source, a->face[i]));
+    return d;
+}
+
+/* Moves v to the centroid of its neighbours projected onto the input; kept when the faces
+ * around v are folded less deeply (a cluster of folds may need several moves before one of its
+ * faces turns over). */
+/* The centroid of v's neighbours (each counted once per face it shares with v) projected onto
+ * the input; false when v has no face or the input none. */
+static bool relaxed_point(const srm_bvh3 *bvh, const srm_mesh *out, const adjacency *a, uint32_t v,
+                          srm_bvh3_hit *hit)
+{
+    double c[3] = {0.0, 0.0, 0.0};
+    uint32_t m = 0;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++) {
+        const uint32_t *t = out->triangles + 3 * (size_t)a->face[i];
+        for (int k = 0; k < 3; k++) {
+            if (t[k] == v) continue;
+            for (int d = 0; d < 3; d++) c[d] += out->positions[3 * (size_t)t[k] + d];
+            m++;
+        }
+    }
+    if (!m) return false;
+    for (int d = 0; d < 3; d++) c[d] /= (double)m;
+    return srm_bvh3_closest(bvh, c, INFINITY, hit);
+}
+
+static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
+                         const adjacency *a, uint32_t v)
+{
+    srm_bvh3_hit hit;
+    if (!relaxed_point(bvh, out, a, v, &hit)) return false;
+    const double before = fold_depth(in, out, source, a, v);
+    const uint32_t old_source = source[v];
+    double old[3];
+    memcpy(old, out->positions + 3 * (size_t)v, sizeof old);
+    memcpy(out->positions + 3 * (size_t)v, hit.point, sizeof old);
+    source[v] = hit.face;
+    if (fold_depth(in, out, source, a, v) > before) return true;
+    memcpy(out->positions + 3 * (size_t)v, old, sizeof old);
+    source[v] = old_source;
+    return false;
+}
+
+/* Scratch of the patch relaxation. */
+typedef struct patch {
+    uint32_t *mark, *face_mark, stamp; /* V, F */
+    uint32_t *vertex, *face, nv, nf;   /* the patch and the faces touching it */
+    double *saved;                     /* 3 per patch vertex */
+    uint32_t *saved_source;
+    srm_bvh3_hit *hit;
+} patch;
+
+static void patch_free(patch *p)
+{
+    srm_free(p->mark);
+    srm_free(p->face_mark);
+    srm_free(p->vertex);
+    srm_free(p->face);
+    srm_free(p->saved);
+    srm_free(p->saved_source);
+    srm_free(p->hit);
+}
+
+static bool patch_init(patch *p, const srm_mesh *out)
+{
+    memset(p, 0, sizeof *p);
+    p->mark = srm_calloc(out->vertex_count + 1, sizeof *p->mark);
+    p->face_mark = srm_calloc(out->face_count + 1, sizeof *p->face_mark);
+    p->vertex = srm_alloc_array(out->vertex_count + 1, sizeof *p->vertex);
+    p->face = srm_alloc_array(out->face_count + 1, sizeof *p->face);
+    p->saved = srm_alloc_array(out->vertex_count + 1, 3 * sizeof *p->saved);
+    p->saved_source = srm_alloc_array(out->vertex_count + 1, sizeof *p->saved_source);
+    p->hit = srm_alloc_array(out->vertex_count + 1, sizeof *p->hit);
+    return p->mark && p->face_mark && p->vertex && p->face && p->saved && p->saved_source && p->hit;
+}
+
+/* The vertices within `rings` rings of face f, and the faces touching them. */
+static void patch_collect(patch *p, const srm_mesh *out, const adjacency *a, size_t f, uint32_t rings)
+{
+    p->stamp++;
+    p->nv = p->nf = 0;
+    for (int k = 0; k < 3; k++) {
+        uint32_t v = out->triangles[3 * f + k];
+        if (p->mark[v] != p->stamp) p->mark[v] = p->stamp, p->vertex[p->nv++] = v;
+    }
+    for (uint32_t r = 0, begin = 0; r <= rings; r++) {
+        const uint32_t end = p->nv;
+        for (uint32_t i = begin; i < end; i++)
+            for (uint32_t j = a->start[p->vertex[i]]; j < a->start[p->vertex[i] + 1]; j++) {
+                const uint32_t g = a->face[j];
+                if (p->face_mark[g] != p->stamp) p->face_mark[g] = p->stamp, p->face[p->nf++] = g;
+                for (int k = 0; k < 3 && r < rings; k++) {
+                    uint32_t w = out->triangles[3 * (size_t)g + k];
+                    if (p->mark[w] != p->stamp) p->mark[w] = p->stamp, p->vertex[p->nv++] = w;
+                }
+            }
+        begin = end;
+    }
+}
+
+static double patch_depth(const patch *p, const srm_mesh *in, const srm_mesh *out, const uint32_t *source)
+{
+    double d = 0.0;
+    for (uint32_t i = 0; i < p->nf; i++) d += fmin(0.0, agreement(in, out, source, p->face[i]));
+    return d;
+}
+
+/* A few Jacobi steps of the same relaxation on every movable vertex within `rings` rings of
+ * face f, kept when the faces touching them are folded less deeply: a squeezed stretch of
+ * samples that single moves cannot open (each vertex's neighbours lie on the same line). */
+enum { PATCH_STEPS = 3 };
+
+static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
+                        adjacency *a, uint32_t fixed_count, size_t f, uint32_t rings)
+{
+    patch_collect(p, out, a, f, rings);
+    const double before = patch_depth(p, in, out, source);
+    for (uint32_t i = 0; i < p->nv; i++) {
+        memcpy(p->saved + 3 * (size_t)i, out->positions + 3 * (size_t)p->vertex[i], 3 * sizeof(double));
+        p->saved_source[i] = source[p->vertex[i]];
+        mark_boundary(out, a, p->vertex[i]);
+    }
+    for (int step = 0; step < PATCH_STEPS; step++) {
+        for (uint32_t i = 0; i < p->nv; i++) {
+            const uint32_t v = p->vertex[i];
+            p->hit[i].face = SRM_NONE;
+            if (v >= fixed_count && !a->boundary[v]) relaxed_point(bvh, out, a, v, &p->hit[i]);
+        }
+        for (uint32_t i = 0; i < p->nv; i++) {
+            if (p->hit[i].face == SRM_NONE) continue;
+            memcpy(out->positions + 3 * (size_t)p->vertex[i], p->hit[i].point, 3 * sizeof(double));
+            source[p->vertex[i]] = p->hit[i].face;
+        }
+    }
+    if (patch_depth(p, in, out, source) > before) return true;
+    for (uint32_t i = 0; i < p->nv; i++) {
+        memcpy(out->positions + 3 * (size_t)p->vertex[i], p->saved + 3 * (size_t)i, 3 * sizeof(double));
+        source[p->vertex[i]] = p->saved_source[i];
+    }
+    return false;
+}
+
+static uint32_t count_folds(const srm_mesh *in, const srm_mesh *out, const uint32_t *source)
+{
+    uint32_t n = 0;
+    const long nf = (long)out->face_count;
+#pragma omp parallel for schedule(static) reduction(+ : n)
+    for (long f = 0; f < nf; f++) n += folded(in, out, source, (size_t)f);
+    return n;
+}
+
+srm_status srm_unfold(const srm_mesh *in, srm_mesh *out, uint32_t *source, uint32_t fixed_count,
+                      srm_unfold_stats *stats, srm_error *err)
+{
+    memset(stats, 0, sizeof *stats);
+    stats->folded_before = stats->folded_after = count_folds(in, out, source);
+    if (!stats->folded_before) return SRM_OK;
+    adjacency a;
+    memset(&a, 0, sizeof a);
+    srm_bvh3 bvh;
+    memset(&bvh, 0, sizeof bvh);
+    patch pt;
+    memset(&pt, 0, sizeof pt);
+    srm_status st = adjacency_build(out, &a) && patch_init(&pt, out) ? SRM_OK : SRM_ERR_NOMEM;
+    if (st == SRM_OK) st = srm_bvh3_build(&bvh, in->positions, in->vertex_count, in->triangles, in->face_count, NULL, 0, err);
+    for (uint32_t round = 0; st == SRM_OK && round < SRM_UNFOLD_ROUNDS && stats->folded_after; round++) {
+        uint32_t moved = 0;
+        for (size_t f = 0; f < out->face_count; f++) {
+            if (!folded(in, out, source, f)) continue;
+            for (int k = 0; k < 3; k++) {
+                uint32_t v = out->triangles[3 * f + k];
+                if (v < fixed_count) continue;
+                mark_boundary(out, &a, v);
+                if (!a.boundary[v]) moved += relax_vertex(in, &bvh, out, source, &a, v);
+            }
+        }
+        /* where single moves are stuck, patches of 1, 2, 3 rings */
+        for (size_t f = 0; !moved && f < out->face_count; f++)
+            for (uint32_t rings = 1; rings <= 3 && folded(in, out, source, f); rings++)
+                moved += relax_patch(&pt, in, &bvh, out, source, &a, fixed_count, f, rings);
+        stats->moved += moved;
+        stats->rounds = round + 1;
+        stats->folded_after = count_folds(in, out, source);
+        if (!moved) break;
+    }
+    srm_bvh3_free(&bvh);
+    adjacency_free(&a);
+    patch_free(&pt);
+    if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory unfolding the output mesh");
+    return st;
+}

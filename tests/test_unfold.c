@@ -1,0 +1,112 @@
+/* Unfolding the resampled mesh (src/sample/unfold.c): on a plane, a grid whose vertices were
+ * pushed across their neighbours (folded faces) is unfolded with every vertex still on the
+ * plane, the fixed (base) vertices and the boundary untouched; a mesh without folds is left
+ * bit for bit as it was. */
+#include "testutil.h"
+
+#include "sample/unfold.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { N = 12 }; /* grid of (N+1)^2 vertices on the unit square, z = 0 */
+
+static void grid(srm_mesh *m)
+{
+    SRM_ASSERT_OK(srm_mesh_init(m, (N + 1) * (N + 1), 2 * N * N));
+    for (int j = 0; j <= N; j++)
+        for (int i = 0; i <= N; i++) {
+            double *p = m->positions + 3 * (size_t)(j * (N + 1) + i);
+            p[0] = (double)i / N;
+            p[1] = (double)j / N;
+            p[2] = 0.0;
+        }
+    uint32_t *t = m->triangles;
+    for (int j = 0; j < N; j++)
+        for (int i = 0; i < N; i++) {
+            uint32_t a = (uint32_t)(j * (N + 1) + i), b = a + 1, c = a + N + 1, d = c + 1;
+            *t++ = a, *t++ = b, *t++ = d;
+            *t++ = a, *t++ = d, *t++ = c;
+        }
+}
+
+/* The input face under each output vertex: the input is the same grid. */
+static void sources(const srm_mesh *in, const srm_mesh *out, uint32_t *source)
+{
+    for (size_t v = 0; v < out->vertex_count; v++) {
+        const double *p = out->positions + 3 * v;
+        int i = (int)fmin(floor(p[0] * N), N - 1), j = (int)fmin(floor(p[1] * N), N - 1);
+        double fx = p[0] * N - i, fy = p[1] * N - j;
+        source[v] = (uint32_t)(2 * (j * N + i) + (fy > fx ? 1 : 0));
+        assert_true(source[v] < in->face_count);
+    }
+}
+
+static void test_unfolds_pushed_vertices(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    grid(&in);
+    grid(&out);
+    /* push two interior vertices across their right neighbours: their faces fold */
+    const uint32_t pushed[2] = {3 * (N + 1) + 4, 8 * (N + 1) + 7};
+    for (int k = 0; k < 2; k++) out.positions[3 * (size_t)pushed[k]] += 1.6 / N;
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    sources(&in, &out, source);
+    const uint32_t fixed = 5; /* the first vertices stand for base vertices */
+    double *before = malloc(3 * out.vertex_count * sizeof *before);
+    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
+    srm_unfold_stats st;
+    SRM_ASSERT_OK(srm_unfold(&in, &out, source, fixed, &st, NULL));
+    assert_true(st.folded_before >= 2);
+    assert_int_equal(st.folded_after, 0);
+    assert_true(st.moved > 0);
+    size_t flipped = 1;
+    SRM_ASSERT_OK(srm_count_flipped_faces(&out, &in, 1, &flipped, NULL, NULL));
+    assert_int_equal(flipped, 0);
+    for (size_t v = 0; v < out.vertex_count; v++) {
+        const double *p = out.positions + 3 * v, *q = before + 3 * v;
+        assert_true(fabs(p[2]) < 1e-15); /* on the input surface */
+        bool boundary = q[0] == 0.0 || q[0] == 1.0 || q[1] == 0.0 || q[1] == 1.0;
+        if (v < fixed || boundary) assert_memory_equal(p, q, 3 * sizeof *p);
+    }
+    free(before);
+    free(source);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
+static void test_no_fold_no_change(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    grid(&in);
+    grid(&out);
+    for (size_t v = 0; v < out.vertex_count; v++) { /* a gentle, fold-free shear */
+        double *p = out.positions + 3 * v;
+        if (p[0] > 0.0 && p[0] < 1.0 && p[1] > 0.0 && p[1] < 1.0) p[0] += 0.2 / N * sin(6.0 * p[1]);
+    }
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    sources(&in, &out, source);
+    double *before = malloc(3 * out.vertex_count * sizeof *before);
+    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
+    srm_unfold_stats st;
+    SRM_ASSERT_OK(srm_unfold(&in, &out, source, 0, &st, NULL));
+    assert_int_equal(st.folded_before, 0);
+    assert_int_equal(st.moved, 0);
+    assert_memory_equal(out.positions, before, 3 * out.vertex_count * sizeof *before);
+    free(before);
+    free(source);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unfolds_pushed_vertices),
+        cmocka_unit_test(test_no_fold_no_change),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
