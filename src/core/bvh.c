@@ -117,43 +117,78 @@ static int bin_of(double c, double cmin, double scale)
     return k < 0 ? 0 : (k >= BVH_BINS ? BVH_BINS - 1 : k);
 }
 
-/* Best binned-SAH split of the range along one axis, improving *best. */
-static void sah_axis(const builder *b, uint32_t start, uint32_t count, int axis, double cmin,
-                     double cmax, split *best)
+/* Bins of every axis filled in one pass over the range (the items' boxes are read once);
+ * DIM is a constant where it is inlined, so the box loops unroll. */
+typedef struct bins {
+    uint32_t n[3][BVH_BINS];
+    double lo[3][BVH_BINS][3], hi[3][BVH_BINS][3];
+    double scale[3];
+} bins;
+
+static inline void fill_bins(const builder *b, uint32_t start, uint32_t count, const double *clo,
+                             const bool *usable, bins *bn, const int DIM)
 {
-    if (!(cmax > cmin)) return;
-    double scale = BVH_BINS / (cmax - cmin) * (1 - 1e-12);
-    uint32_t n[BVH_BINS] = {0};
-    double lo[BVH_BINS][3], hi[BVH_BINS][3];
-    for (int i = 0; i < BVH_BINS; i++)
-        box_empty(lo[i], hi[i]);
     for (uint32_t i = start; i < start + count; i++) {
-        uint32_t it = b->order[i];
-        int k = bin_of(item_cen(b, it, axis), cmin, scale);
-        n[k]++;
-        box_grow(b->dim, lo[k], hi[k], item_lo(b, it), item_hi(b, it));
+        const uint32_t it = b->order[i];
+        const double *ilo = item_lo(b, it), *ihi = item_hi(b, it), *c = b->cen + (size_t)DIM * it;
+        for (int axis = 0; axis < DIM; axis++) {
+            if (!usable[axis]) continue;
+            const int k = bin_of(c[axis], clo[axis], bn->scale[axis]);
+            bn->n[axis][k]++;
+            double *lo = bn->lo[axis][k], *hi = bn->hi[axis][k];
+            for (int d = 0; d < DIM; d++) {
+                if (ilo[d] < lo[d]) lo[d] = ilo[d];
+                if (ihi[d] > hi[d]) hi[d] = ihi[d];
+            }
+        }
     }
+}
+
+/* The cheapest split over the bins of one axis, improving *best. */
+static void sweep_axis(const builder *b, const bins *bn, uint32_t count, int axis, double cmin,
+                       split *best)
+{
     double right_cost[BVH_BINS];
     double rlo[3], rhi[3];
     box_empty(rlo, rhi);
     uint32_t rn = 0;
     for (int i = BVH_BINS - 1; i > 0; i--) {
-        rn += n[i];
-        if (n[i]) box_grow(b->dim, rlo, rhi, lo[i], hi[i]);
+        rn += bn->n[axis][i];
+        if (bn->n[axis][i]) box_grow(b->dim, rlo, rhi, bn->lo[axis][i], bn->hi[axis][i]);
         right_cost[i] = rn ? rn * box_measure(b->dim, rlo, rhi) : 0;
     }
     double llo[3], lhi[3];
     box_empty(llo, lhi);
     uint32_t ln = 0;
     for (int i = 0; i < BVH_BINS - 1; i++) {
-        ln += n[i];
-        if (n[i]) box_grow(b->dim, llo, lhi, lo[i], hi[i]);
+        ln += bn->n[axis][i];
+        if (bn->n[axis][i]) box_grow(b->dim, llo, lhi, bn->lo[axis][i], bn->hi[axis][i]);
         if (ln == 0 || ln == count) continue;
         double cost = ln * box_measure(b->dim, llo, lhi) + right_cost[i + 1];
-        if (cost < best->cost) {
-            *best = (split){axis, i, cost, cmin, scale};
+        if (cost < best->cost) *best = (split){axis, i, cost, cmin, bn->scale[axis]};
+    }
+}
+
+/* Best binned-SAH split of the range over every axis, improving *best. */
+static void sah_split(const builder *b, uint32_t start, uint32_t count, const double *clo,
+                      const double *chi, split *best)
+{
+    bins bn;
+    bool usable[3] = {false, false, false};
+    for (int axis = 0; axis < b->dim; axis++) {
+        usable[axis] = chi[axis] > clo[axis];
+        bn.scale[axis] = usable[axis] ? BVH_BINS / (chi[axis] - clo[axis]) * (1 - 1e-12) : 0.0;
+        for (int i = 0; i < BVH_BINS; i++) {
+            bn.n[axis][i] = 0;
+            box_empty(bn.lo[axis][i], bn.hi[axis][i]);
         }
     }
+    if (b->dim == 3)
+        fill_bins(b, start, count, clo, usable, &bn, 3);
+    else
+        fill_bins(b, start, count, clo, usable, &bn, 2);
+    for (int axis = 0; axis < b->dim; axis++)
+        if (usable[axis]) sweep_axis(b, &bn, count, axis, clo[axis], best);
 }
 
 /* Moves the items of bins <= s->bin to the front; returns the first index of the right side. */
@@ -195,8 +230,7 @@ static uint32_t build_range(builder *b, uint32_t start, uint32_t count, int dept
     uint32_t mid = start;
     if (depth < BVH_SAH_DEPTH) {
         split s = {-1, 0, INFINITY, 0, 0};
-        for (int axis = 0; axis < b->dim; axis++)
-            sah_axis(b, start, count, axis, clo[axis], chi[axis], &s);
+        sah_split(b, start, count, clo, chi, &s);
         /* Cost of a leaf vs a split, both in units of one triangle test over the parent's
          * measure; one traversal step costs about one test. */
         double parent = box_measure(b->dim, node->lo, node->hi);

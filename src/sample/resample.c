@@ -121,12 +121,13 @@ static unsigned triangle_candidates(const vertex_charts c[3], uint32_t out[9])
 /* A triangle that reaches into the extension must keep its orientation there: far from b's
  * star the extension is no longer a faithful picture of the surface (e.g. around a base vertex
  * of valence 3 whose two fans meet), and a flipped image could capture samples. */
-static bool image_positive(const vertex_charts c[3], const int slot[3])
+static bool image_positive(const srm_chart_image *ch, const uint32_t local[3], const int slot[3])
 {
     bool extension = false;
     for (int j = 0; j < 3; j++) extension |= slot[j] >= 3;
     if (!extension) return true;
-    const double *p = c[0].rho[slot[0]], *q = c[1].rho[slot[1]], *r = c[2].rho[slot[2]];
+    const double *p = ch->rho + 2 * (size_t)local[0], *q = ch->rho + 2 * (size_t)local[1],
+                 *r = ch->rho + 2 * (size_t)local[2];
     return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0;
 }
 
@@ -179,18 +180,20 @@ static void fill_members(srm_chart_images *ci, const srm_topo *mt, const srm_atl
     for (uint32_t b = 0; b < ci->chart_count; b++) ci->chart[b].rim_slot = ci->chart[b].capacity;
     for (uint32_t f = 0; f < mt->face_count; f++) {
         const uint32_t *t = mt->tri + 3 * (size_t)f;
-        for (int j = 0; j < 3; j++) list_charts(a, uv, t[j], true, &c[j]);
+        for (int j = 0; j < 3; j++) list_charts(a, uv, t[j], false, &c[j]); /* images: in ch->rho */
         uint32_t cand[9];
         int slot[3];
         unsigned n = triangle_candidates(c, cand);
         for (unsigned i = 0; i < n; i++) {
-            if (!triangle_in_chart(c, cand[i], slot) || !image_positive(c, slot)) continue;
+            if (!triangle_in_chart(c, cand[i], slot)) continue;
             srm_chart_image *ch = &ci->chart[cand[i]];
+            const uint32_t lv[3] = {local[slot[0]][t[0]], local[slot[1]][t[1]], local[slot[2]][t[2]]};
+            if (!image_positive(ch, lv, slot)) continue;
             bool core = true;
             for (int j = 0; j < 3; j++) core &= c[j].in_star[slot[j]];
             uint32_t k = core ? ch->face_count++ : --ch->rim_slot; /* core from the front, rim from the back */
             ch->face[k] = f;
-            for (int j = 0; j < 3; j++) ch->tri[3 * k + j] = local[slot[j]][t[j]];
+            for (int j = 0; j < 3; j++) ch->tri[3 * k + j] = lv[j];
         }
     }
     /* close the gap the orientation test left between the two blocks */

@@ -250,43 +250,124 @@ static uint32_t count_folds(const srm_mesh *in, const srm_mesh *out, const uint3
     return n;
 }
 
+/* A growable list of faces, each at most once (stamp per face). */
+typedef struct face_list {
+    uint32_t *face, count, capacity;
+} face_list;
+
+static bool list_add(face_list *l, uint32_t *stamp, uint32_t now, uint32_t f)
+{
+    if (stamp[f] == now) return true;
+    if (l->count == l->capacity) {
+        uint32_t cap = l->capacity ? 2 * l->capacity : 256;
+        uint32_t *g = srm_realloc_array(l->face, cap, sizeof *g);
+        if (!g) return false;
+        l->face = g;
+        l->capacity = cap;
+    }
+    stamp[f] = now;
+    l->face[l->count++] = f;
+    return true;
+}
+
+static bool add_faces_around(face_list *l, uint32_t *stamp, uint32_t now, const adjacency *a, uint32_t v)
+{
+    bool ok = true;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1] && ok; i++) ok = list_add(l, stamp, now, a->face[i]);
+    return ok;
+}
+
+typedef struct unfold_state {
+    const srm_mesh *in;
+    srm_mesh *out;
+    uint32_t *source, fixed_count;
+    adjacency a;
+    srm_bvh3 bvh;
+    patch pt;
+    face_list folds, touched;
+    uint32_t *stamp, now; /* F */
+} unfold_state;
+
+/* One round over the folded faces: single vertex moves, else patches; the faces around every
+ * move go to `touched`. Returns the moves kept, or UINT32_MAX when out of memory. */
+static uint32_t unfold_round(unfold_state *u)
+{
+    uint32_t moved = 0;
+    bool ok = true;
+    u->touched.count = 0;
+    u->now++;
+    for (uint32_t i = 0; i < u->folds.count && ok; i++) {
+        const uint32_t f = u->folds.face[i];
+        if (!folded(u->in, u->out, u->source, f)) continue;
+        for (int k = 0; k < 3 && ok; k++) {
+            uint32_t v = u->out->triangles[3 * (size_t)f + k];
+            if (v < u->fixed_count) continue;
+            mark_boundary(u->out, &u->a, v);
+            if (u->a.boundary[v] || !relax_vertex(u->in, &u->bvh, u->out, u->source, &u->a, v)) continue;
+            moved++;
+            ok = add_faces_around(&u->touched, u->stamp, u->now, &u->a, v);
+        }
+    }
+    /* where single moves did not open the fold, patches of 1, 2, 3 rings */
+    for (uint32_t i = 0; i < u->folds.count && ok; i++) {
+        const uint32_t f = u->folds.face[i];
+        for (uint32_t rings = 1; rings <= 3 && folded(u->in, u->out, u->source, f); rings++) {
+            if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, u->fixed_count, f, rings))
+                continue;
+            moved++;
+            for (uint32_t j = 0; j < u->pt.nf && ok; j++) ok = list_add(&u->touched, u->stamp, u->now, u->pt.face[j]);
+        }
+    }
+    return ok ? moved : UINT32_MAX;
+}
+
+/* The folded faces among the old folds and the touched faces (folds change only there). */
+static bool refresh_folds(unfold_state *u)
+{
+    bool ok = true;
+    for (uint32_t i = 0; i < u->folds.count && ok; i++) ok = list_add(&u->touched, u->stamp, u->now, u->folds.face[i]);
+    u->folds.count = 0;
+    u->now++;
+    for (uint32_t i = 0; i < u->touched.count && ok; i++)
+        if (folded(u->in, u->out, u->source, u->touched.face[i]))
+            ok = list_add(&u->folds, u->stamp, u->now, u->touched.face[i]);
+    return ok;
+}
+
 srm_status srm_unfold(const srm_mesh *in, srm_mesh *out, uint32_t *source, uint32_t fixed_count,
                       srm_unfold_stats *stats, srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
     stats->folded_before = stats->folded_after = count_folds(in, out, source);
     if (!stats->folded_before) return SRM_OK;
-    adjacency a;
-    memset(&a, 0, sizeof a);
-    srm_bvh3 bvh;
-    memset(&bvh, 0, sizeof bvh);
-    patch pt;
-    memset(&pt, 0, sizeof pt);
-    srm_status st = adjacency_build(out, &a) && patch_init(&pt, out) ? SRM_OK : SRM_ERR_NOMEM;
-    if (st == SRM_OK) st = srm_bvh3_build(&bvh, in->positions, in->vertex_count, in->triangles, in->face_count, NULL, 0, err);
-    for (uint32_t round = 0; st == SRM_OK && round < SRM_UNFOLD_ROUNDS && stats->folded_after; round++) {
-        uint32_t moved = 0;
-        for (size_t f = 0; f < out->face_count; f++) {
-            if (!folded(in, out, source, f)) continue;
-            for (int k = 0; k < 3; k++) {
-                uint32_t v = out->triangles[3 * f + k];
-                if (v < fixed_count) continue;
-                mark_boundary(out, &a, v);
-                if (!a.boundary[v]) moved += relax_vertex(in, &bvh, out, source, &a, v);
-            }
-        }
-        /* where single moves are stuck, patches of 1, 2, 3 rings */
-        for (size_t f = 0; !moved && f < out->face_count; f++)
-            for (uint32_t rings = 1; rings <= 3 && folded(in, out, source, f); rings++)
-                moved += relax_patch(&pt, in, &bvh, out, source, &a, fixed_count, f, rings);
+    unfold_state u;
+    memset(&u, 0, sizeof u);
+    u.in = in;
+    u.out = out;
+    u.source = source;
+    u.fixed_count = fixed_count;
+    u.stamp = srm_calloc(out->face_count + 1, sizeof *u.stamp);
+    bool ok = u.stamp && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
+    srm_status st = ok ? SRM_OK : SRM_ERR_NOMEM;
+    if (st == SRM_OK) st = srm_bvh3_build(&u.bvh, in->positions, in->vertex_count, in->triangles, in->face_count, NULL, 0, err);
+    u.now = 1;
+    for (size_t f = 0; st == SRM_OK && f < out->face_count; f++)
+        if (folded(in, out, source, f) && !list_add(&u.folds, u.stamp, u.now, (uint32_t)f)) st = SRM_ERR_NOMEM;
+    for (uint32_t round = 0; st == SRM_OK && round < SRM_UNFOLD_ROUNDS && u.folds.count; round++) {
+        uint32_t moved = unfold_round(&u);
+        if (moved == UINT32_MAX || !refresh_folds(&u)) st = SRM_ERR_NOMEM;
+        if (st != SRM_OK) break;
         stats->moved += moved;
         stats->rounds = round + 1;
-        stats->folded_after = count_folds(in, out, source);
         if (!moved) break;
     }
-    srm_bvh3_free(&bvh);
-    adjacency_free(&a);
-    patch_free(&pt);
+    stats->folded_after = u.folds.count;
+    srm_bvh3_free(&u.bvh);
+    adjacency_free(&u.a);
+    patch_free(&u.pt);
+    srm_free(u.folds.face);
+    srm_free(u.touched.face);
+    srm_free(u.stamp);
     if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory unfolding the output mesh");
     return st;
 }
