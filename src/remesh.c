@@ -307,7 +307,7 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     st = srm_resample(&p->charts, &p->atlas, p->in->positions, p->in->triangles, &p->ref,
                       r->mesh.positions, source, &rs, err);
     srm_unfold_stats us;
-    if (st == SRM_OK) st = srm_unfold(p->in, &r->mesh, source, p->ref.base_vertex_count, &us, err);
+    if (st == SRM_OK) st = srm_unfold(p->in, &p->topo, &r->mesh, source, p->ref.base_vertex_count, &us, err);
     srm_free(source);
     if (st != SRM_OK) return st;
     s->output.folded_faces_resampled = us.folded_before;

@@ -58,7 +58,10 @@ static void test_unfolds_pushed_vertices(void **state)
     double *before = malloc(3 * out.vertex_count * sizeof *before);
     memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
-    SRM_ASSERT_OK(srm_unfold(&in, &out, source, fixed, &st, NULL));
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, fixed, &st, NULL));
+    srm_topo_free(&topo);
     assert_true(st.folded_before >= 2);
     assert_int_equal(st.folded_after, 0);
     assert_true(st.moved > 0);
@@ -92,7 +95,10 @@ static void test_no_fold_no_change(void **state)
     double *before = malloc(3 * out.vertex_count * sizeof *before);
     memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
-    SRM_ASSERT_OK(srm_unfold(&in, &out, source, 0, &st, NULL));
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
+    srm_topo_free(&topo);
     assert_int_equal(st.folded_before, 0);
     assert_int_equal(st.moved, 0);
     assert_memory_equal(out.positions, before, 3 * out.vertex_count * sizeof *before);

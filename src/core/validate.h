@@ -1,4 +1,5 @@
-/* Defect predicates shared by validation (validate.c) and cleaning (clean.c). Not installed. */
+/* Defect predicates shared by validation (validate.c) and cleaning (clean.c), and the face
+ * normals of the flip tests (metric, unfolding). Not installed. */
 #ifndef SRM_VALIDATE_H
 #define SRM_VALIDATE_H
 
@@ -9,6 +10,11 @@ static inline bool srm_face_repeats_index(const uint32_t *t)
 {
     return t[0] == t[1] || t[1] == t[2] || t[2] == t[0];
 }
+
+/* The face's normal, not normalized (its length is twice the area; CCW is positive). */
+void srm_face_normal(const double *positions, const uint32_t *t, double n[3]);
+/* The cosine of the angle between two normals; 0 when one of them is zero. */
+double srm_normal_cosine(const double a[3], const double b[3]);
 
 /* True when the face's area is zero up to SRM_DEGENERATE_TOLERANCE (see srmesh.h); false
  * when a corner is not finite. Indices must be in range and distinct. */

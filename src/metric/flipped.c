@@ -13,29 +13,9 @@
 #include "core/validate.h"
 #include "metric.h"
 
-static void face_normal(const double *p, const uint32_t *t, double n[3])
-{
-    const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];
-    double u[3], v[3];
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        v[k] = c[k] - a[k];
-    }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
-}
-
 static bool degenerate(const double *p, const uint32_t *t)
 {
     return srm_face_repeats_index(t) || srm_face_has_zero_area(p, t);
-}
-
-static double cosine(const double a[3], const double b[3])
-{
-    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    double l = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
-    return l > 0.0 ? d / l : 0.0;
 }
 
 srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input, int threads,
@@ -71,12 +51,12 @@ srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input
         uint8_t bad = 0;
         if (!degenerate(output->positions, t)) {
             double n[3], sum = 0.0;
-            face_normal(output->positions, t, n);
+            srm_face_normal(output->positions, t, n);
             for (int k = 0; k < 3; k++) {
                 if (closest[t[k]] == SRM_NONE) continue;
                 double m[3];
-                face_normal(input->positions, input->triangles + 3 * (size_t)closest[t[k]], m);
-                sum += cosine(n, m);
+                srm_face_normal(input->positions, input->triangles + 3 * (size_t)closest[t[k]], m);
+                sum += srm_normal_cosine(n, m);
             }
             bad = sum < 0.0;
         }

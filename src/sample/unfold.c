@@ -2,27 +2,13 @@
 #include "unfold.h"
 
 #include "core/bvh.h"
+#include "core/topo.h"
+#include "core/validate.h"
 
 #include <math.h>
 #include <string.h>
 
 #define SRM_UNFOLD_ROUNDS 20
-
-static void face_normal(const double *p, const uint32_t *t, double n[3])
-{
-    const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-static double cosine(const double a[3], const double b[3])
-{
-    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    double l = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
-    return l > 0.0 ? d / l : 0.0;
-}
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
  * source triangles: f is folded when it is negative (a degenerate face, or one without
@@ -31,12 +17,12 @@ static double agreement(const srm_mesh *in, const srm_mesh *out, const uint32_t 
 {
     const uint32_t *t = out->triangles + 3 * f;
     double n[3], sum = 0.0;
-    face_normal(out->positions, t, n);
+    srm_face_normal(out->positions, t, n);
     for (int k = 0; k < 3; k++) {
         if (source[t[k]] == SRM_NONE) continue;
         double m[3];
-        face_normal(in->positions, in->triangles + 3 * (size_t)source[t[k]], m);
-        sum += cosine(n, m);
+        srm_face_normal(in->positions, in->triangles + 3 * (size_t)source[t[k]], m);
+        sum += srm_normal_cosine(n, m);
     }
     return sum;
 }
@@ -334,8 +320,67 @@ static bool refresh_folds(unfold_state *u)
     return ok;
 }
 
-srm_status srm_unfold(const srm_mesh *in, srm_mesh *out, uint32_t *source, uint32_t fixed_count,
-                      srm_unfold_stats *stats, srm_error *err)
+/* The input faces the moves can project onto: the source faces of the output vertices within
+ * SRM_UNFOLD_REACH rings of a folded face, grown by two rings of input faces. The tree over
+ * them is a small part of the input's (a 655K-vertex sphere: 170 MB and 2 s for the whole). */
+#define SRM_UNFOLD_REACH 6
+
+static void add_input_face(uint32_t f, uint8_t *taken, uint32_t *list, uint32_t *n)
+{
+    if (f == SRM_NONE || taken[f]) return;
+    taken[f] = 1;
+    list[(*n)++] = f;
+}
+
+static bool near_faces(const unfold_state *u, const srm_topo *in_topo, uint32_t **subset, uint32_t *count)
+{
+    const size_t nv = u->out->vertex_count, nf = in_topo->face_count;
+    uint8_t *seen = srm_calloc(nv + 1, 1), *taken = srm_calloc(nf + 1, 1);
+    uint32_t *ring = srm_alloc_array(nv + 1, sizeof *ring), *list = srm_alloc_array(nf + 1, sizeof *list);
+    bool ok = seen && taken && ring && list;
+    uint32_t nr = 0, n = 0;
+    for (uint32_t i = 0; ok && i < u->folds.count; i++)
+        for (int k = 0; k < 3; k++) {
+            uint32_t v = u->out->triangles[3 * (size_t)u->folds.face[i] + k];
+            if (!seen[v]) seen[v] = 1, ring[nr++] = v;
+        }
+    for (uint32_t r = 0, begin = 0; ok && r < SRM_UNFOLD_REACH; r++) {
+        const uint32_t end = nr;
+        for (uint32_t i = begin; i < end; i++)
+            for (uint32_t j = u->a.start[ring[i]]; j < u->a.start[ring[i] + 1]; j++)
+                for (int k = 0; k < 3; k++) {
+                    uint32_t w = u->out->triangles[3 * (size_t)u->a.face[j] + k];
+                    if (!seen[w]) seen[w] = 1, ring[nr++] = w;
+                }
+        begin = end;
+    }
+    for (uint32_t i = 0; ok && i < nr; i++) add_input_face(u->source[ring[i]], taken, list, &n);
+    for (int grow = 0; ok && grow < 2; grow++) {
+        const uint32_t end = n;
+        for (uint32_t i = 0; i < end; i++)
+            for (int k = 0; k < 3; k++) {
+                const uint32_t c = in_topo->tri[3 * (size_t)list[i] + k], h0 = in_topo->out[c];
+                for (uint32_t h = h0; h != SRM_NONE;) { /* the fan of c */
+                    add_input_face(h / 3, taken, list, &n);
+                    h = srm_topo_ccw(in_topo, h);
+                    if (h == h0) break;
+                }
+            }
+    }
+    srm_free(seen);
+    srm_free(taken);
+    srm_free(ring);
+    if (!ok) {
+        srm_free(list);
+        return false;
+    }
+    *subset = list;
+    *count = n;
+    return true;
+}
+
+srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out, uint32_t *source,
+                      uint32_t fixed_count, srm_unfold_stats *stats, srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
     stats->folded_before = stats->folded_after = count_folds(in, out, source);
@@ -349,10 +394,15 @@ srm_status srm_unfold(const srm_mesh *in, srm_mesh *out, uint32_t *source, uint3
     u.stamp = srm_calloc(out->face_count + 1, sizeof *u.stamp);
     bool ok = u.stamp && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
     srm_status st = ok ? SRM_OK : SRM_ERR_NOMEM;
-    if (st == SRM_OK) st = srm_bvh3_build(&u.bvh, in->positions, in->vertex_count, in->triangles, in->face_count, NULL, 0, err);
     u.now = 1;
     for (size_t f = 0; st == SRM_OK && f < out->face_count; f++)
         if (folded(in, out, source, f) && !list_add(&u.folds, u.stamp, u.now, (uint32_t)f)) st = SRM_ERR_NOMEM;
+    uint32_t *subset = NULL, subset_count = 0;
+    if (st == SRM_OK && !near_faces(&u, in_topo, &subset, &subset_count)) st = SRM_ERR_NOMEM;
+    if (st == SRM_OK)
+        st = srm_bvh3_build(&u.bvh, in->positions, in->vertex_count, in->triangles, in->face_count, subset,
+                            subset_count, err);
+    srm_free(subset);
     for (uint32_t round = 0; st == SRM_OK && round < SRM_UNFOLD_ROUNDS && u.folds.count; round++) {
         uint32_t moved = unfold_round(&u);
         if (moved == UINT32_MAX || !refresh_folds(&u)) st = SRM_ERR_NOMEM;

@@ -12,6 +12,7 @@
 #define SRM_UNFOLD_H
 
 #include "core/core.h"
+#include "core/topo.h"
 
 typedef struct srm_unfold_stats {
     uint32_t folded_before; /* output faces facing against their source triangles */
@@ -23,8 +24,9 @@ typedef struct srm_unfold_stats {
 /* out: the resampled mesh (positions are changed in place); source[v]: the input face output
  * vertex v was sampled from (SRM_NONE: unknown, such a vertex counts as agreeing);
  * fixed_count: the first vertices (base vertices) never move. input must be the mesh the
- * samples were taken from (same positions). */
-srm_status srm_unfold(const srm_mesh *input, srm_mesh *out, uint32_t *source, uint32_t fixed_count,
-                      srm_unfold_stats *stats, srm_error *err);
+ * samples were taken from (same positions), input_topo its half-edges. Moves project onto the
+ * input faces near the folds (a tree over those only). */
+srm_status srm_unfold(const srm_mesh *input, const srm_topo *input_topo, srm_mesh *out, uint32_t *source,
+                      uint32_t fixed_count, srm_unfold_stats *stats, srm_error *err);
 
 #endif
