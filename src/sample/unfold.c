@@ -9,6 +9,7 @@
 #include <string.h>
 
 #define SRM_UNFOLD_ROUNDS 20
+#define SRM_UNFOLD_PATCH_RINGS 5
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
  * source triangles: f is folded when it is negative (a degenerate face, or one without
@@ -195,7 +196,7 @@ static double patch_depth(const patch *p, const srm_mesh *in, const srm_mesh *ou
 /* A few Jacobi steps of the same relaxation on every movable vertex within `rings` rings of
  * face f, kept when the faces touching them are folded less deeply: a squeezed stretch of
  * samples that single moves cannot open (each vertex's neighbours lie on the same line). */
-enum { PATCH_STEPS = 3 };
+enum { PATCH_STEPS = 6 };
 
 static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
                         adjacency *a, uint32_t fixed_count, size_t f, uint32_t rings)
@@ -294,10 +295,10 @@ static uint32_t unfold_round(unfold_state *u)
             ok = add_faces_around(&u->touched, u->stamp, u->now, &u->a, v);
         }
     }
-    /* where single moves did not open the fold, patches of 1, 2, 3 rings */
+    /* where single moves did not open the fold, patches of 1 to SRM_UNFOLD_PATCH_RINGS rings */
     for (uint32_t i = 0; i < u->folds.count && ok; i++) {
         const uint32_t f = u->folds.face[i];
-        for (uint32_t rings = 1; rings <= 3 && folded(u->in, u->out, u->source, f); rings++) {
+        for (uint32_t rings = 1; rings <= SRM_UNFOLD_PATCH_RINGS && folded(u->in, u->out, u->source, f); rings++) {
             if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, u->fixed_count, f, rings))
                 continue;
             moved++;
