@@ -89,9 +89,6 @@ static double fold_depth(const srm_mesh *in, const srm_mesh *out, const uint32_t
     return d;
 }
 
-/* Moves v to the centroid of its neighbours projected onto the input; kept when the faces
- * around v are folded less deeply (a cluster of folds may need several moves before one of its
- * faces turns over). */
 /* The centroid of v's neighbours (each counted once per face it shares with v) projected onto
  * the input; false when v has no face or the input none. */
 static bool relaxed_point(const srm_bvh3 *bvh, const srm_mesh *out, const adjacency *a, uint32_t v,
@@ -112,6 +109,9 @@ static bool relaxed_point(const srm_bvh3 *bvh, const srm_mesh *out, const adjace
     return srm_bvh3_closest(bvh, c, INFINITY, hit);
 }
 
+/* Moves v to the centroid of its neighbours projected onto the input; kept when the faces
+ * around v are folded less deeply (a cluster of folds may need several moves before one of its
+ * faces turns over). */
 static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
                          const adjacency *a, uint32_t v)
 {
