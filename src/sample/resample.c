@@ -33,8 +33,8 @@ void srm_chart_images_free(srm_chart_images *ci)
  * shared edge in F's equilateral domain: the point keeps non-negative coordinates at F's other
  * two corners, so its image lies in F's wedge, beyond the image of F, and the extended chart
  * stays injective. Without the extension, an input triangle that reaches out of b's star is
- * missing from D_b although w_b is positive under its part inside the star, and the blend
- * jumps there (folded output faces on coarsely sampled models). */
+ * missing from D_b although w_b is positive under its part inside the star: a hole where the
+ * sample loses chart b's share of the blend (a jump), or finds no chart at all. */
 #define CHART_SLOTS 6
 
 typedef struct vertex_charts {
@@ -91,8 +91,9 @@ static void list_charts(const srm_atlas *a, const srm_uv *uv, uint32_t v, bool i
     }
 }
 
-/* D_b holds the input triangles whose three corners are in chart b, one of them inside b's
- * star (the others may lie on its rim or in the extension). */
+/* Chart b's image holds the input triangles whose three corners are in chart b, one of them
+ * inside b's star: D_b when all three are inside, the rim when some lie on the star's edge or
+ * in the extension. */
 static bool triangle_in_chart(const vertex_charts c[3], uint32_t b, int slot[3])
 {
     bool inside = false;
