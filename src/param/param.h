@@ -513,7 +513,7 @@ double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad)
 #define SRM_OPT_LBFGS_MAX_ITERATIONS 100
 #define SRM_OPT_LBFGS_EPSILON 1e-5 /* |g| ≤ ε max(1, |y|), g of the scaled F */
 #define SRM_OPT_LBFGS_PAST 3       /* stop when the scaled F fell by less than */
-#define SRM_OPT_LBFGS_DELTA 1e-6   /*   δ (relative) over the last 3 iterations */
+#define SRM_OPT_LBFGS_DELTA 1e-4   /*   δ (relative) over the last 3 iterations */
 
 /* One edge-region step: build, minimize F with L-BFGS keeping the free vertices in the closed
  * diamond, map back to u (a vertex may change face), then keep the result only when the exact
