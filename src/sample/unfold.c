@@ -9,7 +9,7 @@
 #include <string.h>
 
 #define SRM_UNFOLD_ROUNDS 20
-#define SRM_UNFOLD_PATCH_RINGS 5
+#define SRM_UNFOLD_PATCH_RINGS 8
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
  * source triangles: f is folded when it is negative (a degenerate face, or one without
