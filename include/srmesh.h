@@ -650,7 +650,9 @@ typedef struct srm_result {
     uint32_t level;
     srm_mesh mesh;    /* level L, hierarchical order (DESIGN.md §5.7; see srm_result_level) */
     uint32_t level_vertex_count[SRM_MAX_LEVELS + 1]; /* V_l: level l uses the first V_l vertices */
-    srm_mesh base;    /* the base mesh as chartified (vertices at the tile seeds) */
+    srm_mesh base;    /* the base mesh as chartified (vertices at the tile seeds); level 0 of
+                       * `mesh` has its connectivity, with the resampled base points as
+                       * vertices (near the seeds; the unfolding may move one at a sharp tip) */
     uint32_t *tile_of_vertex; /* input vertex -> tile = base vertex (UINT32_MAX: unused vertex) */
     srm_remesh_stats stats;
 } srm_result;

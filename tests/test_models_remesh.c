@@ -1,9 +1,8 @@
 /* The remesher on the real models of ../shared/models (skipped when absent): the invariants of
  * remesh_check.h at the paper's base counts (bunny 149, horse 180, Holes3-like 3holes 27) and
- * on the open camel head. Output faces flipped against the input (srm_count_flipped_faces):
- * at most 1 in 10^4 here (measured at level 3: bunny 0 of 28544, horse 1 of 35712, 3holes 0,
- * camelhead 0; the unfolding cannot move base vertices, and the one left on horse touches one);
- * the target, met on the built-in models, is 0. */
+ * on the open camel head, with no output face flipped against the input
+ * (srm_count_flipped_faces) after the unfolding (before it, at level 3: bunny 5, horse 7,
+ * 3holes 0, camelhead 2 folded faces). */
 #include "remesh_check.h"
 
 static void check_file(const char *name, uint32_t base, uint32_t level)
@@ -22,7 +21,7 @@ static void check_file(const char *name, uint32_t base, uint32_t level)
     srm_result *r = NULL;
     srm_status st = srm_remesh(&in, &opt, &r, &err);
     if (st != SRM_OK) fail_msg("remesh %s: %s", name, err.message);
-    check_remesh_invariants_flips(&in, r, 1e-4);
+    check_remesh_invariants(&in, r);
     srm_result_free(r);
     srm_mesh_free(&in);
 }

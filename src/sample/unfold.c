@@ -298,8 +298,11 @@ static uint32_t unfold_round(unfold_state *u)
     /* where single moves did not open the fold, patches of 1 to SRM_UNFOLD_PATCH_RINGS rings */
     for (uint32_t i = 0; i < u->folds.count && ok; i++) {
         const uint32_t f = u->folds.face[i];
-        for (uint32_t rings = 1; rings <= SRM_UNFOLD_PATCH_RINGS && folded(u->in, u->out, u->source, f); rings++) {
-            if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, u->fixed_count, f, rings))
+        /* the last try may move base vertices too: a face at a sharp tip that holds one */
+        for (uint32_t rings = 1; rings <= SRM_UNFOLD_PATCH_RINGS + 1 && folded(u->in, u->out, u->source, f); rings++) {
+            const bool last = rings > SRM_UNFOLD_PATCH_RINGS;
+            if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, last ? 0 : u->fixed_count, f,
+                             last ? 1 : rings))
                 continue;
             moved++;
             for (uint32_t j = 0; j < u->pt.nf && ok; j++) ok = list_add(&u->touched, u->stamp, u->now, u->pt.face[j]);

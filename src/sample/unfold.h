@@ -5,9 +5,10 @@
  * faces in 10^4 on real models, at every level. Such a face is detected from the input
  * triangles its vertices were sampled from (their normals), and repaired by moving its movable
  * vertices (not base vertices, not on the surface boundary) to the centroid of their output
- * neighbours and back onto the input surface (closest point), a move kept only when it lowers
- * the number of folded faces around the vertex. The output stays on the input surface and keeps
- * its connectivity and hierarchy. */
+ * neighbours and back onto the input surface (closest point), a move kept only when the faces
+ * around get folded less deeply; then patches of 1–8 rings together; last, a one-ring patch
+ * that may move base vertices too (a face at a sharp tip that holds one). The output stays on
+ * the input surface and keeps its connectivity and hierarchy. */
 #ifndef SRM_UNFOLD_H
 #define SRM_UNFOLD_H
 
@@ -23,7 +24,7 @@ typedef struct srm_unfold_stats {
 
 /* out: the resampled mesh (positions are changed in place); source[v]: the input face output
  * vertex v was sampled from (SRM_NONE: unknown, such a vertex counts as agreeing);
- * fixed_count: the first vertices (base vertices) never move. input must be the mesh the
+ * fixed_count: the first vertices (base vertices), moved only by the last resort. input must be the mesh the
  * samples were taken from (same positions), input_topo its half-edges. Moves project onto the
  * input faces near the folds (a tree over those only). */
 srm_status srm_unfold(const srm_mesh *input, const srm_topo *input_topo, srm_mesh *out, uint32_t *source,
