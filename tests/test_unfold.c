@@ -1,7 +1,7 @@
 /* Unfolding the resampled mesh (src/sample/unfold.c): on a plane, a grid whose vertices were
  * pushed across their neighbours (folded faces) is unfolded with every vertex still on the
- * plane, the fixed (base) vertices and the boundary untouched; a mesh without folds is left
- * bit for bit as it was. */
+ * plane and the boundary untouched (the "base" vertices here lie on it); a mesh without folds
+ * is left bit for bit as it was. */
 #include "testutil.h"
 
 #include "sample/unfold.h"
@@ -54,7 +54,7 @@ static void test_unfolds_pushed_vertices(void **state)
     for (int k = 0; k < 2; k++) out.positions[3 * (size_t)pushed[k]] += 1.6 / N;
     uint32_t *source = malloc(out.vertex_count * sizeof *source);
     sources(&in, &out, source);
-    const uint32_t fixed = 5; /* the first vertices stand for base vertices */
+    const uint32_t fixed = 5; /* the first vertices stand for base vertices (on the boundary) */
     double *before = malloc(3 * out.vertex_count * sizeof *before);
     memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
