@@ -56,6 +56,20 @@ double srm_normal_cosine(const double a[3], const double b[3])
     return l > 0.0 ? d / l : 0.0;
 }
 
+double srm_face_agreement(const double *positions, const uint32_t *t, const srm_mesh *input,
+                          const uint32_t *face)
+{
+    double n[3], sum = 0.0;
+    srm_face_normal(positions, t, n);
+    for (int k = 0; k < 3; k++) {
+        if (face[t[k]] == SRM_NONE) continue;
+        double m[3];
+        srm_face_normal(input->positions, input->triangles + 3 * (size_t)face[t[k]], m);
+        sum += srm_normal_cosine(n, m);
+    }
+    return sum;
+}
+
 bool srm_face_has_zero_area(const double *p, const uint32_t *t)
 {
     const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];

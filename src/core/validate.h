@@ -15,6 +15,11 @@ static inline bool srm_face_repeats_index(const uint32_t *t)
 void srm_face_normal(const double *positions, const uint32_t *t, double n[3]);
 /* The cosine of the angle between two normals; 0 when one of them is zero. */
 double srm_normal_cosine(const double a[3], const double b[3]);
+/* How well face t of (positions, ·) agrees with the surface of `input` under its vertices:
+ * the sum of the cosines between its normal and the normals of input->triangles face[v] of
+ * its vertices v (face[v] == SRM_NONE: not counted). Negative: the face is turned over. */
+double srm_face_agreement(const double *positions, const uint32_t *t, const srm_mesh *input,
+                          const uint32_t *face);
 
 /* True when the face's area is zero up to SRM_DEGENERATE_TOLERANCE (see srmesh.h); false
  * when a corner is not finite. Indices must be in range and distinct. */

@@ -49,17 +49,7 @@ srm_status srm_count_flipped_faces(const srm_mesh *output, const srm_mesh *input
     for (long f = 0; f < nf; f++) {
         const uint32_t *t = output->triangles + 3 * (size_t)f;
         uint8_t bad = 0;
-        if (!degenerate(output->positions, t)) {
-            double n[3], sum = 0.0;
-            srm_face_normal(output->positions, t, n);
-            for (int k = 0; k < 3; k++) {
-                if (closest[t[k]] == SRM_NONE) continue;
-                double m[3];
-                srm_face_normal(input->positions, input->triangles + 3 * (size_t)closest[t[k]], m);
-                sum += srm_normal_cosine(n, m);
-            }
-            bad = sum < 0.0;
-        }
+        if (!degenerate(output->positions, t)) bad = srm_face_agreement(output->positions, t, input, closest) < 0.0;
         if (flags) flags[f] = bad;
         count += bad;
     }

@@ -16,16 +16,7 @@
  * sources, gives 0 and does not count). */
 static double agreement(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)
 {
-    const uint32_t *t = out->triangles + 3 * f;
-    double n[3], sum = 0.0;
-    srm_face_normal(out->positions, t, n);
-    for (int k = 0; k < 3; k++) {
-        if (source[t[k]] == SRM_NONE) continue;
-        double m[3];
-        srm_face_normal(in->positions, in->triangles + 3 * (size_t)source[t[k]], m);
-        sum += srm_normal_cosine(n, m);
-    }
-    return sum;
+    return srm_face_agreement(out->positions, out->triangles + 3 * f, in, source);
 }
 
 static bool folded(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)
