@@ -5,23 +5,6 @@
  * uniform weights a perturbed diamond is restored to the exact parameterization. */
 #include "test_opt_fixture.h"
 
-typedef struct region_env {
-    srm_opt_problem p;
-    srm_opt_workspace ws;
-} region_env;
-
-static void env_init(region_env *e, opt_fixture *fx)
-{
-    SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
-    SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
-}
-
-static void env_free(region_env *e)
-{
-    srm_opt_workspace_free(&e->ws);
-    srm_opt_problem_free(&e->p);
-}
-
 /* max_i |g_i − fd_i| / max_i |g_i| over a random point near y0. */
 static double gradient_error(srm_edge_region *r, double amp)
 {

@@ -286,4 +286,22 @@ static inline double fx_max_error(const opt_fixture *fx)
     return worst;
 }
 
+/* The optimizer's problem and per-thread scratch over a fixture, for single region steps. */
+typedef struct region_env {
+    srm_opt_problem p;
+    srm_opt_workspace ws;
+} region_env;
+
+static inline void env_init(region_env *e, opt_fixture *fx)
+{
+    SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
+    SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
+}
+
+static inline void env_free(region_env *e)
+{
+    srm_opt_workspace_free(&e->ws);
+    srm_opt_problem_free(&e->p);
+}
+
 #endif

@@ -6,23 +6,6 @@
  * lies beyond Δ0) is freed by the region of b and restored with its neighbours. */
 #include "test_opt_fixture.h"
 
-typedef struct region_env {
-    srm_opt_problem p;
-    srm_opt_workspace ws;
-} region_env;
-
-static void env_init(region_env *e, opt_fixture *fx)
-{
-    SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
-    SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
-}
-
-static void env_free(region_env *e)
-{
-    srm_opt_workspace_free(&e->ws);
-    srm_opt_problem_free(&e->p);
-}
-
 /* Perturbs the vertices within dist < Δ0 of b whose ring is there too (the region's free
  * vertices) and returns how many. */
 static uint32_t perturb_region(opt_fixture *fx, uint32_t b, double amp)

@@ -3,28 +3,7 @@
 # positions unchanged, a sphere shrinks under the flow (r^2 = r0^2 - 4t in unit-diagonal time)
 # and grows under exaggeration, a flat disk does not move, JSON report, determinism.
 # Usage: bash aniso.sh /path/to/srmesh
-set -u
-bin=${1:?usage: aniso.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-
-# expect CODE ARGS...: runs srmesh with ARGS and checks the exit code
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # radius FILE.off: mean distance of the vertices to the origin
 radius() {

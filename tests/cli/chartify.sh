@@ -4,27 +4,7 @@
 # characteristic and boundary loops), the tile-colour PLY (one colour per vertex, as many colours
 # as tiles at most), determinism of the output for a given seed, and no partial output on failure.
 # Usage: bash chartify.sh /path/to/srmesh
-set -u
-bin=${1:?usage: chartify.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # key FILE KEY: a top-level JSON value (python3 parses the file: invalid JSON fails)
 key() {

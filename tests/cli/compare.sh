@@ -2,28 +2,7 @@
 # End-to-end tests of `srmesh compare` and `srmesh quality`: exit codes, analytic distances
 # between hand-written planar meshes, JSON keys, determinism across thread counts, the quality
 # PNG. Usage: bash compare.sh /path/to/srmesh
-set -u
-bin=${1:?usage: compare.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-
-# expect CODE ARGS...: runs srmesh with ARGS and checks the exit code
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # top KEY FILE: the value of a top-level (two-space indented) JSON key
 top() {

@@ -6,20 +6,12 @@
 # changed existing output. What is expected of each case is the policy of the README section
 # "Robustness". Also: the remesh output is byte-identical across runs and thread counts.
 # Usage: bash hostile.sh /path/to/srmesh   (run it with the ASan build's srmesh too)
-set -u
-bin=${1:?usage: hostile.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/common.bash" "$@"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 corpus=$tmp/corpus
 out=$tmp/out
 mkdir -p "$corpus" "$out"
-failures=0
 checks=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
 
 # ---- the corpus ---------------------------------------------------------------------------
 python3 - "$corpus" <<'PY' || { echo "FAIL: cannot generate the corpus"; exit 1; }

@@ -3,28 +3,7 @@
 # JSON with every documented key, analytic values for built-in models and hand-written files
 # with known defects, the reader's message for a broken file, and `srmesh --help` listing the
 # built-in models. Usage: bash info.sh /path/to/srmesh
-set -u
-bin=${1:?usage: info.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-
-# expect CODE ARGS...: runs srmesh with ARGS and checks the exit code
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # parse: validates $tmp/out as JSON (python3) and writes one "KEY<TAB>JSON-VALUE" line per
 # top-level key into $tmp/kv (one python run per output: python starts slowly on a busy machine)

@@ -4,25 +4,7 @@
 # documented keys), the level files agreeing with the counts of DESIGN.md §5.7, and failure
 # safety: a failed run leaves an existing output untouched and creates no file.
 # Usage: bash remesh.sh /path/to/srmesh
-set -u
-bin=${1:?usage: remesh.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # usage errors
 expect 2 remesh

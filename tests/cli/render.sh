@@ -1,28 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of `srmesh render`: exit codes, PNG header and size, every option on small
 # built-in and hand-written meshes. Usage: bash render.sh /path/to/srmesh
-set -u
-bin=${1:?usage: render.sh /path/to/srmesh}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
-
-# expect CODE ARGS...: runs srmesh with ARGS and checks the exit code
-expect() {
-    local want=$1
-    shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" -ne "$want" ]; then
-        fail "srmesh $* exited $got, expected $want"
-        sed 's/^/  | /' "$tmp/err" >&2
-    fi
-}
+source "$(dirname "$0")/common.bash" "$@"
 
 # png_size FILE: prints "W H" from the IHDR chunk after checking the signature
 png_size() {
