@@ -1,7 +1,7 @@
 /* Unfolding the resampled mesh (src/sample/unfold.c): on a plane, a grid whose vertices were
  * pushed across their neighbours (folded faces) is unfolded with every vertex still on the
- * plane and the boundary untouched (the "base" vertices here lie on it); a mesh without folds
- * is left bit for bit as it was. */
+ * plane and the boundary untouched; a fixed (base) vertex moves only when nothing else opens
+ * its fold; a mesh without folds is left bit for bit as it was. */
 #include "testutil.h"
 
 #include "sample/unfold.h"
@@ -108,11 +108,69 @@ static void test_no_fold_no_change(void **state)
     srm_mesh_free(&out);
 }
 
+/* Swaps output vertices a and b (positions and every index), so that an interior vertex can be
+ * vertex 0, the one fixed_count = 1 holds. */
+static void swap_vertices(srm_mesh *m, uint32_t a, uint32_t b)
+{
+    for (int d = 0; d < 3; d++) {
+        double t = m->positions[3 * (size_t)a + d];
+        m->positions[3 * (size_t)a + d] = m->positions[3 * (size_t)b + d];
+        m->positions[3 * (size_t)b + d] = t;
+    }
+    for (size_t i = 0; i < 3 * m->face_count; i++)
+        m->triangles[i] = m->triangles[i] == a ? b : m->triangles[i] == b ? a : m->triangles[i];
+}
+
+/* Runs the unfolding with vertex 0 fixed (a base vertex) after pushing vertex `pushed`. */
+static void unfold_with_fixed(uint32_t pushed, srm_mesh *in, srm_mesh *out, double fixed_before[3],
+                              srm_unfold_stats *st)
+{
+    grid(in);
+    grid(out);
+    swap_vertices(out, 0, 5 * (N + 1) + 5); /* vertex 0 is now interior, at (5, 5) */
+    memcpy(fixed_before, out->positions, 3 * sizeof(double));
+    out->positions[3 * (size_t)pushed] += 1.6 / N;
+    uint32_t *source = malloc(out->vertex_count * sizeof *source);
+    sources(in, out, source);
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in->triangles, in->face_count, in->vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(in, &topo, out, source, 1, st, NULL));
+    srm_topo_free(&topo);
+    free(source);
+    size_t flipped = 1;
+    SRM_ASSERT_OK(srm_count_flipped_faces(out, in, 1, &flipped, NULL, NULL));
+    assert_int_equal(flipped, 0);
+}
+
+/* A fold next to a base vertex is opened without moving it; a base vertex pushed over its own
+ * neighbours is moved back by the last resort, since nothing else can open that fold. */
+static void test_base_vertex_moves_only_as_last_resort(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    double before[3];
+    srm_unfold_stats st;
+    unfold_with_fixed(5 * (N + 1) + 7, &in, &out, before, &st); /* two columns to its right */
+    assert_true(st.folded_before > 0);
+    assert_int_equal(st.folded_after, 0);
+    assert_memory_equal(out.positions, before, sizeof before);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+    unfold_with_fixed(0, &in, &out, before, &st); /* the base vertex itself */
+    assert_true(st.folded_before > 0);
+    assert_int_equal(st.folded_after, 0);
+    assert_true(memcmp(out.positions, before, sizeof before) != 0);
+    assert_true(fabs(out.positions[2]) < 1e-15);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_unfolds_pushed_vertices),
         cmocka_unit_test(test_no_fold_no_change),
+        cmocka_unit_test(test_base_vertex_moves_only_as_last_resort),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

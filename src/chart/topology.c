@@ -283,7 +283,8 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
     return st;
 }
 
-/* Tiles smaller than this are exempt from the normal condition (see below). */
+/* Tiles smaller than this are exempt from the normal condition (see below): a fixed size, 8
+ * times the default minimum tile, so that a split leaves two tiles of useful size. */
 #define SRM_CHART_NORMAL_MIN_VERTICES 32
 
 srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, const double *p,

@@ -135,11 +135,7 @@ static inline void fill_bins(const builder *b, uint32_t start, uint32_t count, c
             if (!usable[axis]) continue;
             const int k = bin_of(c[axis], clo[axis], bn->scale[axis]);
             bn->n[axis][k]++;
-            double *lo = bn->lo[axis][k], *hi = bn->hi[axis][k];
-            for (int d = 0; d < DIM; d++) {
-                if (ilo[d] < lo[d]) lo[d] = ilo[d];
-                if (ihi[d] > hi[d]) hi[d] = ihi[d];
-            }
+            box_grow(DIM, bn->lo[axis][k], bn->hi[axis][k], ilo, ihi);
         }
     }
 }

@@ -80,8 +80,8 @@ static void put_lines(FILE *f, const srm_mesh *m, size_t count, line_writer fn)
         return;
     }
     for (size_t start = 0; start < count; start += (size_t)CHUNK * MAX_CHUNKS) {
-        const int chunks = (int)((count - start + CHUNK - 1) / CHUNK < MAX_CHUNKS ? (count - start + CHUNK - 1) / CHUNK
-                                                                                 : MAX_CHUNKS);
+        const size_t left = (count - start + CHUNK - 1) / CHUNK;
+        const int chunks = left < MAX_CHUNKS ? (int)left : MAX_CHUNKS;
 #pragma omp parallel
         {
             srm_c_locale loc;

@@ -242,8 +242,7 @@ void srm_diamond_zeta(const srm_diamond *d, unsigned k, const double y[2], doubl
     }
     double rho2 = w[0] * w[0] + w[1] * w[1];
     double phi = rho2 > 0.0 ? atan2(w[1], w[0]) : 0.0;
-    /* |W|^expo; expo = 1 for h = 1 (the default) whatever the valence: a square root */
-    double rad = rho2 > 0.0 ? (d->expo[k] == 1.0 ? sqrt(rho2) : pow(rho2, 0.5 * d->expo[k])) : 0.0;
+    double rad = srm_pow_half(rho2, d->expo[k]); /* |W|^expo */
     double u[2] = {cos(d->alpha[k] * phi), sin(d->alpha[k] * phi)};
     zeta[0] = rad * (d->rot[k][0] * u[0] - d->rot[k][1] * u[1]);
     zeta[1] = rad * (d->rot[k][1] * u[0] + d->rot[k][0] * u[1]);

@@ -210,8 +210,7 @@ void srm_chart_map_corner(const srm_atlas *a, uint32_t f, unsigned k, const doub
     double t = z2 > 0.0 ? atan2(gp * SQRT3_2, gm + 0.5 * gp) * (3.0 / PI) : 0.0;
     double n = (double)a->n[b];
     double phi = (2.0 * PI / n) * ((double)a->fan_index[h] + t);
-    const double expo = srm_atlas_radial_exponent(a, b); /* 1 for h = 1: a square root */
-    double rad = z2 > 0.0 ? (expo == 1.0 ? sqrt(z2) : pow(z2, 0.5 * expo)) : 0.0;
+    double rad = srm_pow_half(z2, srm_atlas_radial_exponent(a, b));
     r[0] = rad * cos(phi);
     r[1] = rad * sin(phi);
 }
@@ -247,8 +246,7 @@ unsigned srm_chart_unmap(const srm_atlas *a, uint32_t b, const double r[2], srm_
     if (t < 0.0) t = 0.0;
     if (t > 1.0) t = 1.0;
     double len2 = r[0] * r[0] + r[1] * r[1];
-    const double expo = srm_atlas_radial_exponent(a, b);
-    double zabs = len2 > 0.0 ? (expo == 1.0 ? sqrt(len2) : pow(len2, 0.5 / expo)) : 0.0;
+    double zabs = srm_pow_half(len2, 1.0 / srm_atlas_radial_exponent(a, b));
     /* z = gm + gp e^{iπ/3} with arg z = ψ = tπ/3; the sine rule in the triangle (0, gm, z)
      * gives both coordinates as non-negative products */
     double gp = zabs * sin(t * (PI / 3.0)) / SQRT3_2;

@@ -379,6 +379,15 @@ static uint32_t walk_loop(const init_work *w, uint32_t b, uint32_t *walk)
     return count;
 }
 
+static double wrap_angle(double d)
+{
+    while (d > PI)
+        d -= 2.0 * PI;
+    while (d <= -PI)
+        d += 2.0 * PI;
+    return d;
+}
+
 /* Weighted pool-adjacent-violators: the non-decreasing sequence closest to t in the weighted
  * least-squares sense, in place; then the members of every pooled block are spread inside the
  * gap to the neighbouring blocks, so that the result is strictly increasing. A block holding an
@@ -447,14 +456,8 @@ static int order_loop(const init_work *w, uint32_t b, const uint32_t *walk, uint
     }
     const double margin = 1e-9;
     if (boundary) return make_increasing(t, wt, n, margin, PI - margin, val, bw, len) ? 1 : 0;
-    for (uint32_t i = 1; i < n; i++) { /* unwrap */
-        double d = t[i] - t[i - 1];
-        while (d > PI)
-            d -= 2.0 * PI;
-        while (d <= -PI)
-            d += 2.0 * PI;
-        t[i] = t[i - 1] + d;
-    }
+    for (uint32_t i = 1; i < n; i++) /* unwrap */
+        t[i] = t[i - 1] + wrap_angle(t[i] - t[i - 1]);
     if (n < 3) {
         for (uint32_t i = 1; i < n; i++)
             t[i] = t[0] + 2.0 * PI * (double)i / (double)n;
@@ -670,15 +673,6 @@ static void start_at_corner(const init_work *w, uint32_t *walk, uint32_t n, uint
     for (uint32_t i = 0; i < n; i++)
         scratch[i] = walk[(i + r) % n];
     memcpy(walk, scratch, n * sizeof *walk);
-}
-
-static double wrap_angle(double d)
-{
-    while (d > PI)
-        d -= 2.0 * PI;
-    while (d <= -PI)
-        d += 2.0 * PI;
-    return d;
 }
 
 /* How far the angle of walk[i] is from lying between its walk neighbours' (0 when it does). */

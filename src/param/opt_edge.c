@@ -236,8 +236,8 @@ srm_status srm_edge_region_build(srm_edge_region *r, const srm_opt_problem *p, u
     }
     if (n > 0 && build_terms(r, p, ws, &m) != SRM_OK) goto nomem;
     members_free(&m, ws);
-    double f0 = n > 0 ? srm_edge_region_energy(r, r->y0, NULL) : 0.0;
-    r->scale = f0 > 0.0 && isfinite(f0) ? 1.0 / f0 : 1.0;
+    r->f0 = n > 0 ? srm_edge_region_energy(r, r->y0, NULL) : 0.0;
+    r->scale = r->f0 > 0.0 && isfinite(r->f0) ? 1.0 / r->f0 : 1.0;
     return SRM_OK;
 nomem:
     members_free(&m, ws);
@@ -461,8 +461,8 @@ srm_status srm_opt_edge_region(const srm_opt_problem *p, uint32_t edge, srm_opt_
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory optimizing base edge %u", edge);
     }
     res->lbfgs_status = minimize(&r, y, &res->iterations);
-    double f0 = srm_edge_region_energy(&r, r.y0, NULL), f1 = srm_edge_region_energy(&r, y, NULL);
-    res->improved = res->lbfgs_status != LBFGSERR_OUTOFMEMORY && f1 < f0;
+    double f1 = srm_edge_region_energy(&r, y, NULL);
+    res->improved = res->lbfgs_status != LBFGSERR_OUTOFMEMORY && f1 < r.f0;
     if (res->lbfgs_status == LBFGSERR_OUTOFMEMORY)
         st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in L-BFGS for base edge %u", edge);
     else if (res->improved)

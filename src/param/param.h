@@ -24,6 +24,8 @@
 #include "core/core.h"
 #include "core/topo.h"
 
+#include <math.h>
+
 /* ------------------------------------------------------------------------------------------ */
 /* Parameters of the differential structure and of the blending                               */
 /* ------------------------------------------------------------------------------------------ */
@@ -121,6 +123,13 @@ static inline double srm_atlas_alpha(const srm_atlas *a, uint32_t b)
 {
     return 6.0 / (double)a->n[b];
 }
+/* x2^(e/2) for x2 > 0 (|z|^e from |z|²), 0 for x2 <= 0; a square root for e = 1, which is
+ * the radial exponent of every valence at the default h = 1. */
+static inline double srm_pow_half(double x2, double e)
+{
+    return x2 > 0.0 ? (e == 1.0 ? sqrt(x2) : pow(x2, 0.5 * e)) : 0.0;
+}
+
 /* The exponent of |z| in |R_b| = |z|^{α − (α−1)h}. */
 static inline double srm_atlas_radial_exponent(const srm_atlas *a, uint32_t b)
 {
@@ -494,6 +503,7 @@ typedef struct srm_edge_region {
     uint32_t ring_count; /* entries used in ring_var / ring_a */
     uint32_t *ring_var;
     double *ring_a;
+    double f0;    /* F(y0) */
     double scale; /* 1 / F(y0) (1 when F(y0) = 0): what L-BFGS sees is scale · F */
     /* evaluation scratch (one region is evaluated by one thread) */
     uint8_t *in_chart;   /* 4 per free variable: 0 not in Ω_{b_k}, 1 in it, 2 ζ_k computed */

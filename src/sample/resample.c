@@ -35,6 +35,7 @@ void srm_chart_images_free(srm_chart_images *ci)
  * stays injective. Without the extension, an input triangle that reaches out of b's star is
  * missing from D_b although w_b is positive under its part inside the star: a hole where the
  * sample loses chart b's share of the blend (a jump), or finds no chart at all. */
+#define STAR_SLOTS 3  /* slots 0..2: the corners of v's face; then the extension charts */
 #define CHART_SLOTS 6
 
 typedef struct vertex_charts {
@@ -125,7 +126,7 @@ static unsigned triangle_candidates(const vertex_charts c[3], uint32_t out[9])
 static bool image_positive(const srm_chart_image *ch, const uint32_t local[3], const int slot[3])
 {
     bool extension = false;
-    for (int j = 0; j < 3; j++) extension |= slot[j] >= 3;
+    for (int j = 0; j < 3; j++) extension |= slot[j] >= STAR_SLOTS;
     if (!extension) return true;
     const double *p = ch->rho + 2 * (size_t)local[0], *q = ch->rho + 2 * (size_t)local[1],
                  *r = ch->rho + 2 * (size_t)local[2];

@@ -332,14 +332,20 @@ static bool near_faces(const unfold_state *u, const srm_topo *in_topo, uint32_t 
     const size_t nv = u->out->vertex_count, nf = in_topo->face_count;
     uint8_t *seen = srm_calloc(nv + 1, 1), *taken = srm_calloc(nf + 1, 1);
     uint32_t *ring = srm_alloc_array(nv + 1, sizeof *ring), *list = srm_alloc_array(nf + 1, sizeof *list);
-    bool ok = seen && taken && ring && list;
+    if (!seen || !taken || !ring || !list) {
+        srm_free(seen);
+        srm_free(taken);
+        srm_free(ring);
+        srm_free(list);
+        return false;
+    }
     uint32_t nr = 0, n = 0;
-    for (uint32_t i = 0; ok && i < u->folds.count; i++)
+    for (uint32_t i = 0; i < u->folds.count; i++)
         for (int k = 0; k < 3; k++) {
             uint32_t v = u->out->triangles[3 * (size_t)u->folds.face[i] + k];
             if (!seen[v]) seen[v] = 1, ring[nr++] = v;
         }
-    for (uint32_t r = 0, begin = 0; ok && r < SRM_UNFOLD_REACH; r++) {
+    for (uint32_t r = 0, begin = 0; r < SRM_UNFOLD_REACH; r++) {
         const uint32_t end = nr;
         for (uint32_t i = begin; i < end; i++)
             for (uint32_t j = u->a.start[ring[i]]; j < u->a.start[ring[i] + 1]; j++)
@@ -349,8 +355,8 @@ static bool near_faces(const unfold_state *u, const srm_topo *in_topo, uint32_t 
                 }
         begin = end;
     }
-    for (uint32_t i = 0; ok && i < nr; i++) add_input_face(u->source[ring[i]], taken, list, &n);
-    for (int grow = 0; ok && grow < 2; grow++) {
+    for (uint32_t i = 0; i < nr; i++) add_input_face(u->source[ring[i]], taken, list, &n);
+    for (int grow = 0; grow < 2; grow++) {
         const uint32_t end = n;
         for (uint32_t i = 0; i < end; i++)
             for (int k = 0; k < 3; k++) {
@@ -365,10 +371,6 @@ static bool near_faces(const unfold_state *u, const srm_topo *in_topo, uint32_t 
     srm_free(seen);
     srm_free(taken);
     srm_free(ring);
-    if (!ok) {
-        srm_free(list);
-        return false;
-    }
     *subset = list;
     *count = n;
     return true;

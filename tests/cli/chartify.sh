@@ -16,6 +16,8 @@ print(json.dumps(v))' "$1" "$2"
 
 # usage errors
 expect 2 chartify
+expect 2 chartify @icosphere:3
+expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --bogus
 expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --base 0
 expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --normal-eps -1
 expect 0 chartify --help

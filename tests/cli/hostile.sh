@@ -9,7 +9,7 @@
 source "$(dirname "$0")/common.bash" "$@"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 corpus=$tmp/corpus
-out=$tmp/out
+out=$tmp/outputs # a directory ($tmp/out is expect's stdout file)
 mkdir -p "$corpus" "$out"
 checks=0
 

@@ -46,4 +46,9 @@ void cli_json_string(FILE *f, const char *s);
 /* True when progress should be shown (stderr is a terminal and not --quiet). */
 bool cli_stderr_is_tty(void);
 
+/* Writes `mesh` with a colour per tile (label[v]: tile = base vertex, other values grey): a
+ * greedy colouring of the base mesh's vertex graph, so neighbouring tiles differ. */
+srm_status cli_write_tiles(const char *path, const srm_mesh *mesh, const srm_mesh *base,
+                           const uint32_t *label, srm_error *err);
+
 #endif

@@ -116,98 +116,6 @@ static int parse_args(int argc, char **argv, args *r)
     return 0;
 }
 
-/* HSV (h in [0,1)) to RGB bytes. */
-static void hsv(double h, double s, double v, uint8_t *rgb)
-{
-    double i = floor(h * 6), f = h * 6 - i, p = v * (1 - s), q = v * (1 - f * s),
-           t = v * (1 - (1 - f) * s);
-    double c[3];
-    switch ((int)i % 6) {
-    case 0:
-        c[0] = v, c[1] = t, c[2] = p;
-        break;
-    case 1:
-        c[0] = q, c[1] = v, c[2] = p;
-        break;
-    case 2:
-        c[0] = p, c[1] = v, c[2] = t;
-        break;
-    case 3:
-        c[0] = p, c[1] = q, c[2] = v;
-        break;
-    case 4:
-        c[0] = t, c[1] = p, c[2] = v;
-        break;
-    default:
-        c[0] = v, c[1] = p, c[2] = q;
-        break;
-    }
-    for (int k = 0; k < 3; k++)
-        rgb[k] = (uint8_t)lround(255 * c[k]);
-}
-
-/* Tile colours: a greedy colouring of the base mesh's vertex graph with a palette of 24
- * well-separated colours (neighbouring tiles never share one while the palette lasts), in tile
- * order, so the result is deterministic. */
-static uint8_t *tile_colours(const srm_mesh *base)
-{
-    enum { PALETTE = 24 };
-    uint8_t palette[PALETTE][3];
-    for (int k = 0; k < PALETTE; k++)
-        hsv(fmod(k * 0.618033988749895, 1.0), k % 3 == 2 ? 0.45 : 0.8, k % 2 ? 0.75 : 0.95,
-            palette[k]);
-    size_t n = base->vertex_count;
-    uint8_t *rgb = malloc(3 * n + 3);
-    int *colour = malloc((n + 1) * sizeof *colour);
-    if (!rgb || !colour) {
-        free(rgb);
-        free(colour);
-        return NULL;
-    }
-    for (size_t b = 0; b < n; b++)
-        colour[b] = -1;
-    for (size_t b = 0; b < n; b++) {
-        unsigned long long used = 0;
-        for (size_t f = 0; f < base->face_count; f++) {
-            const uint32_t *t = base->triangles + 3 * f;
-            if (t[0] != b && t[1] != b && t[2] != b) continue;
-            for (int k = 0; k < 3; k++)
-                if (t[k] != b && colour[t[k]] >= 0) used |= 1ull << colour[t[k]];
-        }
-        int c = 0;
-        while (c < PALETTE && (used >> c & 1))
-            c++;
-        colour[b] = c < PALETTE ? c : (int)(b % PALETTE);
-        memcpy(rgb + 3 * b, palette[colour[b]], 3);
-    }
-    free(colour);
-    return rgb;
-}
-
-static srm_status write_tiles(const char *path, srm_mesh *mesh, const srm_mesh *base,
-                              const uint32_t *label, srm_error *err)
-{
-    uint8_t *rgb = tile_colours(base);
-    uint8_t *colors = malloc(3 * mesh->vertex_count + 3);
-    if (!rgb || !colors) {
-        free(rgb);
-        free(colors);
-        return SRM_ERR_NOMEM;
-    }
-    for (size_t v = 0; v < mesh->vertex_count; v++) {
-        static const uint8_t grey[3] = {128, 128, 128};
-        memcpy(colors + 3 * v, label[v] < base->vertex_count ? rgb + 3 * (size_t)label[v] : grey,
-               3);
-    }
-    free(rgb);
-    uint8_t *old = mesh->colors;
-    mesh->colors = colors;
-    srm_status st = srm_write_mesh(path, mesh, NULL, err);
-    mesh->colors = old;
-    free(colors);
-    return st;
-}
-
 static void print_json(const args *a, const srm_clean_report *cr, const srm_mesh *mesh,
                        const srm_chart_stats *s)
 {
@@ -258,7 +166,7 @@ int cmd_chartify(int argc, char **argv)
         st = SRM_ERR_NOMEM;
     if (st == SRM_OK) st = srm_chartify(&mesh, &a.opt, &base, label, &stats, &err);
     if (st == SRM_OK) st = srm_write_mesh(a.out, &base, NULL, &err);
-    if (st == SRM_OK && a.tiles) st = write_tiles(a.tiles, &mesh, &base, label, &err);
+    if (st == SRM_OK && a.tiles) st = cli_write_tiles(a.tiles, &mesh, &base, label, &err);
     if (st == SRM_OK) {
         if (a.json) print_json(&a, &cr, &mesh, &stats);
         if (!a.quiet && !a.json)

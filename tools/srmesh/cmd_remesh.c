@@ -343,32 +343,6 @@ static int set_aside_small_components(remesh_args *a, srm_mesh *mesh)
     return 0;
 }
 
-/* Deterministic, well separated tile colours (golden-ratio hue walk). */
-static void tile_color(uint32_t tile, uint8_t rgb[3])
-{
-    double h = fmod(0.61803398875 * (double)tile, 1.0) * 6.0, s = 0.65, v = 0.95 - 0.25 * (tile % 3) / 2.0;
-    int i = (int)h;
-    double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-    double c[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
-    for (int k = 0; k < 3; k++) rgb[k] = (uint8_t)lround(255.0 * c[i % 6][k]);
-}
-
-static srm_status write_tiles(const char *path, const srm_mesh *in, const srm_result *r, srm_error *err)
-{
-    srm_mesh m = *in;
-    m.texcoords = NULL;
-    m.colors = malloc(3 * in->vertex_count + 1);
-    if (!m.colors) return SRM_ERR_NOMEM;
-    for (size_t v = 0; v < in->vertex_count; v++) {
-        uint8_t c[3] = {128, 128, 128};
-        if (r->tile_of_vertex[v] != UINT32_MAX) tile_color(r->tile_of_vertex[v], c);
-        memcpy(m.colors + 3 * v, c, 3);
-    }
-    srm_status st = srm_write_mesh(path, &m, NULL, err);
-    free(m.colors);
-    return st;
-}
-
 static srm_status write_stats_file(const remesh_args *a, const srm_remesh_stats *s, double read_s,
                                    double write_s, double total_s, srm_error *err)
 {
@@ -465,7 +439,7 @@ int cmd_remesh(int argc, char **argv)
     double t1 = srm_now();
     st = write_levels(&a, res, &err);
     if (st == SRM_OK && a.save_base) st = srm_write_mesh(a.save_base, &res->base, NULL, &err);
-    if (st == SRM_OK && a.save_tiles) st = write_tiles(a.save_tiles, &mesh, res, &err);
+    if (st == SRM_OK && a.save_tiles) st = cli_write_tiles(a.save_tiles, &mesh, &res->base, res->tile_of_vertex, &err);
     double write_s = srm_now() - t1, total_s = srm_now() - t0;
     if (st == SRM_OK && a.stats) st = write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err);
     if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
