@@ -34,6 +34,7 @@ void srm_options_default(srm_options *opt)
     opt->delta0 = params.delta0;
     opt->delta1 = params.delta1;
     opt->passes = 1;
+    opt->stretch = SRM_DEFAULT_STRETCH;
     opt->aniso = 0.0;
     opt->threads = 0;
 }
@@ -144,6 +145,8 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
 {
     if (opt->level > SRM_MAX_LEVELS)
         return srm_fail(err, SRM_ERR_INVALID, "level %u is above the maximum %d", opt->level, SRM_MAX_LEVELS);
+    if (!(opt->stretch >= 0.0) || opt->stretch > 1e6)
+        return srm_fail(err, SRM_ERR_INVALID, "stretch weight %g is out of range: it must lie in [0, 1e6]", opt->stretch);
     if (!(opt->aniso >= 0.0) || opt->aniso > 100.0)
         return srm_fail(err, SRM_ERR_INVALID, "anisotropy %g is out of range: it must lie in [0, 100]", opt->aniso);
     if (opt->threads < 0)
@@ -270,8 +273,8 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     t0 = srm_now();
     progress(p, "optimize", 0.0);
     srm_optimize_stats os;
-    st = srm_param_optimize(&p->topo, &p->mvp, &p->atlas, p->uv, p->opt->passes, p->opt->threads,
-                            &os, err);
+    srm_optimize_options oo = {p->opt->passes, p->opt->threads, p->opt->stretch};
+    st = srm_param_optimize(&p->topo, p->shape, &p->mvp, &p->atlas, p->uv, &oo, &os, err);
     if (st != SRM_OK) return st;
     s->param.energy_initial = os.energy_initial;
     s->param.energy_final = os.energy_final;

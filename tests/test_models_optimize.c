@@ -69,7 +69,9 @@ static void check_model(const char *spec, uint32_t n)
     srm_param_count_flips(&p.topo, &p.atlas, p.uv, NULL, &fc0, NULL, NULL);
     srm_optimize_stats st;
     srm_error err;
-    if (srm_param_optimize(&p.topo, &p.mvp, &p.atlas, p.uv, 1, 0, &st, &err) != SRM_OK)
+    srm_optimize_options oo = {1, 0, SRM_DEFAULT_STRETCH};
+    if (srm_param_optimize(&p.topo, p.mesh.positions, &p.mvp, &p.atlas, p.uv, &oo, &st, &err) !=
+        SRM_OK)
         fail_msg("optimize %s: %s", spec, err.message);
     uint32_t flips1 = srm_count_chart_flips(&p.topo, &p.atlas, p.uv);
     srm_param_count_flips(&p.topo, &p.atlas, p.uv, NULL, &fc1, NULL, NULL);
@@ -128,8 +130,11 @@ static void test_threads_bit_identical(void **state)
     pipeline_build(&b, "@torus", 30);
     assert_same_uv(a.uv, b.uv, a.mesh.vertex_count);
     srm_optimize_stats sa, sb;
-    SRM_ASSERT_OK(srm_param_optimize(&a.topo, &a.mvp, &a.atlas, a.uv, 1, 1, &sa, NULL));
-    SRM_ASSERT_OK(srm_param_optimize(&b.topo, &b.mvp, &b.atlas, b.uv, 1, 2, &sb, NULL));
+    srm_optimize_options one = {1, 1, SRM_DEFAULT_STRETCH}, two = {1, 2, SRM_DEFAULT_STRETCH};
+    SRM_ASSERT_OK(srm_param_optimize(&a.topo, a.mesh.positions, &a.mvp, &a.atlas, a.uv, &one,
+                                     &sa, NULL));
+    SRM_ASSERT_OK(srm_param_optimize(&b.topo, b.mesh.positions, &b.mvp, &b.atlas, b.uv, &two,
+                                     &sb, NULL));
     assert_same_uv(a.uv, b.uv, a.mesh.vertex_count);
     assert_memory_equal(&sa.energy_final, &sb.energy_final, sizeof(double));
     assert_int_equal(sa.rejected_regions, sb.rejected_regions);

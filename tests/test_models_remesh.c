@@ -50,6 +50,39 @@ static void test_camelhead(void **state)
     check_file("camelhead.off", 100, 3);
 }
 
+/* Issue 7's measurement: one optimization pass brings the horse at level 4 closer to its
+ * input than the initial parameterization, in RMS and in max distance. With the paper's
+ * energy alone it does not (RMS +19 %, max +58 %: the smooth map squeezes the ear tips); the
+ * stretch term is what makes it hold. */
+static void test_horse_closer_after_one_pass(void **state)
+{
+    (void)state;
+    const char *path = srm_test_model_path("horse.off");
+    if (!path) skip();
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_load_mesh(path, &in, NULL, NULL));
+    SRM_ASSERT_OK(srm_mesh_clean(&in, NULL, NULL, NULL));
+    srm_distance_options dopt;
+    srm_distance_options_default(&dopt);
+    dopt.samples = 400000;
+    srm_distance_result d[2];
+    for (uint32_t passes = 0; passes < 2; passes++) {
+        srm_options opt;
+        srm_options_default(&opt);
+        opt.chart.base_vertices = 180;
+        opt.level = 4;
+        opt.passes = passes;
+        srm_result *r = NULL;
+        SRM_ASSERT_OK(srm_remesh(&in, &opt, &r, NULL));
+        SRM_ASSERT_OK(srm_mesh_distance(&in, &r->mesh, &dopt, &d[passes], NULL));
+        srm_result_free(r);
+    }
+    if (!(d[1].both.rms < d[0].both.rms && d[1].both.max < d[0].both.max))
+        fail_msg("passes 0 -> 1: rms %g -> %g, max %g -> %g (relative)", d[0].both.rms_rel,
+                 d[1].both.rms_rel, d[0].both.max_rel, d[1].both.max_rel);
+    srm_mesh_free(&in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -57,6 +90,7 @@ int main(void)
         cmocka_unit_test(test_horse),
         cmocka_unit_test(test_3holes),
         cmocka_unit_test(test_camelhead),
+        cmocka_unit_test(test_horse_closer_after_one_pass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,8 +1,11 @@
 /* Edge-diamond regions (paper §4.3, Appendix A; DESIGN §5.5): the analytic gradient of F
  * against central finite differences for h = 0, 0.5, 1 on base meshes of valence 4, 5 and with
- * boundary edges; F is exactly the part of J that depends on the free vertices; F is +∞ outside
- * the diamond; a region step never raises F or J and never flips; on the flat torus with
- * uniform weights a perturbed diamond is restored to the exact parameterization. */
+ * boundary edges, without and with the stretch term; F is exactly the part of J that depends
+ * on the free vertices; F is +∞ outside the diamond; a region step never raises F or J and
+ * never flips; on the flat torus with uniform weights a perturbed diamond is restored to the
+ * exact parameterization. The stretch term alone: 0 with zero gradient at the centre of a
+ * regular hexagon, positive elsewhere, +∞ once a face turns over; a step with it leaves a
+ * squeezed fan less stretched than a step with F alone, and neither raises J. */
 #include "test_opt_fixture.h"
 
 /* max_i |g_i − fd_i| / max_i |g_i| over a random point near y0. */
@@ -44,22 +47,24 @@ static void test_gradient_matches_finite_differences(void **state)
     const fx_kind kinds[] = {FX_OCTA, FX_ICOSA, FX_PYRAMID};
     const double hs[] = {0.0, 0.5, 1.0};
     for (int ki = 0; ki < 3; ki++)
-        for (int hi = 0; hi < 3; hi++) {
+        for (int hi = 0; hi < 3; hi++)
+            for (int si = 0; si < 2; si++) {
             opt_fixture fx;
             fx_build(&fx, kinds[ki], 3, hs[hi]);
             fx_perturb_all(&fx, 0.3);
             region_env env;
-            env_init(&env, &fx);
+            env_init_stretch(&env, &fx, si ? 3.0 : 0.0);
             uint32_t boundary_seen = 0;
             for (uint32_t e = 0; e < fx.base_topo.edge_count; e++) {
                 srm_edge_region r;
                 SRM_ASSERT_OK(srm_edge_region_build(&r, &env.p, e, &env.ws, NULL));
                 assert_true(r.free_count > 0);
+                assert_true(si ? r.stretch_count > 0 : r.stretch_count == 0);
                 boundary_seen += srm_diamond_is_boundary(&r.d);
                 double err = gradient_error(&r, 0.2 / fx.ref.n);
                 if (!(err < 1e-6))
-                    fail_msg("kind %d h %g edge %u: relative gradient error %g", ki, hs[hi], e,
-                             err);
+                    fail_msg("kind %d h %g stretch %d edge %u: relative gradient error %g", ki,
+                             hs[hi], si, e, err);
                 srm_edge_region_free(&r);
             }
             if (kinds[ki] == FX_PYRAMID) assert_true(boundary_seen > 0);
@@ -162,6 +167,114 @@ static void test_steps_never_raise_energy(void **state)
     }
 }
 
+static const double PI = 3.14159265358979323846;
+
+/* Six faces of equal weight around one free vertex, ring on the unit hexagon. */
+static void hexagon_fan(srm_stretch_face f[6])
+{
+    for (int k = 0; k < 6; k++) {
+        f[k].var[0] = 0;
+        f[k].var[1] = f[k].var[2] = SRM_NONE;
+        for (int j = 0; j < 2; j++) {
+            double a = (k + j) * PI / 3;
+            f[k].y[1 + j][0] = cos(a);
+            f[k].y[1 + j][1] = sin(a);
+        }
+        f[k].c = 0.7;
+    }
+}
+
+/* Cauchy–Schwarz is tight when every c_f / d_f is equal: at the hexagon's centre the term is
+ * its floor (0) and stationary; anywhere else inside it is positive and grows towards the rim
+ * (the barrier); past a side a face turns over and the term is +∞. */
+static void test_stretch_term_on_hexagon(void **state)
+{
+    (void)state;
+    srm_stretch_face f[6];
+    hexagon_fan(f);
+    double centre[2] = {0.0, 0.0}, g[2] = {0.0, 0.0};
+    double floor = srm_stretch_floor(f, 6, centre);
+    SRM_ASSERT_NEAR(floor, pow(6 * sqrt(0.7), 2) / (6 * sqrt(3) / 4), 1e-12);
+    SRM_ASSERT_NEAR(srm_stretch_energy(f, 6, floor, centre, g), 0.0, 1e-12);
+    SRM_ASSERT_NEAR(g[0], 0.0, 1e-12);
+    SRM_ASSERT_NEAR(g[1], 0.0, 1e-12);
+    double last = 0.0;
+    for (int i = 1; i <= 9; i++) { /* towards the middle of the side at angle π/6 */
+        double t = 0.095 * i, y[2] = {t * cos(PI / 6), t * sin(PI / 6)}, gy[2] = {0, 0};
+        double e = srm_stretch_energy(f, 6, floor, y, gy);
+        assert_true(e > last);
+        assert_true(gy[0] * y[0] + gy[1] * y[1] > 0.0); /* the gradient points outwards */
+        last = e;
+    }
+    double out[2] = {cos(PI / 6), sin(PI / 6)}; /* beyond that side, at distance √3/2 */
+    assert_true(srm_stretch_energy(f, 6, floor, out, NULL) == INFINITY);
+}
+
+/* Σ c_f / d_f of the stretch faces of edge e's region under env (the term plus its floor). */
+static double stretch_cost(region_env *env, uint32_t e)
+{
+    srm_opt_problem_index(&env->p);
+    srm_edge_region r;
+    SRM_ASSERT_OK(srm_edge_region_build(&r, &env->p, e, &env->ws, NULL));
+    double s = srm_stretch_energy(r.stretch, r.stretch_count, 0.0, r.y0, NULL);
+    srm_edge_region_free(&r);
+    return s;
+}
+
+/* A fan squeezed against one side: a step with the stretch term (F + S) ends with a lower S
+ * than a step with the paper's F alone (at the two minima F + S ≤ F' + S' and F' ≤ F, so
+ * S ≤ S'), and neither raises J (the acceptance test is the paper's). */
+static void test_stretch_step_spreads_squeezed_fan(void **state)
+{
+    (void)state;
+    const uint32_t e = 5;
+    opt_fixture fx;
+    fx_build(&fx, FX_ICOSA, 3, 1.0);
+    region_env with, without;
+    env_init_stretch(&with, &fx, 3.0);
+    env_init_stretch(&without, &fx, 1e-12);
+    srm_edge_region r;
+    SRM_ASSERT_OK(srm_edge_region_build(&r, &with.p, e, &with.ws, NULL));
+    assert_true(r.free_count > 0 && r.stretch_count > 0);
+    /* move free vertex 0 nine tenths of the way to a ring neighbour (inside its star: no flip) */
+    double target[2] = {0.0, 0.0}, tmp[3][2];
+    bool found = false;
+    for (uint32_t i = 0; i < r.stretch_count && !found; i++)
+        for (int k = 0; k < 3 && !found; k++)
+            if (r.stretch[i].var[k] == 0) {
+                srm_stretch_area2(&r.stretch[i], r.y0, tmp);
+                target[0] = tmp[(k + 1) % 3][0], target[1] = tmp[(k + 1) % 3][1];
+                found = true;
+            }
+    assert_true(found);
+    double y[2] = {r.y0[0] + 0.9 * (target[0] - r.y0[0]), r.y0[1] + 0.9 * (target[1] - r.y0[1])};
+    assert_true(srm_diamond_from_y(&r.d, y, &fx.uv[r.free_vertex[0]]));
+    srm_uv_normalize(&fx.uv[r.free_vertex[0]]);
+    srm_edge_region_free(&r);
+    size_t n = fx.topo.vertex_count;
+    srm_uv *squeezed = malloc(n * sizeof *squeezed);
+    memcpy(squeezed, fx.uv, n * sizeof *squeezed);
+    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1), s0 = stretch_cost(&with, e);
+    double cost[2];
+    region_env *envs[2] = {&without, &with};
+    for (int i = 0; i < 2; i++) {
+        memcpy(fx.uv, squeezed, n * sizeof *squeezed);
+        srm_opt_problem_index(&envs[i]->p);
+        srm_region_result res;
+        SRM_ASSERT_OK(srm_opt_edge_region(&envs[i]->p, e, &envs[i]->ws, &res, NULL));
+        assert_true(res.accepted);
+        assert_true(srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1) <= j0);
+        cost[i] = stretch_cost(&with, e);
+    }
+    if (!(cost[1] < cost[0] && cost[0] < s0))
+        fail_msg("stretch cost squeezed %.9g, after F alone %.9g, after F + S %.9g", s0, cost[0],
+                 cost[1]);
+    free(squeezed);
+    env_free(&with);
+    env_free(&without);
+    fx_free(&fx);
+}
+
 /* Flat torus, uniform weights: the exact parameterization is the unique minimizer of every
  * region (its fixed vertices pin it), so a perturbed diamond comes back to it. */
 static void test_flat_torus_diamond_restored(void **state)
@@ -213,6 +326,8 @@ int main(void)
         cmocka_unit_test(test_energy_is_the_dependent_part_of_J),
         cmocka_unit_test(test_outside_is_infinite),
         cmocka_unit_test(test_steps_never_raise_energy),
+        cmocka_unit_test(test_stretch_term_on_hexagon),
+        cmocka_unit_test(test_stretch_step_spreads_squeezed_fan),
         cmocka_unit_test(test_flat_torus_diamond_restored),
         cmocka_unit_test(test_flat_torus_exact_stays),
     };

@@ -290,18 +290,26 @@ static inline double fx_max_error(const opt_fixture *fx)
 typedef struct region_env {
     srm_opt_problem p;
     srm_opt_workspace ws;
+    double *stretch; /* the stretch term's weights, NULL for the paper's F alone */
 } region_env;
 
-static inline void env_init(region_env *e, opt_fixture *fx)
+/* With the stretch term of weight gamma (0: the paper's F alone). */
+static inline void env_init_stretch(region_env *e, opt_fixture *fx, double gamma)
 {
     SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
     SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_stretch_weights(&fx->topo, fx->input.positions, fx->atlas.face_count, gamma,
+                                      &e->stretch, NULL));
+    e->p.stretch_c = e->stretch;
 }
+
+static inline void env_init(region_env *e, opt_fixture *fx) { env_init_stretch(e, fx, 0.0); }
 
 static inline void env_free(region_env *e)
 {
     srm_opt_workspace_free(&e->ws);
     srm_opt_problem_free(&e->p);
+    srm_free(e->stretch);
 }
 
 #endif

@@ -5,10 +5,30 @@
  * give bit-identical results; the statistics add up; allocation failures are reported cleanly. */
 #include "test_opt_fixture.h"
 
+/* The paper's energy alone (stretch 0): the exact parameterizations below minimize it. */
 static void run(opt_fixture *fx, uint32_t passes, int threads, srm_optimize_stats *st)
 {
-    SRM_ASSERT_OK(
-        srm_param_optimize(&fx->topo, &fx->mvp, &fx->atlas, fx->uv, passes, threads, st, NULL));
+    srm_optimize_options o = {passes, threads, 0.0};
+    SRM_ASSERT_OK(srm_param_optimize(&fx->topo, NULL, &fx->mvp, &fx->atlas, fx->uv, &o, st, NULL));
+}
+
+/* The same pass with the stretch term (the default): J still falls and nothing flips. */
+static void test_one_pass_with_stretch_lowers_energy(void **state)
+{
+    (void)state;
+    const fx_kind kinds[] = {FX_OCTA, FX_ICOSA, FX_PYRAMID};
+    for (int ki = 0; ki < 3; ki++) {
+        opt_fixture fx;
+        fx_build(&fx, kinds[ki], 3, 1.0);
+        fx_perturb_all(&fx, 0.3);
+        srm_optimize_options o = {1, 1, SRM_DEFAULT_STRETCH};
+        srm_optimize_stats st;
+        SRM_ASSERT_OK(srm_param_optimize(&fx.topo, fx.input.positions, &fx.mvp, &fx.atlas, fx.uv,
+                                         &o, &st, NULL));
+        assert_true(st.energy_final < 0.5 * st.energy_initial);
+        assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
+        fx_free(&fx);
+    }
 }
 
 static void test_one_pass_lowers_energy(void **state)
@@ -180,7 +200,9 @@ static void test_allocation_failures(void **state)
         fail_countdown = n;
         srm_error err;
         srm_error_clear(&err);
-        srm_status st = srm_param_optimize(&fx.topo, &fx.mvp, &fx.atlas, fx.uv, 1, 1, NULL, &err);
+        srm_optimize_options o = {1, 1, SRM_DEFAULT_STRETCH};
+        srm_status st = srm_param_optimize(&fx.topo, fx.input.positions, &fx.mvp, &fx.atlas, fx.uv,
+                                           &o, NULL, &err);
         bool failed = fail_countdown < 0;
         fail_countdown = -1;
         if (!failed) {
@@ -206,6 +228,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_pass_lowers_energy),
+        cmocka_unit_test(test_one_pass_with_stretch_lowers_energy),
         cmocka_unit_test(test_more_passes_lower_more),
         cmocka_unit_test(test_zero_passes_change_nothing),
         cmocka_unit_test(test_threads_bit_identical),

@@ -35,6 +35,7 @@ void srm_edge_region_free(srm_edge_region *r)
     srm_free(r->in_chart);
     srm_free(r->zeta);
     srm_free(r->jac);
+    srm_free(r->stretch);
     memset(r, 0, sizeof *r);
 }
 
@@ -211,6 +212,47 @@ static srm_status build_terms(srm_edge_region *r, const srm_opt_problem *p,
     return SRM_OK;
 }
 
+/* The stretch term's faces (stretch.c): the input faces around free vertices whose corners
+ * are all members, except those already turned over in the y plane at the start (the flip
+ * check of the step owns them). */
+static bool build_stretch(srm_edge_region *r, const srm_opt_problem *p,
+                          const srm_opt_workspace *ws, const members *m)
+{
+    const srm_topo *mt = p->mesh_topo;
+    size_t cap = 0;
+    for (uint32_t i = 0; i < r->free_count; i++)
+        cap += srm_topo_face_degree(mt, r->free_vertex[i]);
+    r->stretch = srm_alloc_array(cap ? cap : 1, sizeof *r->stretch);
+    if (!r->stretch) return false;
+    for (uint32_t i = 0; i < r->free_count; i++) {
+        uint32_t v = r->free_vertex[i], h0 = mt->out[v];
+        for (uint32_t h = h0; h != SRM_NONE;) {
+            uint32_t f = h / 3;
+            const uint32_t *c = mt->tri + 3 * (size_t)f;
+            uint32_t l[3] = {ws->local[c[0]], ws->local[c[1]], ws->local[c[2]]};
+            /* once per face: at its free corner of the smallest variable index */
+            bool mine = l[0] != SRM_NONE && l[1] != SRM_NONE && l[2] != SRM_NONE;
+            for (int k = 0; k < 3 && mine; k++)
+                if (m->var[l[k]] != SRM_NONE && m->var[l[k]] < i) mine = false;
+            if (mine) {
+                srm_stretch_face *sf = &r->stretch[r->stretch_count];
+                for (int k = 0; k < 3; k++) {
+                    sf->var[k] = m->var[l[k]];
+                    sf->y[k][0] = m->y[2 * (size_t)l[k]];
+                    sf->y[k][1] = m->y[2 * (size_t)l[k] + 1];
+                }
+                sf->c = p->stretch_c[f];
+                double tmp[3][2];
+                if (srm_stretch_area2(sf, r->y0, tmp) > 0.0) r->stretch_count++;
+            }
+            h = srm_topo_ccw(mt, h);
+            if (h == h0) break;
+        }
+    }
+    r->stretch_floor = srm_stretch_floor(r->stretch, r->stretch_count, r->y0);
+    return true;
+}
+
 srm_status srm_edge_region_build(srm_edge_region *r, const srm_opt_problem *p, uint32_t edge,
                                  srm_opt_workspace *ws, srm_error *err)
 {
@@ -235,6 +277,7 @@ srm_status srm_edge_region_build(srm_edge_region *r, const srm_opt_problem *p, u
         r->y0[2 * x + 1] = m.y[2 * i + 1];
     }
     if (n > 0 && build_terms(r, p, ws, &m) != SRM_OK) goto nomem;
+    if (n > 0 && p->stretch_c && !build_stretch(r, p, ws, &m)) goto nomem;
     members_free(&m, ws);
     r->f0 = n > 0 ? srm_edge_region_energy(r, r->y0, NULL) : 0.0;
     r->scale = r->f0 > 0.0 && isfinite(r->f0) ? 1.0 / r->f0 : 1.0;
@@ -335,6 +378,8 @@ double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad)
         for (unsigned k = 0; k < 4; k++)
             if (t->fixed_ok >> k & 1u) f += term_energy(r, t, k, y, grad);
     }
+    if (r->stretch_count)
+        f += srm_stretch_energy(r->stretch, r->stretch_count, r->stretch_floor, y, grad);
     return f;
 }
 

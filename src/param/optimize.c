@@ -375,8 +375,9 @@ static srm_status optimize_passes(srm_opt_problem *p, uint32_t passes, int threa
     return st;
 }
 
-srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp, const srm_atlas *atlas,
-                              srm_uv *uv, uint32_t passes, int threads, srm_optimize_stats *stats,
+srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions,
+                              const srm_mvp *mvp, const srm_atlas *atlas, srm_uv *uv,
+                              const srm_optimize_options *opt, srm_optimize_stats *stats,
                               srm_error *err)
 {
     srm_optimize_stats local;
@@ -386,15 +387,25 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp, con
         return srm_fail(err, SRM_ERR_INVALID,
                         "the mean-value data has %u vertices but the mesh has %u",
                         mvp->vertex_count, mesh_topo->vertex_count);
-    int nt = threads > 0 ? threads : omp_get_max_threads();
+    if (opt->stretch > 0.0 && !positions)
+        return srm_fail(err, SRM_ERR_INVALID, "the stretch term needs the mesh's positions");
+    int nt = opt->threads > 0 ? opt->threads : omp_get_max_threads();
     stats->energy_initial = srm_energy(mvp, atlas, uv, nt);
     srm_status st = SRM_OK;
-    if (passes > 0) {
+    if (opt->passes > 0) {
         srm_opt_problem p;
-        st = srm_opt_problem_init(&p, mesh_topo, mvp, atlas, uv, err);
-        if (st != SRM_OK) return st;
-        st = optimize_passes(&p, passes, nt, stats, err);
+        double *weights = NULL;
+        st = srm_stretch_weights(mesh_topo, positions, atlas->face_count, opt->stretch, &weights,
+                                 err);
+        if (st == SRM_OK) st = srm_opt_problem_init(&p, mesh_topo, mvp, atlas, uv, err);
+        if (st != SRM_OK) {
+            srm_free(weights);
+            return st;
+        }
+        p.stretch_c = weights;
+        st = optimize_passes(&p, opt->passes, nt, stats, err);
         srm_opt_problem_free(&p);
+        srm_free(weights);
     }
     stats->energy_final = srm_energy(mvp, atlas, uv, nt);
     return st;

@@ -439,6 +439,8 @@ typedef struct srm_opt_problem {
     srm_uv *uv;
     uint32_t *face_start;  /* base F + 1 */
     uint32_t *face_vertex; /* vertices in face order, ascending within a face */
+    const double *stretch_c; /* per input face: weight c_f of its stretch term c_f / area_y(f),
+                                or NULL for the paper's F alone */
 } srm_opt_problem;
 
 srm_status srm_opt_problem_init(srm_opt_problem *p, const srm_topo *mesh_topo,
@@ -493,6 +495,28 @@ typedef struct srm_edge_term {
     uint32_t ring_start, ring_end; /* free ring members in ring_var / ring_a */
 } srm_edge_term;
 
+/* An input face of a region's stretch term c / area_y (stretch.c, beyond the paper): each
+ * corner is a free variable or, when var is SRM_NONE, fixed at y. */
+typedef struct srm_stretch_face {
+    uint32_t var[3];
+    double y[3][2];
+    double c;
+} srm_stretch_face;
+
+/* The weights c_f = γ d̄ A_f a_f of every input face (stretch.c); *weights = NULL when
+ * gamma ≤ 0 (the paper's F alone). */
+srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *positions,
+                               uint32_t base_face_count, double gamma, double **weights,
+                               srm_error *err);
+/* Twice the signed y-plane area of the face (corners written to c). */
+double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3][2]);
+/* The lower bound of Σ c_f / area_y at the faces' total area at y. */
+double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const double *y);
+/* Σ c_f / area_y(f) − floor at the free variables y, its gradient added to grad (2 per
+ * variable) when non-NULL; +∞ once a face has area ≤ 0. */
+double srm_stretch_energy(const srm_stretch_face *faces, uint32_t count, double floor,
+                          const double *y, double *grad);
+
 typedef struct srm_edge_region {
     srm_diamond d;
     uint32_t free_count;
@@ -509,6 +533,9 @@ typedef struct srm_edge_region {
     uint8_t *in_chart;   /* 4 per free variable: 0 not in Ω_{b_k}, 1 in it, 2 ζ_k computed */
     double *zeta;        /* 8 per free variable */
     double *jac;         /* 16 per free variable */
+    uint32_t stretch_count;
+    srm_stretch_face *stretch;
+    double stretch_floor; /* lower bound of Σ c_f / area_y(f) at a fixed total area */
 } srm_edge_region;
 
 /* Collects the region of base edge e from the current uv (p's index must be current). */
@@ -548,15 +575,26 @@ typedef struct srm_optimize_stats {
     double seconds_vertex;     /* and of the vertex regions */
 } srm_optimize_stats;
 
+/* The default γ: measured on horse, bunny and 3holes (DESIGN §5.5, bench/results/optimize.md). */
+#define SRM_DEFAULT_STRETCH 3.0
+
+typedef struct srm_optimize_options {
+    uint32_t passes; /* 0 = nothing, only J is reported */
+    int threads;     /* ≤ 0: the OpenMP default */
+    double stretch;  /* γ of the edge regions' stretch term (stretch.c); 0 = the paper's F */
+} srm_optimize_options;
+
 /* Optimizes the parameterization uv (one srm_uv per input vertex of mesh_topo) for J:
- * `passes` times all edge regions, then all vertex regions (paper §4.3; 0 passes = nothing,
- * only J is reported). Regions are processed in a fixed colour order; regions of one colour
- * touch disjoint data and run in parallel (threads ≤ 0: the OpenMP default) with results
- * bit-identical for any thread count. stats is optional. On failure (SRM_ERR_NOMEM) uv is a
- * valid, partly optimized parameterization. */
-srm_status srm_param_optimize(const srm_topo *mesh_topo, const srm_mvp *mvp,
-                              const srm_atlas *atlas, srm_uv *uv, uint32_t passes, int threads,
-                              srm_optimize_stats *stats, srm_error *err);
+ * `passes` times all edge regions, then all vertex regions (paper §4.3). The edge regions
+ * minimize F + S (S the stretch term, measured on `positions`, which may be NULL when
+ * opt->stretch is 0); a step is kept only when J itself does not rise. Regions are processed
+ * in a fixed colour order; regions of one colour touch disjoint data and run in parallel with
+ * results bit-identical for any thread count. stats is optional. On failure (SRM_ERR_NOMEM)
+ * uv is a valid, partly optimized parameterization. */
+srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions,
+                              const srm_mvp *mvp, const srm_atlas *atlas, srm_uv *uv,
+                              const srm_optimize_options *opt, srm_optimize_stats *stats,
+                              srm_error *err);
 
 /* SRM_PARAM_SECTION_OPTIMIZE */
 

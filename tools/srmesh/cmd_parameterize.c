@@ -36,6 +36,8 @@ static void usage(FILE *f)
         "  --normal-eps E    normal-error bound of a tile, 0 disables (default 0.05)\n"
         "  --passes P        global optimization passes after the initialization (default 1;\n"
         "                    0 = the initial parameterization of paper 4.1 only)\n"
+        "  --stretch W       weight of the optimizer's area-stretch term (default %g; 0 = the\n"
+        "                    paper's smoothness energy alone)\n"
         "  -o, --output FILE the OBJ to write (required)\n"
         "  --json            print the statistics as JSON\n"
         "  -q, --quiet       print nothing but errors\n"
@@ -45,13 +47,13 @@ static void usage(FILE *f)
         "uses them); tile_flipped_triangles / tile_degenerate_triangles count the triangles of\n"
         "each tile in its own chart (the invariant: no flip; boundary ears are degenerate).\n\n"
         "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n",
-        TEX_SCALE);
+        TEX_SCALE, SRM_DEFAULT_STRETCH);
 }
 
 typedef struct param_args {
     const char *mesh, *out;
     long base, seed, passes;
-    double h, normal_eps;
+    double h, normal_eps, stretch;
     bool json, quiet;
 } param_args;
 
@@ -64,6 +66,7 @@ static int parse(int argc, char **argv, param_args *a)
     a->passes = 1;
     a->h = 1.0;
     a->normal_eps = 0.05;
+    a->stretch = SRM_DEFAULT_STRETCH;
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         bool has_value = i + 1 < argc;
@@ -86,6 +89,10 @@ static int parse(int argc, char **argv, param_args *a)
         } else if (!strcmp(s, "--h")) {
             if (!has_value || !cli_parse_double(argv[++i], &a->h) || a->h < 0 || a->h > 1)
                 return cli_usage_error(CMD, "--h needs a number from 0 to 1");
+        } else if (!strcmp(s, "--stretch")) {
+            if (!has_value || !cli_parse_double(argv[++i], &a->stretch) || !(a->stretch >= 0) ||
+                a->stretch > 1e6)
+                return cli_usage_error(CMD, "--stretch needs a number from 0 to 1e6");
         } else if (!strcmp(s, "--normal-eps")) {
             if (!has_value || !cli_parse_double(argv[++i], &a->normal_eps) || a->normal_eps < 0)
                 return cli_usage_error(CMD, "--normal-eps needs a number >= 0");
@@ -158,8 +165,9 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     if (st == SRM_OK)
         st = srm_param_init(&r->topo, r->mesh.positions, &r->mvp, &r->tiling, &r->base, &r->atlas,
                             r->uv, &r->init, err);
+    srm_optimize_options oo = {(uint32_t)a->passes, 0, a->stretch};
     if (st == SRM_OK)
-        st = srm_param_optimize(&r->topo, &r->mvp, &r->atlas, r->uv, (uint32_t)a->passes, 0,
+        st = srm_param_optimize(&r->topo, r->mesh.positions, &r->mvp, &r->atlas, r->uv, &oo,
                                 &r->optimize, err);
     if (st == SRM_OK) {
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, NULL, &r->all, NULL, NULL);
@@ -251,9 +259,9 @@ static void print_json(const param_args *a, const param_run *r)
            (unsigned long long)r->all.triangles, (unsigned long long)r->all.flipped,
            (unsigned long long)r->all.degenerate, (unsigned long long)r->tile.triangles,
            (unsigned long long)r->tile.flipped, (unsigned long long)r->tile.degenerate);
-    printf("  \"passes\": %ld,\n  \"energy_initial\": %.9g,\n  \"energy_final\": %.9g,\n"
-           "  \"rejected_regions\": %u,\n",
-           a->passes, r->optimize.energy_initial, r->optimize.energy_final,
+    printf("  \"passes\": %ld,\n  \"stretch\": %g,\n  \"energy_initial\": %.9g,\n"
+           "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n",
+           a->passes, a->stretch, r->optimize.energy_initial, r->optimize.energy_final,
            r->optimize.rejected_regions);
     printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds_optimize\": %.6f,\n"
            "  \"seconds\": %.6f\n}\n",

@@ -50,6 +50,9 @@ static void usage(FILE *f)
             "  --delta1 D             blending weight is 0 beyond this base distance (default %g)\n"
             "  --normal-eps E         normal-error threshold of a tile, 0 = off (default %g)\n"
             "  --passes P             global optimization passes, 0 = none (default %u)\n"
+            "  --stretch W            weight of the optimizer's area-stretch term, which keeps\n"
+            "                         protrusions from being undersampled; 0 = the paper's\n"
+            "                         smoothness energy alone (default %g)\n"
             "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
             "  --seed S               random seed of the chartification (default %llu)\n"
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
@@ -67,7 +70,7 @@ static void usage(FILE *f)
             "  -h, --help             this help\n\n"
             "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
             d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1,
-            d.chart.normal_eps, d.passes, d.aniso, (unsigned long long)d.chart.seed, d.threads,
+            d.chart.normal_eps, d.passes, d.stretch, d.aniso, (unsigned long long)d.chart.seed, d.threads,
             SMALL_COMPONENT_VERTICES);
 }
 
@@ -109,6 +112,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         {"--delta1", 0, 1, &a->opt.delta1},
         {"--normal-eps", 0, 1e6, &a->opt.chart.normal_eps},
         {"--aniso", 0, 100, &a->opt.aniso},
+        {"--stretch", 0, 1e6, &a->opt.stretch},
     };
     const char *v;
     long n;
@@ -214,9 +218,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             s->input.boundary_loops);
     json_real(f, s->input.bbox_diagonal);
     fprintf(f, "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
-               "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"aniso\": %g, \"seed\": %llu},\n",
+               "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"aniso\": %g, "
+               "\"seed\": %llu},\n",
             a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
-            a->opt.chart.normal_eps, a->opt.passes, a->opt.aniso, (unsigned long long)a->opt.chart.seed);
+            a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.aniso, (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
     fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, \"seeds_added\": {",
