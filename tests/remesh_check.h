@@ -13,8 +13,8 @@
 
 /* max_flipped_fraction: the share of output faces allowed to face against the input. The
  * target is 0 and the built-in models reach it; on the real models a few faces per ten
- * thousand still fold (see the closing note of issue 5), so their test bounds that share
- * instead of letting it grow unnoticed. */
+ * thousand still fold at thin tips (unfold.c keeps the tip rather than open the fold by
+ * shaving it off), so their test bounds that share instead of letting it grow unnoticed. */
 static inline void check_remesh_invariants_flips(const srm_mesh *in, const srm_result *r,
                                           double max_flipped_fraction)
 {

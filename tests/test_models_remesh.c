@@ -1,8 +1,10 @@
 /* The remesher on the real models of ../shared/models (skipped when absent): the invariants of
  * remesh_check.h at the paper's base counts (bunny 149, horse 180, Holes3-like 3holes 27) and
- * on the open camel head, with no output face flipped against the input
- * (srm_count_flipped_faces) after the unfolding (before it, at level 3: bunny 5, horse 7,
- * 3holes 0, camelhead 2 folded faces). */
+ * on the open camel head, with at most one output face in 10⁴ flipped against the input
+ * (srm_count_flipped_faces) after the unfolding. At level 3 the folds go from 1 (bunny), 6
+ * (horse), 0 (3holes), 5 (camelhead) to 0, 3, 0, 0: the unfolding leaves a fold at a thin tip
+ * (a horse ear, a hoof's lip) rather than shave the tip off, which cost horse 1.8 % of the
+ * diagonal in max distance at level 3. */
 #include "remesh_check.h"
 
 static void check_file(const char *name, uint32_t base, uint32_t level)
@@ -21,7 +23,8 @@ static void check_file(const char *name, uint32_t base, uint32_t level)
     srm_result *r = NULL;
     srm_status st = srm_remesh(&in, &opt, &r, &err);
     if (st != SRM_OK) fail_msg("remesh %s: %s", name, err.message);
-    check_remesh_invariants(&in, r);
+    /* a fold at a thin tip the unfolding may not shave off (unfold.c, cuts_off) */
+    check_remesh_invariants_flips(&in, r, 1e-4);
     srm_result_free(r);
     srm_mesh_free(&in);
 }

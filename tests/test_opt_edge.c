@@ -169,24 +169,29 @@ static void test_steps_never_raise_energy(void **state)
 
 static const double PI = 3.14159265358979323846;
 
-/* Six faces of equal weight around one free vertex, ring on the unit hexagon. */
+/* Six faces of equal weight around one free vertex, ring on the unit hexagon; on the surface
+ * the same hexagon in the plane z = 1 (an isometry at the centre). */
 static void hexagon_fan(srm_stretch_face f[6])
 {
+    double x[7][3] = {{0.0, 0.0, 1.0}};
+    for (int k = 0; k < 6; k++)
+        x[k + 1][0] = cos(k * PI / 3), x[k + 1][1] = sin(k * PI / 3), x[k + 1][2] = 1.0;
     for (int k = 0; k < 6; k++) {
         f[k].var[0] = 0;
         f[k].var[1] = f[k].var[2] = SRM_NONE;
         for (int j = 0; j < 2; j++) {
-            double a = (k + j) * PI / 3;
-            f[k].y[1 + j][0] = cos(a);
-            f[k].y[1 + j][1] = sin(a);
+            f[k].y[1 + j][0] = x[1 + (k + j) % 6][0];
+            f[k].y[1 + j][1] = x[1 + (k + j) % 6][1];
         }
-        f[k].c = 0.7;
+        const uint32_t corners[3] = {0, 1 + (uint32_t)k, 1 + (uint32_t)(k + 1) % 6};
+        srm_stretch_face_set(&f[k], 0.7, &x[0][0], corners);
     }
 }
 
-/* Cauchy–Schwarz is tight when every c_f / d_f is equal: at the hexagon's centre the term is
- * its floor (0) and stationary; anywhere else inside it is positive and grows towards the rim
- * (the barrier); past a side a face turns over and the term is +∞. */
+/* At the hexagon's centre every face is conformal with the same c_f / d_f, where AM–GM and
+ * Cauchy–Schwarz are both tight: the term equals its floor (0) and is stationary; anywhere else
+ * inside it is positive and grows towards the rim (the barrier); past a side a face turns over
+ * and the term is +∞. */
 static void test_stretch_term_on_hexagon(void **state)
 {
     (void)state;

@@ -301,6 +301,7 @@ static inline void env_init_stretch(region_env *e, opt_fixture *fx, double gamma
     SRM_ASSERT_OK(srm_stretch_weights(&fx->topo, fx->input.positions, fx->atlas.face_count, gamma,
                                       &e->stretch, NULL));
     e->p.stretch_c = e->stretch;
+    e->p.stretch_x = fx->input.positions;
 }
 
 static inline void env_init(region_env *e, opt_fixture *fx) { env_init_stretch(e, fx, 0.0); }

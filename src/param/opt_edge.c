@@ -241,7 +241,7 @@ static bool build_stretch(srm_edge_region *r, const srm_opt_problem *p,
                     sf->y[k][0] = m->y[2 * (size_t)l[k]];
                     sf->y[k][1] = m->y[2 * (size_t)l[k] + 1];
                 }
-                sf->c = p->stretch_c[f];
+                srm_stretch_face_set(sf, p->stretch_c[f], p->stretch_x, c);
                 double tmp[3][2];
                 if (srm_stretch_area2(sf, r->y0, tmp) > 0.0) r->stretch_count++;
             }

@@ -403,6 +403,7 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
             return st;
         }
         p.stretch_c = weights;
+        p.stretch_x = positions;
         st = optimize_passes(&p, opt->passes, nt, stats, err);
         srm_opt_problem_free(&p);
         srm_free(weights);

@@ -439,8 +439,9 @@ typedef struct srm_opt_problem {
     srm_uv *uv;
     uint32_t *face_start;  /* base F + 1 */
     uint32_t *face_vertex; /* vertices in face order, ascending within a face */
-    const double *stretch_c; /* per input face: weight c_f of its stretch term c_f / area_y(f),
-                                or NULL for the paper's F alone */
+    const double *stretch_c; /* per input face: weight c_f of its stretch term, or NULL for
+                                the paper's F alone */
+    const double *stretch_x; /* the positions the stretch term measures */
 } srm_opt_problem;
 
 srm_status srm_opt_problem_init(srm_opt_problem *p, const srm_topo *mesh_topo,
@@ -495,24 +496,28 @@ typedef struct srm_edge_term {
     uint32_t ring_start, ring_end; /* free ring members in ring_var / ring_a */
 } srm_edge_term;
 
-/* An input face of a region's stretch term c / area_y (stretch.c, beyond the paper): each
- * corner is a free variable or, when var is SRM_NONE, fixed at y. */
+/* An input face of a region's stretch term (stretch.c, beyond the paper): each corner is a
+ * free variable or, when var is SRM_NONE, fixed at y. */
 typedef struct srm_stretch_face {
     uint32_t var[3];
     double y[3][2];
-    double c;
+    double c;          /* the face's weight c_f (its share of the floor) */
+    double gram[3][3]; /* G' = c_f / (2 A_f) · (q_i · q_j), corners relative to corner 0 */
 } srm_stretch_face;
 
-/* The weights c_f = γ d̄ A_f a_f of every input face (stretch.c); *weights = NULL when
- * gamma ≤ 0 (the paper's F alone). */
+/* The weights c_f = γ d̄ A_f a_f of every input face (stretch.c): the term of a conformal
+ * face is c_f / d_f. *weights = NULL when gamma ≤ 0 (the paper's F alone). */
 srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *positions,
                                uint32_t base_face_count, double gamma, double **weights,
                                srm_error *err);
+/* Sets the face's weight c and its surface metric from the corners' positions. */
+void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *positions,
+                          const uint32_t corners[3]);
 /* Twice the signed y-plane area of the face (corners written to c). */
 double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3][2]);
 /* The lower bound of Σ c_f / area_y at the faces' total area at y. */
 double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const double *y);
-/* Σ c_f / area_y(f) − floor at the free variables y, its gradient added to grad (2 per
+/* Σ_f γ d̄ A_f (Γ_f² + γ_f²) / 2 − floor at the free variables y, its gradient added to grad (2 per
  * variable) when non-NULL; +∞ once a face has area ≤ 0. */
 double srm_stretch_energy(const srm_stretch_face *faces, uint32_t count, double floor,
                           const double *y, double *grad);
@@ -535,7 +540,7 @@ typedef struct srm_edge_region {
     double *jac;         /* 16 per free variable */
     uint32_t stretch_count;
     srm_stretch_face *stretch;
-    double stretch_floor; /* lower bound of Σ c_f / area_y(f) at a fixed total area */
+    double stretch_floor; /* lower bound of the stretch term at a fixed total area */
 } srm_edge_region;
 
 /* Collects the region of base edge e from the current uv (p's index must be current). */

@@ -4,14 +4,21 @@
  * like |w|^{4π/θ − 2} at its tip). The resampling places equally many samples on equal domain
  * areas, so such tips are undersampled and the remesh cuts them off.
  *
- * The term S = Σ_f c_f / d_f over input faces f, with d_f the face's area in the domain (the
- * y plane of a diamond, where base faces are unit equilateral triangles) and
- *     c_f = γ · d̄ · A_f · a_f,   a_f = A_f · D / A   (A_f the face's surface area, A the total,
- *                                                       D the total domain area, d̄ = D / #faces),
- * is γ d̄ times the surface integral of the area stretch a_f / d_f: lowest when domain area is
- * shared out in proportion to surface area (a_f = d_f), infinite when a face degenerates. The
- * factor d̄ gives S the units of J (surface area times squared domain length), so one γ means
- * the same balance for any mesh size and resolution. */
+ * The term is the L2 stretch of Sander et al. (2001) of the map from the domain onto the
+ * surface, integrated over the surface: S = γ d̄ Σ_f A_f (Γ_f² + γ_f²) / 2, where Γ_f, γ_f are
+ * the singular values of the face's affine map from its domain triangle (the y plane of a
+ * diamond, base faces unit equilateral triangles) onto its surface triangle, with the surface
+ * scaled by √(D / A) (A the total surface area, D the total domain area) so that 1 means a
+ * fair share of domain area, and d̄ = D / #faces, which gives S the units of J (surface area
+ * times squared domain length): one γ means the same balance at any size and resolution.
+ * (Γ² + γ²) / 2 ≥ Γγ = a_f / d_f (a_f = A_f D / A, d_f the domain area), with equality for a
+ * conformal face, so S penalizes both the squeeze of a protrusion (area) and the shear an
+ * area term alone would trade it for; it is infinite when a face degenerates.
+ *
+ * Per face, with corners p_k = (s_k, t_k) in the domain and q_k on the surface, d2 = 2 d_f,
+ * α_k = t_{k+1} − t_{k+2} and β_k = s_{k+2} − s_{k+1} (the gradient of d2 at p_k):
+ *     (Γ² + γ²) d2² = αᵀ G α + βᵀ G β,   G_ij = q_i · q_j,
+ * so the term is N / d2² with N = αᵀ G' α + βᵀ G' β and G' = γ d̄ A_f (D / A) / 2 · G. */
 #include "param.h"
 
 #include <math.h>
@@ -49,6 +56,21 @@ srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *position
     return SRM_OK;
 }
 
+void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *positions,
+                          const uint32_t corners[3])
+{
+    sf->c = c;
+    double q[3][3];
+    for (int k = 0; k < 3; k++) /* relative to corner 0: N only sees differences (Σα = Σβ = 0) */
+        for (int i = 0; i < 3; i++)
+            q[k][i] = positions[3 * (size_t)corners[k] + i] - positions[3 * (size_t)corners[0] + i];
+    double area = face_area(positions, corners);
+    double s = area > 0.0 ? c / (2.0 * area) : 0.0; /* c / (2 A_f) = γ d̄ A_f (D / A) / 2 */
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            sf->gram[a][b] = s * (q[a][0] * q[b][0] + q[a][1] * q[b][1] + q[a][2] * q[b][2]);
+}
+
 double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3][2])
 {
     for (int k = 0; k < 3; k++) {
@@ -59,10 +81,10 @@ double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3]
     return (c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[2][0] - c[0][0]) * (c[1][1] - c[0][1]);
 }
 
-/* Cauchy–Schwarz: Σ c/d ≥ (Σ √c)² / Σ d, and Σ d barely moves (the faces tile the stars of
- * the free vertices, whose outline is fixed). Subtracting this floor keeps the region's
- * objective near F, so L-BFGS's relative stopping test measures progress, not the term's
- * constant part. */
+/* Cauchy–Schwarz and AM–GM: Σ N/d2² ≥ Σ c/d ≥ (Σ √c)² / Σ d, and Σ d barely moves (the faces
+ * tile the stars of the free vertices, whose outline is fixed). Subtracting this floor keeps
+ * the region's objective near F, so L-BFGS's relative stopping test measures progress, not the
+ * term's constant part. */
 double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const double *y)
 {
     double root = 0.0, area = 0.0, c[3][2];
@@ -73,25 +95,44 @@ double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const do
     return area > 0.0 ? root * root / area : 0.0;
 }
 
+/* One face's N / d2² (see the top), its gradient added to grad. */
+static double face_energy(const srm_stretch_face *sf, double c[3][2], double d2, double *grad)
+{
+    double al[3], be[3], ga[3], gb[3], n = 0.0;
+    for (int i = 0; i < 3; i++) {
+        al[i] = c[(i + 1) % 3][1] - c[(i + 2) % 3][1];
+        be[i] = c[(i + 2) % 3][0] - c[(i + 1) % 3][0];
+    }
+    for (int i = 0; i < 3; i++) { /* ga = ∂N/∂α = 2 G' α, gb = ∂N/∂β */
+        ga[i] = gb[i] = 0.0;
+        for (int j = 0; j < 3; j++) {
+            ga[i] += 2.0 * sf->gram[i][j] * al[j];
+            gb[i] += 2.0 * sf->gram[i][j] * be[j];
+        }
+        n += 0.5 * (al[i] * ga[i] + be[i] * gb[i]);
+    }
+    double inv = 1.0 / (d2 * d2), e = n * inv;
+    if (grad)
+        for (int k = 0; k < 3; k++) {
+            if (sf->var[k] == SRM_NONE) continue;
+            /* s_k enters β_{k+1} (−) and β_{k+2} (+), t_k enters α_{k+1} (+) and α_{k+2} (−);
+             * ∂d2/∂p_k = (α_k, β_k) */
+            double dn_s = gb[(k + 1) % 3] - gb[(k + 2) % 3], dn_t = ga[(k + 2) % 3] - ga[(k + 1) % 3];
+            grad[2 * (size_t)sf->var[k]] += inv * dn_s - 2.0 * e / d2 * al[k];
+            grad[2 * (size_t)sf->var[k] + 1] += inv * dn_t - 2.0 * e / d2 * be[k];
+        }
+    return e;
+}
+
 double srm_stretch_energy(const srm_stretch_face *faces, uint32_t count, double floor,
                           const double *y, double *grad)
 {
     double f = -floor;
     for (uint32_t i = 0; i < count; i++) {
-        const srm_stretch_face *sf = &faces[i];
         double c[3][2];
-        double a2 = srm_stretch_area2(sf, y, c);
-        if (!(a2 > 0.0)) return INFINITY;
-        f += 2.0 * sf->c / a2;
-        if (!grad) continue;
-        /* ∂a2/∂(corner k) = the opposite edge c[k+1] → c[k+2] turned by −90° */
-        double s = -2.0 * sf->c / (a2 * a2);
-        for (int k = 0; k < 3; k++) {
-            if (sf->var[k] == SRM_NONE) continue;
-            const double *p1 = c[(k + 1) % 3], *p2 = c[(k + 2) % 3];
-            grad[2 * (size_t)sf->var[k]] += s * (p1[1] - p2[1]);
-            grad[2 * (size_t)sf->var[k] + 1] += s * (p2[0] - p1[0]);
-        }
+        double d2 = srm_stretch_area2(&faces[i], y, c);
+        if (!(d2 > 0.0)) return INFINITY;
+        f += face_energy(&faces[i], c, d2, grad);
     }
     return f;
 }

@@ -100,6 +100,38 @@ static bool relaxed_point(const srm_bvh3 *bvh, const srm_mesh *out, const adjace
     return srm_bvh3_closest(bvh, c, INFINITY, hit);
 }
 
+/* Whether moving v away from `old` (a point of the input, where v was sampled) cuts off part
+ * of the surface: the move's component along the normal of the faces now around v exceeds
+ * SRM_UNFOLD_CUT times their mean edge length. Sliding along the surface is what opens a fold;
+ * relaxing towards the neighbours' centroid at a thin tip (an ear) would instead pull its
+ * vertices down to its base and shave it off. */
+#define SRM_UNFOLD_CUT 0.5
+static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const double old[3])
+{
+    double n[3] = {0.0, 0.0, 0.0}, len = 0.0;
+    uint32_t edges = 0;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++) {
+        const uint32_t *t = out->triangles + 3 * (size_t)a->face[i];
+        const double *p[3];
+        for (int k = 0; k < 3; k++) p[k] = out->positions + 3 * (size_t)t[k];
+        double u[3], w[3];
+        for (int d = 0; d < 3; d++) u[d] = p[1][d] - p[0][d], w[d] = p[2][d] - p[0][d];
+        n[0] += u[1] * w[2] - u[2] * w[1];
+        n[1] += u[2] * w[0] - u[0] * w[2];
+        n[2] += u[0] * w[1] - u[1] * w[0];
+        for (int k = 0; k < 3; k++) {
+            const double *q = p[k], *r = p[(k + 1) % 3];
+            len += sqrt((q[0] - r[0]) * (q[0] - r[0]) + (q[1] - r[1]) * (q[1] - r[1]) + (q[2] - r[2]) * (q[2] - r[2]));
+            edges++;
+        }
+    }
+    double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!edges || !(nn > 0.0)) return false;
+    const double *x = out->positions + 3 * (size_t)v;
+    double h = fabs(n[0] * (old[0] - x[0]) + n[1] * (old[1] - x[1]) + n[2] * (old[2] - x[2])) / nn;
+    return h > SRM_UNFOLD_CUT * len / edges;
+}
+
 /* Moves v to the centroid of its neighbours projected onto the input; kept when the faces
  * around v are folded less deeply (a cluster of folds may need several moves before one of its
  * faces turns over). */
@@ -114,7 +146,7 @@ static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out,
     memcpy(old, out->positions + 3 * (size_t)v, sizeof old);
     memcpy(out->positions + 3 * (size_t)v, hit.point, sizeof old);
     source[v] = hit.face;
-    if (fold_depth(in, out, source, a, v) > before) return true;
+    if (fold_depth(in, out, source, a, v) > before && !cuts_off(out, a, v, old)) return true;
     memcpy(out->positions + 3 * (size_t)v, old, sizeof old);
     source[v] = old_source;
     return false;
@@ -211,7 +243,9 @@ static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_m
             source[p->vertex[i]] = p->hit[i].face;
         }
     }
-    if (patch_depth(p, in, out, source) > before) return true;
+    bool keep = patch_depth(p, in, out, source) > before;
+    for (uint32_t i = 0; i < p->nv && keep; i++) keep = !cuts_off(out, a, p->vertex[i], p->saved + 3 * (size_t)i);
+    if (keep) return true;
     for (uint32_t i = 0; i < p->nv; i++) {
         memcpy(out->positions + 3 * (size_t)p->vertex[i], p->saved + 3 * (size_t)i, 3 * sizeof(double));
         source[p->vertex[i]] = p->saved_source[i];

@@ -31,7 +31,10 @@ for spec in @torus @disk; do
     for key in tiles flipped_triangles degenerate_triangles tile_flipped_triangles seconds; do
         [ -n "$(top "$key" "$tmp/$name.json")" ] || fail "$spec: JSON key '$key' missing"
     done
-    [ "$(top tile_flipped_triangles "$tmp/$name.json")" = 0 ] || fail "$spec: triangles flipped in their tile's chart"
+    [ "$(top flipped_triangles "$tmp/$name.json")" = 0 ] || fail "$spec: triangles flipped in a chart after the optimization"
+    # the initialization's invariant (the optimization may move vertices into other tiles)
+    expect 0 parameterize "$spec" --base 20 --passes 0 -o "$tmp/$name.init.obj" --json
+    [ "$(top tile_flipped_triangles "$tmp/out")" = 0 ] || fail "$spec: triangles flipped in their tile's chart"
     [ "$(top invalid_vertices "$tmp/$name.json")" = 0 ] || fail "$spec: vertices with an invalid parameter"
     tiles=$(top tiles "$tmp/$name.json")
     [ "$tiles" -ge 20 ] || fail "$spec: $tiles tiles, asked for at least 20"

@@ -169,6 +169,10 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     if (st == SRM_OK)
         st = srm_param_optimize(&r->topo, r->mesh.positions, &r->mvp, &r->atlas, r->uv, &oo,
                                 &r->optimize, err);
+    /* as srmesh remesh does: triangles the optimization left flipped are repaired locally */
+    srm_untangle_stats us;
+    if (st == SRM_OK && a->passes > 0)
+        st = srm_param_untangle(&r->topo, &r->mvp, &r->atlas, r->uv, &us, err);
     if (st == SRM_OK) {
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, NULL, &r->all, NULL, NULL);
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, r->tiling.label, &r->tile, NULL, NULL);
