@@ -612,13 +612,14 @@ typedef struct srm_options {
     double h;                /* shape of the charts R_b near base vertices, 0..1: 1 */
     double delta0, delta1;   /* blending weight radii (base metric): 0.4, 0.75 */
     uint32_t passes;         /* global optimization passes (0 = initialization only): 1 */
-    double stretch;          /* weight γ of the optimizer's stretch term (the map's area and
-                                shear), beyond the paper (0 = the paper's smoothness energy
-                                alone): 3 */
     double aniso;            /* anisotropy a >= 0 (0 = isotropic): 0 */
     int threads;             /* worker threads, 0 = all cores: 0 */
     srm_progress_fn progress; /* NULL: none */
     void *progress_user;
+    double stretch;          /* weight γ of the optimizer's stretch term (the map's area and
+                                shear), beyond the paper (0 = the paper's smoothness energy
+                                alone): 3. Last, so that code built against the previous
+                                layout keeps its offsets. */
 } srm_options;
 void srm_options_default(srm_options *opt);
 

@@ -12,8 +12,8 @@
 #include <stdlib.h>
 
 /* max_flipped_fraction: the share of output faces allowed to face against the input. The
- * target is 0 and the built-in models reach it; on the real models a few faces per ten
- * thousand still fold at thin tips (unfold.c keeps the tip rather than open the fold by
+ * target is 0 and the built-in models reach it; on the real models up to one face in ten
+ * thousand still folds at thin tips (unfold.c keeps the tip rather than open the fold by
  * shaving it off), so their test bounds that share instead of letting it grow unnoticed. */
 static inline void check_remesh_invariants_flips(const srm_mesh *in, const srm_result *r,
                                           double max_flipped_fraction)

@@ -203,13 +203,17 @@ static void test_stretch_term_on_hexagon(void **state)
     SRM_ASSERT_NEAR(srm_stretch_energy(f, 6, floor, centre, g), 0.0, 1e-12);
     SRM_ASSERT_NEAR(g[0], 0.0, 1e-12);
     SRM_ASSERT_NEAR(g[1], 0.0, 1e-12);
-    double last = 0.0;
-    for (int i = 1; i <= 9; i++) { /* towards the middle of the side at angle π/6 */
-        double t = 0.095 * i, y[2] = {t * cos(PI / 6), t * sin(PI / 6)}, gy[2] = {0, 0};
-        double e = srm_stretch_energy(f, 6, floor, y, gy);
-        assert_true(e > last);
-        assert_true(gy[0] * y[0] + gy[1] * y[1] > 0.0); /* the gradient points outwards */
-        last = e;
+    /* rays towards the middle of a side (π/6, length √3/2) and towards corners (0, 2π/3, 1) */
+    const double angle[3] = {PI / 6, 0.0, 2 * PI / 3}, reach[3] = {0.866, 1.0, 1.0};
+    for (int r = 0; r < 3; r++) {
+        double last = 0.0;
+        for (int i = 1; i <= 9; i++) {
+            double t = 0.1 * reach[r] * i, y[2] = {t * cos(angle[r]), t * sin(angle[r])};
+            double gy[2] = {0, 0}, e = srm_stretch_energy(f, 6, floor, y, gy);
+            assert_true(e > last);
+            assert_true(gy[0] * y[0] + gy[1] * y[1] > 0.0); /* the gradient points outwards */
+            last = e;
+        }
     }
     double out[2] = {cos(PI / 6), sin(PI / 6)}; /* beyond that side, at distance √3/2 */
     assert_true(srm_stretch_energy(f, 6, floor, out, NULL) == INFINITY);
@@ -237,7 +241,7 @@ static void test_stretch_step_spreads_squeezed_fan(void **state)
     fx_build(&fx, FX_ICOSA, 3, 1.0);
     region_env with, without;
     env_init_stretch(&with, &fx, 3.0);
-    env_init_stretch(&without, &fx, 1e-12);
+    env_init_stretch(&without, &fx, 0.0);
     srm_edge_region r;
     SRM_ASSERT_OK(srm_edge_region_build(&r, &with.p, e, &with.ws, NULL));
     assert_true(r.free_count > 0 && r.stretch_count > 0);

@@ -15,8 +15,11 @@
  * b4 are √3/2 > Δ1 from the edge e), elsewhere F jumps and the line search copes.
  *
  * The free vertices are kept in the closed diamond: F is +∞ outside, so the backtracking line
- * search shortens any step that leaves it. L-BFGS sees F scaled by 1/F(y0), so its stopping
- * tests are relative whatever the mesh's size. */
+ * search shortens any step that leaves it. With stretch weights (beyond the paper) the
+ * objective is F + S − floor, S the stretch term of stretch.c over the input faces around the
+ * free vertices; the step is still kept or undone on the change of J alone. L-BFGS sees the
+ * objective scaled by 1/its value at y0, so its stopping tests are relative whatever the
+ * mesh's size. */
 #include "param.h"
 
 #include <lbfgs.h>

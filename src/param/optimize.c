@@ -387,6 +387,9 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
         return srm_fail(err, SRM_ERR_INVALID,
                         "the mean-value data has %u vertices but the mesh has %u",
                         mvp->vertex_count, mesh_topo->vertex_count);
+    if (!(opt->stretch >= 0.0) || !isfinite(opt->stretch))
+        return srm_fail(err, SRM_ERR_INVALID, "the stretch weight must be finite and >= 0 (got %g)",
+                        opt->stretch);
     if (opt->stretch > 0.0 && !positions)
         return srm_fail(err, SRM_ERR_INVALID, "the stretch term needs the mesh's positions");
     int nt = opt->threads > 0 ? opt->threads : omp_get_max_threads();

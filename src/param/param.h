@@ -532,8 +532,8 @@ typedef struct srm_edge_region {
     uint32_t ring_count; /* entries used in ring_var / ring_a */
     uint32_t *ring_var;
     double *ring_a;
-    double f0;    /* F(y0) */
-    double scale; /* 1 / F(y0) (1 when F(y0) = 0): what L-BFGS sees is scale · F */
+    double f0;    /* the objective at y0: F(y0), plus S(y0) − floor with the stretch term */
+    double scale; /* 1 / f0 (1 when f0 = 0): what L-BFGS sees is scale · objective */
     /* evaluation scratch (one region is evaluated by one thread) */
     uint8_t *in_chart;   /* 4 per free variable: 0 not in Ω_{b_k}, 1 in it, 2 ζ_k computed */
     double *zeta;        /* 8 per free variable */
@@ -547,8 +547,10 @@ typedef struct srm_edge_region {
 srm_status srm_edge_region_build(srm_edge_region *r, const srm_opt_problem *p, uint32_t edge,
                                  srm_opt_workspace *ws, srm_error *err);
 void srm_edge_region_free(srm_edge_region *r);
-/* F(y) (unscaled) and, when grad is non-NULL, its gradient (2 per free variable). +INFINITY
- * (gradient 0) when a free vertex lies outside the closed diamond. */
+/* The region's objective (unscaled): F(y), plus the stretch term S(y) − floor when the problem
+ * has stretch weights; when grad is non-NULL its gradient (2 per free variable). +INFINITY
+ * (gradient 0) when a free vertex lies outside the closed diamond or a stretch face turns
+ * over. */
 double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad);
 
 /* L-BFGS settings of the edge regions. */
@@ -557,7 +559,7 @@ double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad)
 #define SRM_OPT_LBFGS_PAST 3       /* stop when the scaled F fell by less than */
 #define SRM_OPT_LBFGS_DELTA 1e-4   /*   δ (relative) over the last 3 iterations */
 
-/* One edge-region step: build, minimize F with L-BFGS keeping the free vertices in the closed
+/* One edge-region step: build, minimize the objective (F, or F + S) with L-BFGS keeping the free vertices in the closed
  * diamond, map back to u (a vertex may change face), then keep the result only when the exact
  * change of J is ≤ 0 and no triangle flipped. */
 srm_status srm_opt_edge_region(const srm_opt_problem *p, uint32_t edge, srm_opt_workspace *ws,

@@ -6,7 +6,7 @@
  *
  * The term is the L2 stretch of Sander et al. (2001) of the map from the domain onto the
  * surface, integrated over the surface: S = γ d̄ Σ_f A_f (Γ_f² + γ_f²) / 2, where Γ_f, γ_f are
- * the singular values of the face's affine map from its domain triangle (the y plane of a
+ * the singular values (not to be confused with the weight γ) of the face's affine map from its domain triangle (the y plane of a
  * diamond, base faces unit equilateral triangles) onto its surface triangle, with the surface
  * scaled by √(D / A) (A the total surface area, D the total domain area) so that 1 means a
  * fair share of domain area, and d̄ = D / #faces, which gives S the units of J (surface area
@@ -21,16 +21,16 @@
  * so the term is N / d2² with N = αᵀ G' α + βᵀ G' β and G' = γ d̄ A_f (D / A) / 2 · G. */
 #include "param.h"
 
+#include "core/validate.h"
+
 #include <math.h>
 
 static const double UNIT_TRIANGLE_AREA = 0.43301270189221932338; /* √3 / 4 */
 
 static double face_area(const double *x, const uint32_t *c)
 {
-    const double *p0 = x + 3 * (size_t)c[0], *p1 = x + 3 * (size_t)c[1], *p2 = x + 3 * (size_t)c[2];
-    double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    double v[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double n[3];
+    srm_face_normal(x, c, n);
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
@@ -40,7 +40,7 @@ srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *position
 {
     *weights = NULL;
     uint32_t nf = mesh_topo->face_count;
-    if (gamma <= 0.0 || nf == 0) return SRM_OK;
+    if (!(gamma > 0.0) || nf == 0) return SRM_OK; /* srm_param_optimize refuses NaN */
     double *c = srm_alloc_array(nf, sizeof *c);
     if (!c) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the stretch weights");
     double total = 0.0;
@@ -81,10 +81,11 @@ double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3]
     return (c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[2][0] - c[0][0]) * (c[1][1] - c[0][1]);
 }
 
-/* Cauchy–Schwarz and AM–GM: Σ N/d2² ≥ Σ c/d ≥ (Σ √c)² / Σ d, and Σ d barely moves (the faces
- * tile the stars of the free vertices, whose outline is fixed). Subtracting this floor keeps
- * the region's objective near F, so L-BFGS's relative stopping test measures progress, not the
- * term's constant part. */
+/* AM–GM and Cauchy–Schwarz: Σ N/d2² ≥ Σ c/d ≥ (Σ √c)² / Σ d. Σ d is constant while the faces
+ * tile the stars of the free vertices (whose outline is fixed); it drifts only where a face
+ * already turned over at y0 was left out, and then S − floor may dip slightly below 0.
+ * Subtracting this floor keeps the region's objective near F, so L-BFGS's relative stopping
+ * test measures progress, not the term's constant part. */
 double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const double *y)
 {
     double root = 0.0, area = 0.0, c[3][2];
@@ -115,7 +116,7 @@ static double face_energy(const srm_stretch_face *sf, double c[3][2], double d2,
     if (grad)
         for (int k = 0; k < 3; k++) {
             if (sf->var[k] == SRM_NONE) continue;
-            /* s_k enters β_{k+1} (−) and β_{k+2} (+), t_k enters α_{k+1} (+) and α_{k+2} (−);
+            /* s_k enters β_{k+1} (+) and β_{k+2} (−), t_k enters α_{k+1} (−) and α_{k+2} (+);
              * ∂d2/∂p_k = (α_k, β_k) */
             double dn_s = gb[(k + 1) % 3] - gb[(k + 2) % 3], dn_t = ga[(k + 2) % 3] - ga[(k + 1) % 3];
             grad[2 * (size_t)sf->var[k]] += inv * dn_s - 2.0 * e / d2 * al[k];

@@ -100,13 +100,14 @@ static bool relaxed_point(const srm_bvh3 *bvh, const srm_mesh *out, const adjace
     return srm_bvh3_closest(bvh, c, INFINITY, hit);
 }
 
-/* Whether moving v away from `old` (a point of the input, where v was sampled) cuts off part
- * of the surface: the move's component along the normal of the faces now around v exceeds
- * SRM_UNFOLD_CUT times their mean edge length. Sliding along the surface is what opens a fold;
- * relaxing towards the neighbours' centroid at a thin tip (an ear) would instead pull its
- * vertices down to its base and shave it off. */
+/* Whether v, now away from `sampled` (the point of the input where it was resampled, before
+ * any move), cuts off part of the surface: the displacement's component along the normal of
+ * the faces now around v exceeds SRM_UNFOLD_CUT times their mean edge length. Sliding along
+ * the surface is what opens a fold; relaxing towards the neighbours' centroid at a thin tip (an
+ * ear) would instead pull its vertices down to its base and shave it off. Measured from the
+ * resampled position, so that many small moves cannot add up to a cut either. */
 #define SRM_UNFOLD_CUT 0.5
-static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const double old[3])
+static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const double sampled[3])
 {
     double n[3] = {0.0, 0.0, 0.0}, len = 0.0;
     uint32_t edges = 0;
@@ -128,7 +129,7 @@ static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const 
     double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!edges || !(nn > 0.0)) return false;
     const double *x = out->positions + 3 * (size_t)v;
-    double h = fabs(n[0] * (old[0] - x[0]) + n[1] * (old[1] - x[1]) + n[2] * (old[2] - x[2])) / nn;
+    double h = fabs(n[0] * (sampled[0] - x[0]) + n[1] * (sampled[1] - x[1]) + n[2] * (sampled[2] - x[2])) / nn;
     return h > SRM_UNFOLD_CUT * len / edges;
 }
 
@@ -136,7 +137,7 @@ static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const 
  * around v are folded less deeply (a cluster of folds may need several moves before one of its
  * faces turns over). */
 static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
-                         const adjacency *a, uint32_t v)
+                         const adjacency *a, const double *sampled, uint32_t v)
 {
     srm_bvh3_hit hit;
     if (!relaxed_point(bvh, out, a, v, &hit)) return false;
@@ -146,7 +147,8 @@ static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out,
     memcpy(old, out->positions + 3 * (size_t)v, sizeof old);
     memcpy(out->positions + 3 * (size_t)v, hit.point, sizeof old);
     source[v] = hit.face;
-    if (fold_depth(in, out, source, a, v) > before && !cuts_off(out, a, v, old)) return true;
+    if (fold_depth(in, out, source, a, v) > before && !cuts_off(out, a, v, sampled + 3 * (size_t)v))
+        return true;
     memcpy(out->positions + 3 * (size_t)v, old, sizeof old);
     source[v] = old_source;
     return false;
@@ -222,7 +224,7 @@ static double patch_depth(const patch *p, const srm_mesh *in, const srm_mesh *ou
 enum { PATCH_STEPS = 6 };
 
 static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out, uint32_t *source,
-                        adjacency *a, uint32_t fixed_count, size_t f, uint32_t rings)
+                        adjacency *a, const double *sampled, uint32_t fixed_count, size_t f, uint32_t rings)
 {
     patch_collect(p, out, a, f, rings);
     const double before = patch_depth(p, in, out, source);
@@ -244,7 +246,7 @@ static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_m
         }
     }
     bool keep = patch_depth(p, in, out, source) > before;
-    for (uint32_t i = 0; i < p->nv && keep; i++) keep = !cuts_off(out, a, p->vertex[i], p->saved + 3 * (size_t)i);
+    for (uint32_t i = 0; i < p->nv && keep; i++) keep = !cuts_off(out, a, p->vertex[i], sampled + 3 * (size_t)p->vertex[i]);
     if (keep) return true;
     for (uint32_t i = 0; i < p->nv; i++) {
         memcpy(out->positions + 3 * (size_t)p->vertex[i], p->saved + 3 * (size_t)i, 3 * sizeof(double));
@@ -293,6 +295,7 @@ typedef struct unfold_state {
     const srm_mesh *in;
     srm_mesh *out;
     uint32_t *source, fixed_count;
+    double *sampled; /* 3 per output vertex: the positions as resampled */
     adjacency a;
     srm_bvh3 bvh;
     patch pt;
@@ -315,7 +318,7 @@ static uint32_t unfold_round(unfold_state *u)
             uint32_t v = u->out->triangles[3 * (size_t)f + k];
             if (v < u->fixed_count) continue;
             mark_boundary(u->out, &u->a, v);
-            if (u->a.boundary[v] || !relax_vertex(u->in, &u->bvh, u->out, u->source, &u->a, v)) continue;
+            if (u->a.boundary[v] || !relax_vertex(u->in, &u->bvh, u->out, u->source, &u->a, u->sampled, v)) continue;
             moved++;
             ok = add_faces_around(&u->touched, u->stamp, u->now, &u->a, v);
         }
@@ -326,7 +329,7 @@ static uint32_t unfold_round(unfold_state *u)
         /* the last try may move base vertices too: a face at a sharp tip that holds one */
         for (uint32_t rings = 1; rings <= SRM_UNFOLD_PATCH_RINGS + 1 && folded(u->in, u->out, u->source, f); rings++) {
             const bool last = rings > SRM_UNFOLD_PATCH_RINGS;
-            if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, last ? 0 : u->fixed_count, f,
+            if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, u->sampled, last ? 0 : u->fixed_count, f,
                              last ? 1 : rings))
                 continue;
             moved++;
@@ -423,7 +426,9 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
     u.source = source;
     u.fixed_count = fixed_count;
     u.stamp = srm_calloc(out->face_count + 1, sizeof *u.stamp);
-    bool ok = u.stamp && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
+    u.sampled = srm_alloc_array(out->vertex_count + 1, 3 * sizeof *u.sampled);
+    if (u.sampled) memcpy(u.sampled, out->positions, 3 * out->vertex_count * sizeof *u.sampled);
+    bool ok = u.stamp && u.sampled && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
     srm_status st = ok ? SRM_OK : SRM_ERR_NOMEM;
     u.now = 1;
     for (size_t f = 0; st == SRM_OK && f < out->face_count; f++)
@@ -449,6 +454,7 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
     srm_free(u.folds.face);
     srm_free(u.touched.face);
     srm_free(u.stamp);
+    srm_free(u.sampled);
     if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory unfolding the output mesh");
     return st;
 }

@@ -24,7 +24,8 @@ static void usage(FILE *f)
         f,
         "usage: srmesh parameterize MESH --base N -o OUT.obj [options]\n\n"
         "Cleans MESH (a file or a built-in '@model'), chartifies it into at least N tiles (the\n"
-        "base mesh) and computes the initial parameterization over the base mesh (paper 4.1).\n"
+        "base mesh), computes the initial parameterization over the base mesh (paper 4.1) and\n"
+        "optimizes it (--passes, paper 4.3; 0 keeps the initial map).\n"
         "OUT.obj is the cleaned mesh with a texture coordinate per vertex taken from the chart\n"
         "of the vertex's own tile, vt = rho * %g + (0.5, 0.5), and one group 'g tile_K' /\n"
         "'usemtl tile_K' per tile (a face goes to the tile of two or three of its vertices,\n"
@@ -123,6 +124,7 @@ typedef struct param_run {
     srm_uv *uv;
     srm_param_init_stats init;
     srm_optimize_stats optimize;
+    srm_untangle_stats untangle;
     srm_flip_count all, tile;
     uint32_t invalid;
     double seconds_chartify, seconds_total;
@@ -170,9 +172,8 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
         st = srm_param_optimize(&r->topo, r->mesh.positions, &r->mvp, &r->atlas, r->uv, &oo,
                                 &r->optimize, err);
     /* as srmesh remesh does: triangles the optimization left flipped are repaired locally */
-    srm_untangle_stats us;
     if (st == SRM_OK && a->passes > 0)
-        st = srm_param_untangle(&r->topo, &r->mvp, &r->atlas, r->uv, &us, err);
+        st = srm_param_untangle(&r->topo, &r->mvp, &r->atlas, r->uv, &r->untangle, err);
     if (st == SRM_OK) {
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, NULL, &r->all, NULL, NULL);
         srm_param_count_flips(&r->topo, &r->atlas, r->uv, r->tiling.label, &r->tile, NULL, NULL);
@@ -264,9 +265,9 @@ static void print_json(const param_args *a, const param_run *r)
            (unsigned long long)r->all.degenerate, (unsigned long long)r->tile.triangles,
            (unsigned long long)r->tile.flipped, (unsigned long long)r->tile.degenerate);
     printf("  \"passes\": %ld,\n  \"stretch\": %g,\n  \"energy_initial\": %.9g,\n"
-           "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n",
+           "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n  \"untangled_regions\": %u,\n",
            a->passes, a->stretch, r->optimize.energy_initial, r->optimize.energy_final,
-           r->optimize.rejected_regions);
+           r->optimize.rejected_regions, r->untangle.repaired_regions);
     printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds_optimize\": %.6f,\n"
            "  \"seconds\": %.6f\n}\n",
            r->seconds_chartify, s->seconds, r->optimize.seconds_edge + r->optimize.seconds_vertex,
