@@ -273,6 +273,16 @@ typedef struct srm_clean_report {
 srm_status srm_mesh_clean(srm_mesh *mesh, const srm_clean_options *opt /*nullable: defaults*/,
                           srm_clean_report *report /*nullable*/, srm_error *err);
 
+/* Removes the handles (tunnels) of a manifold, consistently oriented mesh that fit in a
+ * geodesic ball of the given radius, smallest first (radius/8, /4, /2, then radius)
+ * (topological noise of scans; beyond the paper): the
+ * ball's faces are replaced by a fan per boundary loop around its centroid, so the Euler
+ * characteristic rises by 2 per handle. Balls that would cut the surface in two (thin tubes)
+ * or touch the surface boundary are left alone. The replaced faces' inner vertices stay in
+ * the mesh unreferenced (srm_mesh_clean drops them); *removed counts the handles. Fails with
+ * SRM_ERR_TOPOLOGY on a non-manifold mesh and SRM_ERR_INVALID on a radius that is not > 0. */
+srm_status srm_remove_handles(srm_mesh *mesh, double radius, size_t *removed, srm_error *err);
+
 /* SRM_SECTION_TOPOLOGY */
 
 /* ------------------------------------------------------------------------------------------ */

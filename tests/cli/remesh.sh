@@ -56,6 +56,13 @@ PY
 expect 0 remesh @icosphere:3 -o "$tmp/j.ply" --base 20 --level 1 --json -q
 python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$tmp/out" || fail "--json output is not JSON"
 
+# --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
+expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1
+expect 0 remesh @torus -o "$tmp/h.obj" --base 30 --level 1 --remove-handles 0.35 --stats "$tmp/h.json"
+grep -q "removed 1 handles (Euler characteristic 0 -> 2)" "$tmp/err" || fail "--remove-handles: no report of the handle"
+"$bin" info "$tmp/h.obj" >"$tmp/out" 2>&1
+grep -q "Euler characteristic *2" "$tmp/out" || fail "--remove-handles: the output is not a sphere"
+
 # failure safety: bad input keeps an existing output untouched and writes nothing new
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$tmp/broken.off"
 echo "keep me" >"$tmp/keep.obj"

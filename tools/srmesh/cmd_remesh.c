@@ -24,6 +24,7 @@ static const char *const SMALL_MODE_NAMES[] = {"error", "drop", "keep"};
 typedef struct remesh_args {
     const char *input, *output, *save_base, *save_tiles, *stats;
     bool all_levels, quiet, json, weld;
+    double handles; /* --remove-handles: radius relative to the bounding-box diagonal, 0 = off */
     int small_mode;              /* SMALL_ERROR, SMALL_DROP, SMALL_KEEP */
     srm_mesh small;              /* the components set aside (SMALL_KEEP writes them unchanged) */
     cli_component_split split;
@@ -58,6 +59,10 @@ static void usage(FILE *f)
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
             "  --weld                 first merge vertices with exactly equal positions (triangle\n"
             "                         soups, exports with split seams)\n"
+            "  --remove-handles D     first remove the handles (tunnels) that fit in a geodesic\n"
+            "                         ball of radius D times the bounding-box diagonal\n"
+            "                         (topological noise of scans, e.g. 0.02); they are cut and\n"
+            "                         capped, so the output's genus is the input's minus that\n"
             "  --small-components M   connected components of fewer than %d vertices: 'error'\n"
             "                         (default: remeshed with the rest, refused if too coarse),\n"
             "                         'drop' (left out), 'keep' (copied unchanged into every output)\n"
@@ -113,6 +118,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         {"--normal-eps", 0, 1e6, &a->opt.chart.normal_eps},
         {"--aniso", 0, 100, &a->opt.aniso},
         {"--stretch", 0, 1e6, &a->opt.stretch},
+        {"--remove-handles", 0, 1, &a->handles},
     };
     const char *v;
     long n;
@@ -417,6 +423,31 @@ static int load_input(const remesh_args *a, srm_mesh *mesh)
     return 0;
 }
 
+/* --remove-handles: cut and cap the small handles, then drop the vertices left unused. */
+static int remove_handles(const remesh_args *a, srm_mesh *mesh)
+{
+    if (!(a->handles > 0)) return 0;
+    srm_error err;
+    srm_error_clear(&err);
+    srm_mesh_report before;
+    size_t removed = 0;
+    srm_status st = srm_mesh_analyze(mesh, &before, &err);
+    double diag = st == SRM_OK ? before.bbox_diagonal : 0.0;
+    long euler = st == SRM_OK ? before.euler : 0;
+    if (st == SRM_OK) srm_mesh_report_free(&before);
+    if (st == SRM_OK) st = srm_remove_handles(mesh, a->handles * diag, &removed, &err);
+    if (st == SRM_OK) st = srm_mesh_clean(mesh, NULL, NULL, &err);
+    if (st != SRM_OK) {
+        cli_error(CMD, "%s: removing handles: %s", a->input, err.message[0] ? err.message : srm_status_str(st));
+        srm_mesh_free(mesh);
+        return EXIT_FAILURE_INPUT;
+    }
+    if (!a->quiet)
+        cli_error(CMD, "%s: removed %zu handles (Euler characteristic %ld -> %ld)", a->input, removed, euler,
+                  euler + 2 * (long)removed);
+    return 0;
+}
+
 int cmd_remesh(int argc, char **argv)
 {
     remesh_args a;
@@ -428,6 +459,7 @@ int cmd_remesh(int argc, char **argv)
     srm_mesh mesh;
     if ((r = load_input(&a, &mesh))) return r;
     if ((r = set_aside_small_components(&a, &mesh))) return r;
+    if ((r = remove_handles(&a, &mesh))) return r;
     double read_s = srm_now() - t0;
     srm_result *res = NULL;
     srm_error err;
