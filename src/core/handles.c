@@ -41,6 +41,8 @@ typedef struct sweep {
     heap_item *heap;
     size_t nheap;
     uint32_t *queue, *seen, stamp; /* F: the connectivity search */
+    uint32_t *label;               /* F: the loop whose outside reached the face */
+    uint32_t *uf, *pending;        /* per loop: union-find parent, faces queued per region */
     uint8_t *covered, *locked;     /* V */
     /* the removals of this sweep */
     uint8_t *drop;                  /* F */
@@ -177,31 +179,56 @@ static bool ball_topology(sweep *s, long *euler)
     return ok && out == n;
 }
 
-/* Whether every loop's outside is reached from the first one's without entering the ball or
- * a ball removed before in this sweep. */
+static uint32_t find_root(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+/* Whether the loops' outsides are all joined without entering the ball or a ball removed
+ * before in this sweep (their fans join nothing). The outsides grow together, breadth first,
+ * and merge where they meet; the search stops as soon as one region is closed off (the ball
+ * separates it: a thin tube), so that costs the size of the smaller side, not the surface. */
 static bool loops_joined(sweep *s)
 {
     if (s->nloops < 2) return true;
-    uint32_t *q = s->queue, head = 0, tail = 0, found = 1;
+    uint32_t *q = s->queue, head = 0, tail = 0, sets = s->nloops;
+    uint32_t *parent = s->uf, *pending = s->pending;
     s->stamp++;
-    uint32_t f0 = s->t.twin[s->loop_he[0]] / 3;
-    s->seen[f0] = s->stamp;
-    q[tail++] = f0;
-    while (head < tail && found < s->nloops) {
-        uint32_t f = q[head++];
+    for (uint32_t l = 0; l < s->nloops; l++) {
+        parent[l] = l;
+        pending[l] = 0;
+        uint32_t f = s->t.twin[s->loop_he[s->loop_start[l]]] / 3;
+        if (s->seen[f] == s->stamp) {
+            uint32_t r = find_root(parent, s->label[f]);
+            if (r != l) parent[l] = r, sets--;
+            continue;
+        }
+        s->seen[f] = s->stamp;
+        s->label[f] = l;
+        pending[l]++;
+        q[tail++] = f;
+    }
+    while (head < tail && sets > 1) {
+        uint32_t f = q[head++], r = find_root(parent, s->label[f]);
+        pending[r]--;
         for (int k = 0; k < 3; k++) {
             uint32_t tw = s->t.twin[3 * f + (uint32_t)k];
-            /* the balls removed earlier in this sweep are cut too (their fans join nothing) */
-            if (tw == SRM_NONE || s->in_ball[tw / 3] || s->drop[tw / 3] || s->seen[tw / 3] == s->stamp)
+            if (tw == SRM_NONE || s->in_ball[tw / 3] || s->drop[tw / 3]) continue;
+            uint32_t g = tw / 3;
+            if (s->seen[g] == s->stamp) {
+                uint32_t r2 = find_root(parent, s->label[g]);
+                if (r2 != r) parent[r2] = r, pending[r] += pending[r2], sets--;
                 continue;
-            s->seen[tw / 3] = s->stamp;
-            q[tail++] = tw / 3;
+            }
+            s->seen[g] = s->stamp;
+            s->label[g] = r;
+            pending[r]++;
+            q[tail++] = g;
         }
-        found = 0;
-        for (uint32_t l = 0; l < s->nloops; l++)
-            found += s->seen[s->t.twin[s->loop_he[s->loop_start[l]]] / 3] == s->stamp;
+        if (pending[r] == 0 && sets > 1) return false; /* r's region is closed off */
     }
-    return found == s->nloops;
+    return sets == 1;
 }
 
 /* Replaces the current ball by one fan per loop and locks its vertices for this sweep. */
@@ -289,6 +316,9 @@ static void sweep_free(sweep *s)
     srm_free(s->heap);
     srm_free(s->queue);
     srm_free(s->seen);
+    srm_free(s->label);
+    srm_free(s->uf);
+    srm_free(s->pending);
     srm_free(s->covered);
     srm_free(s->locked);
     srm_free(s->drop);
@@ -314,13 +344,17 @@ static srm_status sweep_init(sweep *s, srm_mesh *m, double radius, srm_error *er
     s->heap = srm_alloc_array(nh, sizeof *s->heap);
     s->queue = srm_alloc_array(nh > nf ? nh : nf, sizeof *s->queue);
     s->seen = srm_calloc(nf, sizeof *s->seen);
+    s->label = srm_alloc_array(nf, sizeof *s->label);
+    s->uf = srm_alloc_array(nh, sizeof *s->uf);
+    s->pending = srm_alloc_array(nh, sizeof *s->pending);
     s->covered = srm_calloc(nv, 1);
     s->locked = srm_calloc(nv, 1);
     s->drop = srm_calloc(nf, 1);
     s->fill = srm_alloc_array(nh, 3 * sizeof *s->fill);
     s->centre = srm_alloc_array(nh, 3 * sizeof *s->centre);
     if (!s->dist || !s->ball || !s->bface || !s->in_ball || !s->bnext || !s->loop_he ||
-        !s->loop_start || !s->heap || !s->queue || !s->seen || !s->covered || !s->locked ||
+        !s->loop_start || !s->heap || !s->queue || !s->seen || !s->label || !s->uf ||
+        !s->pending || !s->covered || !s->locked ||
         !s->drop || !s->fill || !s->centre)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory removing handles");
     for (size_t v = 0; v < nv; v++) s->dist[v] = INFINITY, s->bnext[v] = SRM_NONE;
