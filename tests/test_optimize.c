@@ -5,11 +5,18 @@
  * give bit-identical results; the statistics add up; allocation failures are reported cleanly. */
 #include "test_opt_fixture.h"
 
+static void run_stretch(opt_fixture *fx, uint32_t passes, int threads, double stretch,
+                        srm_optimize_stats *st)
+{
+    srm_optimize_options o = {passes, threads, stretch};
+    SRM_ASSERT_OK(
+        srm_param_optimize(&fx->topo, fx->input.positions, &fx->mvp, &fx->atlas, fx->uv, &o, st, NULL));
+}
+
 /* The paper's energy alone (stretch 0): the exact parameterizations below minimize it. */
 static void run(opt_fixture *fx, uint32_t passes, int threads, srm_optimize_stats *st)
 {
-    srm_optimize_options o = {passes, threads, 0.0};
-    SRM_ASSERT_OK(srm_param_optimize(&fx->topo, NULL, &fx->mvp, &fx->atlas, fx->uv, &o, st, NULL));
+    run_stretch(fx, passes, threads, 0.0, st);
 }
 
 /* The same pass with the stretch term (the default): J still falls and nothing flips. */
@@ -21,10 +28,8 @@ static void test_one_pass_with_stretch_lowers_energy(void **state)
         opt_fixture fx;
         fx_build(&fx, kinds[ki], 3, 1.0);
         fx_perturb_all(&fx, 0.3);
-        srm_optimize_options o = {1, 1, SRM_DEFAULT_STRETCH};
         srm_optimize_stats st;
-        SRM_ASSERT_OK(srm_param_optimize(&fx.topo, fx.input.positions, &fx.mvp, &fx.atlas, fx.uv,
-                                         &o, &st, NULL));
+        run_stretch(&fx, 1, 1, SRM_DEFAULT_STRETCH, &st);
         assert_true(st.energy_final < 0.5 * st.energy_initial);
         assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
         fx_free(&fx);

@@ -4,9 +4,10 @@
  * tile boundaries around it), and the remesher cannot start.
  *
  * Geodesic balls of radius r (Dijkstra along edges) are grown from seeds that cover the
- * surface (a new seed wherever no earlier ball came within r/2). A ball that is not a disk
- * (Euler characteristic below 1, or more than one boundary loop) holds a handle, or wraps a
- * thin tube. Its faces are replaced by one fan per boundary loop around the loop's centroid,
+ * surface (a new seed wherever no earlier ball came within r/2). A ball whose Euler
+ * characteristic is at least 2 below its number of boundary loops (a disk has χ = 1 and one
+ * loop; disks touching only along edge paths have χ = loops) holds a handle, or wraps a thin
+ * tube. Its faces are replaced by one fan per boundary loop around the loop's centroid,
  * which removes the handle: the Euler characteristic rises by 2 per handle. A ball is left
  * alone when that would cut the surface in two (its loops are not all joined through the rest
  * of the surface: a thin tube such as a tail, not a handle), when it touches the surface
@@ -277,9 +278,11 @@ static uint32_t sweep_once(sweep *s)
         }
         long euler;
         if (!free_ball || !ball_topology(s, &euler)) continue;
-        if ((euler == 1 && s->nloops == 1) || s->nloops == 0 || !loops_joined(s)) continue;
+        /* no loop: a whole closed component; a disk (χ = 1, one loop), or disks touching only
+         * along edge paths (χ = loops): no handle to remove */
+        if (s->nloops == 0 || (long)s->nloops - euler < 2 || !loops_joined(s)) continue;
         remove_ball(s);
-        removed += (uint32_t)((long)s->nloops - euler) / 2;
+        removed += (uint32_t)(((long)s->nloops - euler) / 2);
     }
     return removed;
 }
@@ -366,17 +369,27 @@ srm_status srm_remove_handles(srm_mesh *mesh, double radius, size_t *removed, sr
     *removed = 0;
     if (!(radius > 0.0) || !isfinite(radius))
         return srm_fail(err, SRM_ERR_INVALID, "the handle radius must be finite and > 0 (got %g)", radius);
-    for (double r = radius / 8; r <= radius * (1 + 1e-12); r *= 2)
-        for (int pass = 0; pass < HANDLE_SWEEPS; pass++) {
-            sweep s;
-            srm_status st = sweep_init(&s, mesh, r, err);
-            uint32_t n = st == SRM_OK ? sweep_once(&s) : 0;
-            if (st == SRM_OK && n) st = apply(&s);
-            sweep_free(&s);
-            if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory removing handles");
-            if (st != SRM_OK) return st;
-            *removed += n;
+    /* the half-edges are rebuilt only when a sweep changed the mesh */
+    sweep s;
+    bool ready = false;
+    srm_status st = SRM_OK;
+    for (double r = radius / 8; st == SRM_OK && r <= radius * (1 + 1e-12); r *= 2)
+        for (int pass = 0; st == SRM_OK && pass < HANDLE_SWEEPS; pass++) {
+            if (ready) {
+                s.radius = r;
+                memset(s.covered, 0, mesh->vertex_count + 1); /* nothing was locked or dropped */
+            } else {
+                ready = true;
+                if ((st = sweep_init(&s, mesh, r, err)) != SRM_OK) break;
+            }
+            uint32_t n = sweep_once(&s);
             if (!n) break;
+            st = apply(&s);
+            *removed += n;
+            sweep_free(&s);
+            ready = false;
         }
-    return SRM_OK;
+    if (ready) sweep_free(&s);
+    if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory removing handles");
+    return st;
 }

@@ -113,13 +113,11 @@ static bool cuts_off(const srm_mesh *out, const adjacency *a, uint32_t v, const 
     uint32_t edges = 0;
     for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++) {
         const uint32_t *t = out->triangles + 3 * (size_t)a->face[i];
+        double fn[3];
+        srm_face_normal(out->positions, t, fn);
+        for (int d = 0; d < 3; d++) n[d] += fn[d];
         const double *p[3];
         for (int k = 0; k < 3; k++) p[k] = out->positions + 3 * (size_t)t[k];
-        double u[3], w[3];
-        for (int d = 0; d < 3; d++) u[d] = p[1][d] - p[0][d], w[d] = p[2][d] - p[0][d];
-        n[0] += u[1] * w[2] - u[2] * w[1];
-        n[1] += u[2] * w[0] - u[0] * w[2];
-        n[2] += u[0] * w[1] - u[1] * w[0];
         for (int k = 0; k < 3; k++) {
             const double *q = p[k], *r = p[(k + 1) % 3];
             len += sqrt((q[0] - r[0]) * (q[0] - r[0]) + (q[1] - r[1]) * (q[1] - r[1]) + (q[2] - r[2]) * (q[2] - r[2]));
