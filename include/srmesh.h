@@ -589,6 +589,9 @@ typedef struct srm_chart_stats {
     uint32_t base_boundary_loops;
     long euler;                 /* of the input and (verified) of the base */
     double seconds;             /* wall time of srm_chartify */
+    uint32_t refine_rounds;     /* srm_remesh only: times the input was refined locally because
+                                 * the topology squeezed tiles below min_tile_vertices (0 here) */
+    uint32_t refined_vertices;  /* edge midpoints those refinements added to the input */
 } srm_chart_stats;
 
 /* Chartifies a manifold, consistently oriented mesh (clean it first: srm_mesh_clean) and builds

@@ -5,6 +5,7 @@
 #include "srmesh.h"
 
 #include "base/base.h"
+#include "chart/chart.h"
 #include "core/core.h"
 #include "core/topo.h"
 #include "param/param.h"
@@ -53,8 +54,9 @@ typedef struct pipeline {
     const srm_mesh *caller;   /* the caller's mesh */
     const srm_mesh *in;       /* the caller's mesh, then `work` once it exists */
     const srm_options *opt;
-    srm_mesh work;            /* the input moved and scaled to a diagonal in [0.5, 1) (own positions,
-                               * the caller's triangles): results do not depend on units */
+    srm_mesh work;            /* the input moved and scaled to a diagonal in [0.5, 1), so results do
+                               * not depend on units; refined locally where tiles were squeezed
+                               * (its first caller->vertex_count vertices are the caller's) */
     double centre[3], scale;  /* input = centre + scale * work */
     srm_topo topo;            /* input half-edges */
     double *shape;            /* positions for chartification and MVP weights (exaggerated) */
@@ -78,7 +80,7 @@ static void pipeline_free(pipeline *p)
     srm_base_free(&p->base);
     srm_tiling_free(&p->tiling);
     if (p->shape != p->in->positions) srm_free(p->shape);
-    srm_free(p->work.positions);
+    srm_mesh_free(&p->work);
     srm_topo_free(&p->topo);
 }
 
@@ -100,7 +102,10 @@ static srm_status normalize_input(pipeline *p, const srm_mesh_report *rep, srm_e
         p->work.positions[i] = (in->positions[i] - p->centre[i % 3]) / p->scale;
     p->work.vertex_count = in->vertex_count;
     p->work.face_count = in->face_count;
-    p->work.triangles = in->triangles;
+    /* a copy: chartification may refine the mesh locally (chart.h, srm_chart_tile_refining) */
+    p->work.triangles = srm_alloc_array(in->face_count, 3 * sizeof(uint32_t));
+    if (!p->work.triangles) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the normalized input");
+    memcpy(p->work.triangles, in->triangles, 3 * sizeof(uint32_t) * in->face_count);
     p->in = &p->work;
     return SRM_OK;
 }
@@ -237,7 +242,7 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
     srm_chart_options chart = p->opt->chart;
     const uint32_t cap = (uint32_t)(s->input.vertices / SRM_VERTICES_PER_BASE_VERTEX);
     if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
-    srm_status st = srm_chart_tile(&p->topo, p->shape, &chart, &p->tiling, &s->chart, err);
+    srm_status st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, &chart, &p->tiling, &s->chart, err);
     if (st == SRM_OK) st = srm_base_build(p->in, &p->topo, &p->tiling, &p->base, err);
     if (st != SRM_OK) return st;
     s->base.vertices = p->base.topo.vertex_count;
@@ -342,13 +347,18 @@ static srm_status finish(pipeline *p, srm_error *err)
 {
     srm_result *r = p->result;
     srm_status st = srm_mesh_copy(&r->base, &p->base.mesh);
-    r->tile_of_vertex = srm_alloc_array(p->in->vertex_count, sizeof *r->tile_of_vertex);
+    const size_t nv = p->caller->vertex_count; /* the caller's vertices come first in work */
+    r->tile_of_vertex = srm_alloc_array(nv, sizeof *r->tile_of_vertex);
     if (st != SRM_OK || !r->tile_of_vertex) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the result");
-    memcpy(r->tile_of_vertex, p->tiling.label, p->in->vertex_count * sizeof *r->tile_of_vertex);
+    memcpy(r->tile_of_vertex, p->tiling.label, nv * sizeof *r->tile_of_vertex);
     denormalize(p, &r->mesh);
-    for (uint32_t b = 0; b < p->tiling.tile_count; b++) /* exactly the seeds' input positions */
-        memcpy(r->base.positions + 3 * (size_t)b, p->caller->positions + 3 * (size_t)p->tiling.seed[b],
-               3 * sizeof(double));
+    for (uint32_t b = 0; b < p->tiling.tile_count; b++) { /* exactly the seeds' input positions */
+        const uint32_t v = p->tiling.seed[b];
+        double *x = r->base.positions + 3 * (size_t)b;
+        if (v < nv) memcpy(x, p->caller->positions + 3 * (size_t)v, 3 * sizeof(double));
+        else /* a midpoint of the local refinement */
+            for (int k = 0; k < 3; k++) x[k] = p->centre[k] + p->scale * p->work.positions[3 * (size_t)v + k];
+    }
     r->stats.output.irregular_vertices = count_irregular(&p->base.topo);
     return SRM_OK;
 }

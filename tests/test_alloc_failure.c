@@ -136,11 +136,19 @@ static void test_torus(void **state)
     check_model("@torus:1,0.4,24,12", 300);
 }
 
+/* a tube four vertices around: chartification refines it (src/chart/squeezed.c) */
+static void test_thin_torus(void **state)
+{
+    (void)state;
+    check_model("@torus:1,0.1,48,4", 300);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sphere),
         cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_thin_torus),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

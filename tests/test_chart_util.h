@@ -1,15 +1,20 @@
 /* Shared checks of the chartification tests: an independent count of a mesh's Euler
  * characteristic (V − E + F by sorting edge keys) and boundary loops (by walking boundary edges),
- * and the verification of a base mesh against its input. Header-only, included by the
- * test_chart*.c, test_basemesh.c and test_models_chart.c executables. */
+ * the verification of a base mesh against its input, and a sphere with a tiny tunnel.
+ * Header-only, included by the test_chart*.c, test_basemesh.c, test_models_chart.c and
+ * test_squeezed.c executables. */
 #ifndef TEST_CHART_UTIL_H
 #define TEST_CHART_UTIL_H
 
 #include "testutil.h"
 
+#include "core/core.h"
+
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static inline int tcu_cmp_u64(const void *a, const void *b)
 {
@@ -86,6 +91,74 @@ static inline void tcu_load(const char *spec, srm_mesh *m)
     if (srm_load_mesh(spec, m, NULL, &err) != SRM_OK) fail_msg("loading %s: %s", spec, err.message);
     if (srm_mesh_clean(m, NULL, NULL, &err) != SRM_OK)
         fail_msg("cleaning %s: %s", spec, err.message);
+}
+
+/* A sphere (@icosphere:4) with a tiny handle: two triangles a few edges apart replaced by a
+ * three-sided tube between them (genus 1, closed). */
+static inline void tcu_tiny_tunnel(srm_mesh *m)
+{
+    srm_mesh s;
+    tcu_load("@icosphere:4", &s);
+    /* f1: the face whose centroid is closest to (0, 0, 1); f2: the closest face 0.25 away */
+    uint32_t f1 = 0, f2 = SRM_NONE;
+    double best = INFINITY, c1[3];
+    for (uint32_t f = 0; f < s.face_count; f++) {
+        const uint32_t *t = s.triangles + 3 * (size_t)f;
+        double z =
+            (s.positions[3 * t[0] + 2] + s.positions[3 * t[1] + 2] + s.positions[3 * t[2] + 2]) / 3;
+        if (1 - z < best) {
+            best = 1 - z;
+            f1 = f;
+        }
+    }
+    const uint32_t *a = s.triangles + 3 * (size_t)f1;
+    for (int k = 0; k < 3; k++)
+        c1[k] =
+            (s.positions[3 * a[0] + k] + s.positions[3 * a[1] + k] + s.positions[3 * a[2] + k]) / 3;
+    best = INFINITY;
+    for (uint32_t f = 0; f < s.face_count; f++) {
+        const uint32_t *t = s.triangles + 3 * (size_t)f;
+        bool shares = false;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                shares |= t[i] == a[j];
+        if (shares) continue;
+        double d = 0;
+        for (int k = 0; k < 3; k++) {
+            double c = (s.positions[3 * t[0] + k] + s.positions[3 * t[1] + k] +
+                        s.positions[3 * t[2] + k]) /
+                           3 -
+                       c1[k];
+            d += c * c;
+        }
+        if (d > 0.25 * 0.25 &&
+            d < best) { /* a few edges away (edges are ~0.08): no edge between the two */
+            best = d;
+            f2 = f;
+        }
+    }
+    SRM_ASSERT_OK(srm_mesh_init(m, s.vertex_count, s.face_count - 2 + 6));
+    memcpy(m->positions, s.positions, 3 * s.vertex_count * sizeof(double));
+    size_t nf = 0;
+    for (uint32_t f = 0; f < s.face_count; f++)
+        if (f != f1 && f != f2)
+            memcpy(m->triangles + 3 * nf++, s.triangles + 3 * (size_t)f, 3 * sizeof(uint32_t));
+    /* tube: (a0 a1 a2) against (d e f) with a0-e, a1-d, a2-f, quads (a0 a1 d e) (a1 a2 f d) (a2 a0
+     * e f) */
+    const uint32_t *b = s.triangles + 3 * (size_t)f2;
+    uint32_t A0 = a[0], A1 = a[1], A2 = a[2], D = b[0], E = b[1], F = b[2];
+    uint32_t quads[3][4] = {{A0, A1, D, E}, {A1, A2, F, D}, {A2, A0, E, F}};
+    for (int q = 0; q < 3; q++) {
+        uint32_t t1[3] = {quads[q][0], quads[q][1], quads[q][2]},
+                 t2[3] = {quads[q][0], quads[q][2], quads[q][3]};
+        memcpy(m->triangles + 3 * nf++, t1, sizeof t1);
+        memcpy(m->triangles + 3 * nf++, t2, sizeof t2);
+    }
+    long chi, loops;
+    tcu_topology(m, &chi, &loops);
+    assert_int_equal(chi, 0); /* genus 1 */
+    assert_int_equal(loops, 0);
+    srm_mesh_free(&s);
 }
 
 /* The base mesh is valid for its input: same χ and boundary loops, every base vertex used and

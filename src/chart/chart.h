@@ -141,12 +141,18 @@ typedef enum srm_chart_failure {
 } srm_chart_failure;
 
 /* What the checks found, with one repair site per failure. */
+#define SRM_CHART_FAILED_TILES 64
 typedef struct srm_chart_check {
     uint32_t failures[SRM_CHART_CONDITIONS]; /* failing tiles (MN: failing tile pairs) */
     uint32_t *new_seeds;                     /* vertices to add as seeds (distinct, not seeds) */
     uint8_t *new_seed_reason;                /* srm_chart_condition of each */
     uint32_t new_seed_count, new_seed_capacity;
     uint32_t unrepairable;   /* failures for which no free vertex was found */
+    uint32_t failed_tile[SRM_CHART_FAILED_TILES]; /* the first failing tiles (MN: both of a pair) */
+    uint32_t failed_tile_count;
+    uint32_t original_vertices; /* set by the caller: vertices from this index on are midpoints
+                                 * of a local refinement, which do not count towards the size
+                                 * that exempts a tile from the normal condition (0: all count) */
     char first_failure[512]; /* a sentence describing the first failure */
     double max_normal_error; /* max over tiles, on the unit-area mesh */
 } srm_chart_check;
@@ -197,11 +203,43 @@ uint32_t srm_chart_lloyd(const srm_topo *topo, const double *positions, const do
 srm_status srm_chart_tile(const srm_topo *topo, const double *positions,
                           const srm_chart_options *opt, srm_tiling *out, srm_chart_stats *stats,
                           srm_error *err);
+/* Sets stats->min_tile_size and max_tile_size; fails with SRM_ERR_TOPOLOGY, naming the smallest
+ * tile, its seed and where, when it holds fewer than opt->min_tile_vertices vertices: the
+ * parameterization needs them (paper §2: topological noise such as tiny tunnels drives tiles
+ * down to single vertices). */
+srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positions, const srm_chart_options *opt,
+                                      srm_chart_stats *stats, srm_error *err);
+/* ---- squeezed.c: local refinement where the topology squeezes tiles ---- */
+/* srm_chart_tile, except that where a tile ends below opt->min_tile_vertices (the topology
+ * repairs shrink tiles around a thin neck, fin or tunnel to a vertex or two), the faces within
+ * two rings of those tiles are split 1-to-4 at their edge midpoints and the tiling is run again
+ * from its last seeds; where no valid tiling is reached at all (repairs with no free vertex,
+ * or the iteration cap), the same is done around the tiles that still fail and the tiling
+ * starts afresh. At most SRM_CHART_REFINE_ROUNDS times, then the error of the last attempt
+ * (srm_chart_check_tile_sizes's, or the chartification's). The surface itself does not
+ * change, only how finely it is sampled. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
+ * array, or mesh->positions itself, which it then follows) are replaced; the original vertices
+ * keep their indices, so a seed or a label of one of them still means the same vertex.
+ * stats->refine_rounds and refined_vertices say what was done. */
+#define SRM_CHART_REFINE_ROUNDS 4
+srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shape,
+                                   const srm_chart_options *opt, srm_tiling *out,
+                                   srm_chart_stats *stats, srm_error *err);
+
 /* The same from given initial seeds (distinct used vertices) instead of opt's seeding: for tests
  * and for callers that place seeds themselves. */
 srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions,
                                  const srm_chart_options *opt, const uint32_t *initial,
                                  uint32_t initial_count, srm_tiling *out, srm_chart_stats *stats,
                                  srm_error *err);
+
+/* The same, for srm_chart_tile_refining: vertices from index `original_vertices` on (0: none)
+ * are refinement midpoints (see srm_chart_check.original_vertices); when no valid tiling is
+ * reached (repairs stuck, or the iteration cap), `crowded` (nullable, V entries, zeroed by the
+ * caller) gets 1 at the vertices of the tiles that still failed: where the mesh needs more. */
+srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions,
+                                  const srm_chart_options *opt, const uint32_t *initial,
+                                  uint32_t initial_count, uint32_t original_vertices, srm_tiling *out,
+                                  srm_chart_stats *stats, uint8_t *crowded, srm_error *err);
 
 #endif

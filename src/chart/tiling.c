@@ -237,12 +237,9 @@ static srm_status check_options(const srm_chart_options *opt, srm_error *err)
     return SRM_OK;
 }
 
-/* The smallest tile must hold enough vertices for the parameterization (paper §2: topological
- * noise such as tiny tunnels drives tiles down to single vertices). */
-static srm_status check_tile_sizes(const driver *d, const srm_chart_options *opt, srm_chart_stats *stats,
-                                   srm_error *err)
+srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positions, const srm_chart_options *opt,
+                                      srm_chart_stats *stats, srm_error *err)
 {
-    const srm_tiling *t = &d->tiling;
     uint32_t small = SRM_NONE;
     stats->min_tile_size = UINT32_MAX;
     stats->max_tile_size = 0;
@@ -256,7 +253,7 @@ static srm_status check_tile_sizes(const driver *d, const srm_chart_options *opt
     }
     if (small == SRM_NONE || stats->min_tile_size >= opt->min_tile_vertices) return SRM_OK;
     uint32_t s = t->seed[small];
-    const double *x = d->p + 3 * (size_t)s;
+    const double *x = positions + 3 * (size_t)s;
     /* With few vertices per tile on average the mesh itself is too coarse, not noisy. */
     const bool coarse = (uint64_t)t->vertex_count < 4ull * opt->min_tile_vertices * t->tile_count;
     return srm_fail(err, SRM_ERR_TOPOLOGY,
@@ -308,7 +305,7 @@ static srm_status finish(driver *d, const srm_chart_options *opt, bool converged
     for (uint32_t T = 0; T < d->tiling.tile_count; T++)
         if (nerr[T] > stats->max_normal_error) stats->max_normal_error = nerr[T];
     srm_free(nerr);
-    return check_tile_sizes(d, opt, stats, err);
+    return srm_chart_check_tile_sizes(&d->tiling, d->p, opt, stats, err);
 }
 
 /* Whether the tiling flooded from seeds[0..count) passes every check; on success d->tiling holds
@@ -407,7 +404,25 @@ srm_status srm_chart_tile(const srm_topo *topo, const double *positions, const s
 
 srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
                                  const uint32_t *initial, uint32_t initial_count, srm_tiling *out,
-                                 srm_chart_stats *stats_out, srm_error *err)
+                                 srm_chart_stats *stats, srm_error *err)
+{
+    return srm_chart_tile_crowded(topo, positions, opt, initial, initial_count, 0, out, stats, NULL, err);
+}
+
+/* The vertices of the tiles that failed the last check (d->tiling is that check's tiling). */
+static void mark_crowded(const driver *d, uint8_t *crowded)
+{
+    if (!crowded) return;
+    const srm_tiling *t = &d->tiling;
+    for (uint32_t i = 0; i < d->check.failed_tile_count; i++) {
+        const uint32_t T = d->check.failed_tile[i];
+        for (uint32_t j = t->tile_start[T]; j < t->tile_start[T + 1]; j++) crowded[t->tile_vertex[j]] = 1;
+    }
+}
+
+srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
+                                  const uint32_t *initial, uint32_t initial_count, uint32_t original_vertices,
+                                  srm_tiling *out, srm_chart_stats *stats_out, uint8_t *crowded, srm_error *err)
 {
     srm_chart_stats local;
     srm_chart_stats *stats = stats_out ? stats_out : &local;
@@ -417,6 +432,7 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, 
     if (st != SRM_OK) return st;
     driver d;
     memset(&d, 0, sizeof d);
+    d.check.original_vertices = original_vertices;
     if ((st = setup(&d, topo, positions, opt, initial, initial_count, err)) != SRM_OK) goto done;
     stats->initial_seeds = d.seed_count;
     bool converged = false, stuck = false;
@@ -434,6 +450,7 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, 
         }
     }
     stats->iterations = it;
+    if (!d.valid_count) mark_crowded(&d, crowded); /* the error below, from finish or here */
     if (stuck && !d.valid_count) {
         st = srm_fail(err, SRM_ERR_TOPOLOGY,
                       "chartification is stuck at iteration %u: %s, and no free vertex is left to repair it "

@@ -146,6 +146,11 @@ static uint32_t middle_of_curve(const srm_tile_curves *c, const uint8_t *is_seed
     return SRM_NONE;
 }
 
+static void note_failed(srm_chart_check *k, uint32_t T)
+{
+    if (k->failed_tile_count < SRM_CHART_FAILED_TILES) k->failed_tile[k->failed_tile_count++] = T;
+}
+
 static void describe(srm_chart_check *k, const srm_tiling *t, const double *p, uint32_t T,
                      const char *what)
 {
@@ -271,6 +276,8 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
             snprintf(what, sizeof what, "and tile %u touch along %u separate curves (MN)",
                      c->neighbour[shortest], j - i);
             describe(k, t, p, T, what);
+            note_failed(k, T);
+            note_failed(k, c->neighbour[shortest]);
             uint32_t v = middle_of_curve(c, is_seed, shortest);
             if (v == SRM_NONE)
                 k->unrepairable++;
@@ -287,6 +294,22 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
  * times the default minimum tile, so that a split leaves two tiles of useful size. */
 #define SRM_CHART_NORMAL_MIN_VERTICES 32
 
+/* The vertices of tile T that count towards that size: not the midpoints of a local refinement
+ * (tile_vertex is ascending), which would otherwise let the normal condition split the tiles
+ * at a sharp apex again after every refinement meant to give them room. */
+static uint32_t counted_vertices(const srm_tiling *t, uint32_t T, uint32_t original_vertices)
+{
+    uint32_t lo = t->tile_start[T], hi = t->tile_start[T + 1];
+    if (!original_vertices) return hi - lo;
+    const uint32_t first = lo;
+    while (lo < hi) { /* the first entry >= original_vertices */
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (t->tile_vertex[mid] < original_vertices) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo - first;
+}
+
 srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, const double *p,
                                const srm_tiling *t, const srm_tile_curves *c, double normal_eps,
                                double total_area, uint8_t *is_seed, srm_chart_check *k)
@@ -295,6 +318,7 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
     memset(k->failures, 0, sizeof k->failures);
     k->new_seed_count = 0;
     k->unrepairable = 0;
+    k->failed_tile_count = 0;
     k->first_failure[0] = 0;
     k->max_normal_error = 0.0;
     long *chi = srm_alloc_array((size_t)nt + 1, sizeof *chi);
@@ -315,6 +339,7 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
         failed[T] = 1;
         k->failures[f]++;
         describe(k, t, p, T, what);
+        note_failed(k, T);
         uint32_t v = repair_site(topo, g, t, c, is_seed, T, f);
         if (v == SRM_NONE)
             k->unrepairable++;
@@ -330,7 +355,7 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
         /* a tile too small to split into two useful tiles is exempt: at a sharp crease or a
          * spike even a one-vertex tile can have a large normal error, and splitting towards it
          * only ends in a tile below the minimum size */
-        if (t->tile_start[T + 1] - t->tile_start[T] < SRM_CHART_NORMAL_MIN_VERTICES) continue;
+        if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_NORMAL_MIN_VERTICES) continue;
         k->failures[SRM_CHART_NORMAL]++;
         char what[160];
         snprintf(what, sizeof what, "has normal error %g, above eps^2 = %g (normal)", nerr[T],

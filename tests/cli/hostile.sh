@@ -379,16 +379,19 @@ remesh_error nonmanifold_edge.off "edge \(0, 1\) is shared by 3 faces"
 remesh_error pinched.off "vertex 0 is pinched"
 remesh_error pinched_spheres.obj "pinched"
 remesh_error inconsistent.obj "inconsistent orientation"
-# topological noise: the chart repairs cannot separate the handle; the error names the tile,
-# its seed vertex and position
-remesh_error tiny_tunnel.obj "seed vertex [0-9]+ at \("
-# the position in the message is the vertex's own, in the file's units
-python3 - "$tmp/stderr" "$corpus/tiny_tunnel.obj" <<'PY' || fail "remesh tiny_tunnel.obj: the message does not give the seed vertex's position"
+# topological noise: the chart repairs squeeze the tiles around the tiny tunnel to a vertex or
+# two; remesh refines the input there, says so, and keeps the handle (chartify alone refuses,
+# naming the tile's seed vertex and its position in the file's units)
+remesh_ok tiny_tunnel.obj "the input was refined there" 1 1 --base 30
+run chartify "$corpus/tiny_tunnel.obj" -o "$out/t.obj" --base 30
+error_expected chartify tiny_tunnel.obj "seed vertex [0-9]+ at \("
+python3 - "$tmp/stderr" "$corpus/tiny_tunnel.obj" <<'PY' || fail "chartify tiny_tunnel.obj: the message does not give the seed vertex's position"
 import re, sys
 m = re.search(r"seed vertex (\d+) at \(([^,]+), ([^,]+), ([^)]+)\)", open(sys.argv[1]).read())
 v = [l.split()[1:4] for l in open(sys.argv[2]) if l.startswith("v ")][int(m.group(1))]
 assert all(abs(float(a) - float(b)) <= 1e-5 for a, b in zip(m.groups()[1:], v)), (m.groups(), v)
 PY
+rm -rf "${out:?}"/*
 # too coarse for any base mesh: at least 3 tiles of 4 vertices per component
 remesh_error tetra.off "too coarse"
 remesh_error single.obj "only 3 vertices"
@@ -410,8 +413,9 @@ remesh_error scaled_1e+200.obj "rescale the mesh"
 remesh_ok scaled_1e+30.obj - 1 0 --base 8
 remesh_ok scaled_1e-30.obj - 1 0 --base 8
 
-# sharp features: one-vertex tiles at the apexes today (the normal condition cannot be met
-# there); a correct remesh or a message naming the tile's seed vertex
+# sharp features: the apexes squeeze their tiles to one vertex; remesh refines there (the
+# midpoints do not count towards the normal condition's exemption, so it does not split them
+# again); a correct remesh or a message naming the tile's seed vertex
 remesh_either double_cone.obj "seed vertex 40[01] at \(0, 0, (-)?1\)" 1 0
 remesh_either spike.obj "seed vertex" 1 0
 

@@ -63,6 +63,16 @@ grep -q "removed 1 handles (Euler characteristic 0 -> 2)" "$tmp/err" || fail "--
 "$bin" info "$tmp/h.obj" >"$tmp/out" 2>&1
 grep -q "Euler characteristic *2" "$tmp/out" || fail "--remove-handles: the output is not a sphere"
 
+# a tube four vertices around: chartify alone refuses it (tiles of one vertex), remesh refines
+# the input there, says so, and keeps the genus
+expect 1 chartify @torus:1,0.1,48,4 --base 12 -o "$tmp/thin.obj"
+expect 0 remesh @torus:1,0.1,48,4 -o "$tmp/thin.obj" --base 12 --level 2 --stats "$tmp/thin.json"
+grep -q "the input was refined there" "$tmp/err" || fail "thin tube: no report of the local refinement"
+python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["chart"]; sys.exit(not (c["refine_rounds"] >= 1 and c["refined_vertices"] > 0))' \
+    "$tmp/thin.json" || fail "thin tube: the stats do not record the refinement"
+"$bin" info "$tmp/thin.obj" >"$tmp/out" 2>&1
+grep -q "Euler characteristic *0" "$tmp/out" || fail "thin tube: the output is not a torus"
+
 # failure safety: bad input keeps an existing output untouched and writes nothing new
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$tmp/broken.off"
 echo "keep me" >"$tmp/keep.obj"

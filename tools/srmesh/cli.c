@@ -26,6 +26,15 @@ void cli_report(const char *cmd, srm_status st, const srm_error *err)
         cli_error(cmd, "%s", srm_status_str(st));
 }
 
+void cli_report_file(const char *cmd, const char *path, srm_status st, const srm_error *err)
+{
+    const char *what = err && err->message[0] ? err->message : srm_status_str(st);
+    if (strstr(what, path))
+        cli_error(cmd, "%s", what);
+    else
+        cli_error(cmd, "%s: %s", path, what);
+}
+
 int cli_usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;

@@ -176,7 +176,7 @@ int cmd_chartify(int argc, char **argv)
                 a.mesh, stats.base_vertices, stats.base_edges, stats.base_faces, stats.euler,
                 stats.iterations, stats.seconds, stats.reason);
     } else {
-        cli_report(CMD, st, &err);
+        cli_report_file(CMD, a.mesh, st, &err);
     }
     free(label);
     srm_mesh_free(&base);

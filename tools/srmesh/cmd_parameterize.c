@@ -308,7 +308,7 @@ int cmd_parameterize(int argc, char **argv)
     srm_status st = run_stages(&a, &r, &err);
     if (st == SRM_OK) st = write_obj(a.out, &r, &err);
     if (st != SRM_OK) {
-        cli_report(CMD, st, &err);
+        cli_report_file(CMD, a.mesh, st, &err);
         run_free(&r);
         return EXIT_FAILURE_INPUT;
     }

@@ -230,8 +230,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.aniso, (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
-    fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, \"seeds_added\": {",
-            s->chart.initial_seeds, s->chart.iterations, s->chart.converged ? "true" : "false");
+    fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, "
+               "\"refine_rounds\": %u, \"refined_vertices\": %u, \"seeds_added\": {",
+            s->chart.initial_seeds, s->chart.iterations, s->chart.converged ? "true" : "false",
+            s->chart.refine_rounds, s->chart.refined_vertices);
     for (int c = 0; c < SRM_CHART_CONDITIONS; c++)
         fprintf(f, "%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
                 s->chart.seeds_added[c]);
@@ -484,6 +486,11 @@ int cmd_remesh(int argc, char **argv)
         cli_error(CMD, "warning: %s: --base %u is too many for %zu vertices; started from %u base vertices "
                   "(at most one per 16 input vertices)", a.input, a.opt.chart.base_vertices,
                   res->stats.input.vertices, res->stats.chart.initial_seeds);
+    if (st == SRM_OK && !a.quiet && res->stats.chart.refine_rounds)
+        cli_error(CMD, "%s: the topology squeezed tiles below %u vertices; the input was refined there "
+                  "(%u round%s, %u edge midpoints added; the surface is unchanged)", a.input,
+                  a.opt.chart.min_tile_vertices, res->stats.chart.refine_rounds,
+                  res->stats.chart.refine_rounds == 1 ? "" : "s", res->stats.chart.refined_vertices);
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);

@@ -1,0 +1,104 @@
+/* Local conforming refinement at edge midpoints (see split.h). */
+#include "split.h"
+
+#include <string.h>
+
+/* Marks the edges of the marked faces, then closes the set: a face with exactly two marked
+ * edges gets its third. A pass can only add edges, so this ends (at worst with every edge). */
+static void mark_edges(const srm_topo *t, const uint8_t *marked, uint8_t *split)
+{
+    for (uint32_t f = 0; f < t->face_count; f++)
+        if (marked[f])
+            for (unsigned k = 0; k < 3; k++) split[t->edge_of[3 * f + k]] = 1;
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (uint32_t f = 0; f < t->face_count; f++) {
+            const uint32_t *e = t->edge_of + 3 * (size_t)f;
+            if (split[e[0]] + split[e[1]] + split[e[2]] == 2) {
+                split[e[0]] = split[e[1]] = split[e[2]] = 1;
+                changed = true;
+            }
+        }
+    }
+}
+
+static void midpoint(const double *x, uint32_t a, uint32_t b, double *m)
+{
+    for (unsigned d = 0; d < 3; d++) m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
+}
+
+/* Writes the pieces of face f: the first over f's own slot, the others at *next. */
+static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, const uint32_t *mid,
+                       uint32_t *tri, size_t *next)
+{
+    const uint32_t *c = t->tri + 3 * (size_t)f, *e = t->edge_of + 3 * (size_t)f;
+    uint32_t *own = tri + 3 * (size_t)f;
+    const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+    if (n == 0) {
+        memcpy(own, c, 3 * sizeof *c);
+        return;
+    }
+    if (n == 3) { /* edge k runs from corner k to corner k + 1 */
+        const uint32_t m0 = mid[e[0]], m1 = mid[e[1]], m2 = mid[e[2]];
+        const uint32_t pieces[4][3] = {{m0, m1, m2}, {c[0], m0, m2}, {m0, c[1], m1}, {m2, m1, c[2]}};
+        memcpy(own, pieces[0], sizeof pieces[0]);
+        memcpy(tri + 3 * *next, pieces[1], 3 * sizeof pieces[1]);
+        *next += 3;
+        return;
+    }
+    unsigned j = split[e[0]] ? 0 : split[e[1]] ? 1 : 2; /* n == 1: halve across edge j */
+    const uint32_t a = c[j], b = c[(j + 1) % 3], o = c[(j + 2) % 3], m = mid[e[j]];
+    const uint32_t pieces[2][3] = {{a, m, o}, {m, b, o}};
+    memcpy(own, pieces[0], sizeof pieces[0]);
+    memcpy(tri + 3 * *next, pieces[1], sizeof pieces[1]);
+    *next += 1;
+}
+
+srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions, const double *shape,
+                                  const uint8_t *marked, srm_mesh *out, double **shape_out,
+                                  srm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (shape_out) *shape_out = NULL;
+    const uint32_t nv = topo->vertex_count, nf = topo->face_count, ne = topo->edge_count;
+    uint8_t *split = srm_calloc((size_t)ne + 1, 1);
+    uint32_t *mid = srm_alloc_array((size_t)ne + 1, sizeof *mid);
+    if (!split || !mid) goto nomem;
+    mark_edges(topo, marked, split);
+    size_t mids = 0, faces = nf;
+    for (uint32_t e = 0; e < ne; e++) mid[e] = split[e] ? nv + (uint32_t)mids++ : SRM_NONE;
+    for (uint32_t f = 0; f < nf; f++) {
+        const uint32_t *e = topo->edge_of + 3 * (size_t)f;
+        const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+        faces += n == 3 ? 3 : n;
+    }
+    if ((size_t)nv + mids >= SRM_NONE || faces >= SRM_NONE / 3) {
+        srm_free(split);
+        srm_free(mid);
+        return srm_fail(err, SRM_ERR_INVALID, "refining the mesh would exceed 2^32 vertices or faces");
+    }
+    if (srm_mesh_init(out, (size_t)nv + mids, faces) != SRM_OK) goto nomem;
+    if (shape && shape_out && !(*shape_out = srm_alloc_array((size_t)nv + mids, 3 * sizeof(double)))) goto nomem;
+    memcpy(out->positions, positions, 3 * sizeof(double) * nv);
+    if (shape && shape_out) memcpy(*shape_out, shape, 3 * sizeof(double) * nv);
+    for (uint32_t e = 0; e < ne; e++) {
+        if (mid[e] == SRM_NONE) continue;
+        const uint32_t h = topo->edge_he[e], a = topo->tri[h], b = topo->tri[srm_he_next(h)];
+        midpoint(positions, a, b, out->positions + 3 * (size_t)mid[e]);
+        if (shape && shape_out) midpoint(shape, a, b, *shape_out + 3 * (size_t)mid[e]);
+    }
+    size_t next = nf;
+    for (uint32_t f = 0; f < nf; f++) split_face(topo, f, split, mid, out->triangles, &next);
+    srm_free(split);
+    srm_free(mid);
+    return SRM_OK;
+nomem:
+    srm_free(split);
+    srm_free(mid);
+    srm_mesh_free(out);
+    if (shape_out) {
+        srm_free(*shape_out);
+        *shape_out = NULL;
+    }
+    return srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the mesh");
+}

@@ -1,0 +1,21 @@
+/* Local, conforming 1-to-4 refinement of a triangle mesh at its edge midpoints. The surface
+ * does not change (a midpoint lies on its edge), only its sampling: chartification uses it to
+ * give tiles squeezed by the topology (a thin neck or fin of a scan) enough vertices. */
+#ifndef SRM_SPLIT_H
+#define SRM_SPLIT_H
+
+#include "topo.h"
+
+/* Splits the faces marked in `marked` (topo->face_count entries) 1-to-4, and as many more as
+ * needed to stay conforming: a face with two split edges gets its third split too (so repeated
+ * rounds never make the three-piece triangles that degrade), and a face with one split edge is
+ * halved across it. `out` gets a new mesh: the original vertices with their indices and
+ * positions, then the midpoints; the faces in their order, each replaced by its first piece,
+ * the other pieces appended; orientation is kept. `shape` (nullable, 3V) is a second
+ * coordinate set (the exaggerated mesh of the anisotropic extension), extended the same way
+ * into *shape_out. */
+srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions, const double *shape,
+                                  const uint8_t *marked, srm_mesh *out, double **shape_out,
+                                  srm_error *err);
+
+#endif

@@ -1,0 +1,230 @@
+/* Local refinement where the topology squeezes tiles: srm_split_marked_faces keeps the surface
+ * and its topology exactly and stays conforming; srm_remesh refines around a tiny tunnel that
+ * chartification alone refuses (test_chart's test_tiny_tunnel) and keeps the genus. */
+#include "remesh_check.h"
+#include "test_chart_util.h"
+
+#include "chart/chart.h"
+#include "core/split.h"
+#include "core/validate.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Σ over faces of the cross product: twice the vector area, which only a change of the surface
+ * or of its orientation can change. */
+static void vector_area(const srm_mesh *m, double out[3])
+{
+    out[0] = out[1] = out[2] = 0.0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        double n[3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        for (int k = 0; k < 3; k++) out[k] += n[k];
+    }
+}
+
+static double total_area(const srm_mesh *m)
+{
+    double a = 0.0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        double n[3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        a += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    return a;
+}
+
+/* Whether x is the midpoint of an edge of m (brute force: small meshes). */
+static bool is_edge_midpoint(const srm_mesh *m, const double *x)
+{
+    for (size_t f = 0; f < m->face_count; f++)
+        for (int k = 0; k < 3; k++) {
+            const double *a = m->positions + 3 * (size_t)m->triangles[3 * f + k];
+            const double *b = m->positions + 3 * (size_t)m->triangles[3 * f + (k + 1) % 3];
+            if (fabs(0.5 * (a[0] + b[0]) - x[0]) + fabs(0.5 * (a[1] + b[1]) - x[1]) +
+                    fabs(0.5 * (a[2] + b[2]) - x[2]) < 1e-15)
+                return true;
+        }
+    return false;
+}
+
+/* Splits the faces of `spec` chosen by `pick` and checks what must not change: the original
+ * vertices (bit for bit), the area and vector area (same surface, same orientation), the Euler
+ * characteristic and the boundary loops (a T-junction would open a slit: more loops, another
+ * χ), manifoldness; and that every new vertex is an edge midpoint and every marked face was
+ * split. Returns the refined mesh. */
+static void check_split(const char *spec, bool (*pick)(const double *centroid), srm_mesh *fine)
+{
+    srm_mesh m;
+    tcu_load(spec, &m);
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    uint8_t *marked = calloc(m.face_count + 1, 1);
+    size_t marked_count = 0;
+    for (size_t f = 0; f < m.face_count; f++) {
+        double c[3] = {0, 0, 0};
+        for (int k = 0; k < 3; k++)
+            for (int d = 0; d < 3; d++) c[d] += m.positions[3 * (size_t)m.triangles[3 * f + k] + d] / 3;
+        marked[f] = pick(c);
+        marked_count += marked[f];
+    }
+    assert_true(marked_count > 0 && marked_count < m.face_count);
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, fine, NULL, NULL));
+
+    assert_memory_equal(fine->positions, m.positions, 3 * sizeof(double) * m.vertex_count);
+    for (size_t v = m.vertex_count; v < fine->vertex_count; v++)
+        assert_true(is_edge_midpoint(&m, fine->positions + 3 * v));
+    SRM_ASSERT_NEAR(total_area(fine), total_area(&m), 1e-12 * total_area(&m));
+    double a0[3], a1[3];
+    vector_area(&m, a0);
+    vector_area(fine, a1);
+    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(a1[k], a0[k], 1e-12 * total_area(&m));
+    long chi0, loops0, chi1, loops1;
+    tcu_topology(&m, &chi0, &loops0);
+    tcu_topology(fine, &chi1, &loops1);
+    assert_int_equal(chi1, chi0);
+    assert_int_equal(loops1, loops0);
+    srm_mesh_report rep;
+    SRM_ASSERT_OK(srm_mesh_analyze(fine, &rep, NULL));
+    assert_true(rep.manifold && rep.oriented);
+    assert_int_equal(rep.degenerate_face_count, 0);
+    srm_mesh_report_free(&rep);
+    /* a marked face is split 1-to-4: its three edge midpoints are all vertices now */
+    for (size_t f = 0; f < m.face_count; f++) {
+        if (!marked[f]) continue;
+        for (int k = 0; k < 3; k++) {
+            const double *a = m.positions + 3 * (size_t)m.triangles[3 * f + k];
+            const double *b = m.positions + 3 * (size_t)m.triangles[3 * f + (k + 1) % 3];
+            bool found = false;
+            for (size_t v = m.vertex_count; v < fine->vertex_count && !found; v++) {
+                const double *x = fine->positions + 3 * v;
+                found = x[0] == 0.5 * (a[0] + b[0]) && x[1] == 0.5 * (a[1] + b[1]) && x[2] == 0.5 * (a[2] + b[2]);
+            }
+            assert_true(found);
+        }
+    }
+    free(marked);
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
+static bool left_half(const double *c) { return c[0] < 0.0; }
+static bool thin_band(const double *c) { return fabs(c[0] - 0.1) < 0.05; }
+
+static void test_split_disk_half(void **state)
+{
+    (void)state;
+    srm_mesh fine;
+    check_split("@disk:6", left_half, &fine);
+    srm_mesh_free(&fine);
+}
+
+/* a band one or two faces wide: the closure (faces with two split edges get the third) and the
+ * halved faces on both of its sides */
+static void test_split_torus_band(void **state)
+{
+    (void)state;
+    srm_mesh fine;
+    check_split("@torus:1,0.4,24,12", thin_band, &fine);
+    srm_mesh_free(&fine);
+}
+
+/* Marking every face is the plain 1-to-4 subdivision: V + E vertices, 4F faces. */
+static void test_split_everything(void **state)
+{
+    (void)state;
+    srm_mesh m, fine;
+    tcu_load("@icosphere:1", &m);
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    uint8_t *marked = calloc(m.face_count, 1);
+    memset(marked, 1, m.face_count);
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, &fine, NULL, NULL));
+    assert_int_equal(fine.vertex_count, m.vertex_count + t.edge_count);
+    assert_int_equal(fine.face_count, 4 * m.face_count);
+    srm_mesh_free(&fine);
+    /* the second coordinate set is extended with its own midpoints */
+    double *shape = malloc(3 * sizeof(double) * m.vertex_count), *fine_shape = NULL;
+    for (size_t i = 0; i < 3 * m.vertex_count; i++) shape[i] = 2.0 * m.positions[i];
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, shape, marked, &fine, &fine_shape, NULL));
+    for (size_t i = 0; i < 3 * fine.vertex_count; i++) assert_true(fine_shape[i] == 2.0 * fine.positions[i]);
+    srm_free(fine_shape);
+    free(shape);
+    free(marked);
+    srm_mesh_free(&fine);
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
+static srm_result *remesh_or_fail(const srm_mesh *m, uint32_t base, uint32_t level)
+{
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = base;
+    opt.level = level;
+    srm_result *r = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    if (srm_remesh(m, &opt, &r, &err) != SRM_OK) fail_msg("remesh: %s", err.message);
+    const srm_chart_stats *c = &r->stats.chart;
+    print_message("%u refinements, %u vertices added, %u tiles, smallest %u\n", c->refine_rounds,
+                  c->refined_vertices, c->tiles, c->min_tile_size);
+    assert_true(c->refine_rounds >= 1 && c->refine_rounds <= SRM_CHART_REFINE_ROUNDS);
+    assert_true(c->refined_vertices > 0);
+    assert_true(c->min_tile_size >= opt.chart.min_tile_vertices);
+    assert_int_equal(r->stats.input.vertices, m->vertex_count); /* the caller's input */
+    /* per-vertex tiles for exactly the caller's vertices; base vertices on the input */
+    for (size_t v = 0; v < m->vertex_count; v++) assert_true(r->tile_of_vertex[v] < r->base.vertex_count);
+    double *d = malloc(sizeof(double) * r->base.vertex_count);
+    SRM_ASSERT_OK(srm_vertex_distances(&r->base, m, 1, d, NULL));
+    for (size_t b = 0; b < r->base.vertex_count; b++) assert_true(d[b] < 1e-12);
+    free(d);
+    return r;
+}
+
+/* A thin tube of four vertices around: no tile may wrap around it, so chartification alone
+ * ends with tiles of one vertex (`srmesh chartify` refuses it). The remesher refines the tube
+ * and keeps every invariant, the genus included, and its output lies on the input. */
+static void test_remesh_thin_torus(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@torus:1,0.1,48,4", &m);
+    srm_result *r = remesh_or_fail(&m, 20, 3);
+    check_remesh_invariants(&m, r);
+    double *d = malloc(sizeof(double) * r->mesh.vertex_count);
+    SRM_ASSERT_OK(srm_vertex_distances(&r->mesh, &m, 1, d, NULL));
+    double worst = 0;
+    for (size_t v = 0; v < r->mesh.vertex_count; v++) worst = fmax(worst, d[v]);
+    print_message("thin torus: output vertices within %g of the input\n", worst);
+    assert_true(worst < 1e-3); /* the tube's radius is 0.1 */
+    free(d);
+    srm_result_free(r);
+    srm_mesh_free(&m);
+}
+
+/* The sphere with a tiny squashed tunnel that test_chart's chartification refuses: remeshed,
+ * genus kept. The tube's walls lie a few hundredths apart, and there the unfolding cannot tell
+ * the sheets apart (9 of 2752 faces fold, all in the tube): the folds are bounded, not 0. */
+static void test_remesh_tiny_tunnel(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_tiny_tunnel(&m);
+    srm_result *r = remesh_or_fail(&m, 30, 2);
+    check_remesh_invariants_flips(&m, r, 0.01);
+    srm_result_free(r);
+    srm_mesh_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_split_disk_half),
+        cmocka_unit_test(test_split_torus_band),
+        cmocka_unit_test(test_split_everything),
+        cmocka_unit_test(test_remesh_thin_torus),
+        cmocka_unit_test(test_remesh_tiny_tunnel),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
