@@ -15,6 +15,11 @@
 /* Faces within this many rings of a small tile's vertices are split: the repairs move the
  * neighbouring seeds too, so refining the small tiles alone is not enough. */
 #define SQUEEZE_RINGS 2
+/* A re-run from the last seeds gets this share of the iteration cap: those seeds were already
+ * spread by Lloyd and repaired everywhere but in the refined places. On a scan whose seeds never
+ * settle (the dragon: tens of seeds still moving after 200 iterations) the full cap per round
+ * would cost as much as the first tiling again, for nothing. */
+#define SQUEEZE_RETRY_SHARE 4
 
 /* Marks the vertices of the tiles below the minimum. */
 static void mark_small_tiles(const srm_tiling *t, uint32_t min_vertices, uint8_t *vertex_mark)
@@ -71,6 +76,8 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
 {
     srm_chart_options lenient = *opt; /* sizes are checked here, after the refinements */
     lenient.min_tile_vertices = 1;
+    srm_chart_options again = lenient; /* from seeds that Lloyd already spread */
+    again.max_iterations = opt->max_iterations / SQUEEZE_RETRY_SHARE > 0 ? opt->max_iterations / SQUEEZE_RETRY_SHARE : 1;
     const uint32_t original = topo->vertex_count;
     uint32_t first_seeds = 0, rounds = 0, *seeds = NULL, seed_count = 0;
     srm_status st;
@@ -80,8 +87,8 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
             st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in chartification");
             break;
         }
-        st = srm_chart_tile_crowded(topo, *shape, &lenient, seeds, seed_count, rounds ? original : 0, out, stats,
-                                    vertex_mark, err);
+        st = srm_chart_tile_crowded(topo, *shape, seeds ? &again : &lenient, seeds, seed_count, rounds ? original : 0,
+                                    out, stats, vertex_mark, err);
         srm_free(seeds);
         seeds = NULL;
         seed_count = 0;
