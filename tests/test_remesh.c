@@ -8,16 +8,7 @@
 static srm_result *remesh(const char *spec, uint32_t base, uint32_t level, srm_mesh *in)
 {
     SRM_ASSERT_OK(srm_procedural(spec, in, NULL));
-    srm_options opt;
-    srm_options_default(&opt);
-    opt.chart.base_vertices = base;
-    opt.level = level;
-    srm_result *r = NULL;
-    srm_error err;
-    srm_error_clear(&err);
-    srm_status st = srm_remesh(in, &opt, &r, &err);
-    if (st != SRM_OK) fail_msg("remesh %s: %s", spec, err.message);
-    return r;
+    return remesh_or_fail(in, base, level, spec);
 }
 
 static void check_model(const char *spec, uint32_t base, uint32_t level)

@@ -156,22 +156,16 @@ static void test_split_everything(void **state)
     srm_mesh_free(&m);
 }
 
-static srm_result *remesh_or_fail(const srm_mesh *m, uint32_t base, uint32_t level)
+/* Remeshes m, which must need local refinement, and checks what the refinement promises. */
+static srm_result *remesh_refined(const srm_mesh *m, uint32_t base, uint32_t level, const char *what)
 {
-    srm_options opt;
-    srm_options_default(&opt);
-    opt.chart.base_vertices = base;
-    opt.level = level;
-    srm_result *r = NULL;
-    srm_error err;
-    srm_error_clear(&err);
-    if (srm_remesh(m, &opt, &r, &err) != SRM_OK) fail_msg("remesh: %s", err.message);
+    srm_result *r = remesh_or_fail(m, base, level, what);
     const srm_chart_stats *c = &r->stats.chart;
     print_message("%u refinements, %u vertices added, %u tiles, smallest %u\n", c->refine_rounds,
                   c->refined_vertices, c->tiles, c->min_tile_size);
     assert_true(c->refine_rounds >= 1 && c->refine_rounds <= SRM_CHART_REFINE_ROUNDS);
     assert_true(c->refined_vertices > 0);
-    assert_true(c->min_tile_size >= opt.chart.min_tile_vertices);
+    assert_true(c->min_tile_size >= 4); /* the default min_tile_vertices */
     assert_int_equal(r->stats.input.vertices, m->vertex_count); /* the caller's input */
     /* per-vertex tiles for exactly the caller's vertices; base vertices on the input */
     for (size_t v = 0; v < m->vertex_count; v++) assert_true(r->tile_of_vertex[v] < r->base.vertex_count);
@@ -190,7 +184,7 @@ static void test_remesh_thin_torus(void **state)
     (void)state;
     srm_mesh m;
     tcu_load("@torus:1,0.1,48,4", &m);
-    srm_result *r = remesh_or_fail(&m, 20, 3);
+    srm_result *r = remesh_refined(&m, 20, 3, "@torus:1,0.1,48,4");
     check_remesh_invariants(&m, r);
     double *d = malloc(sizeof(double) * r->mesh.vertex_count);
     SRM_ASSERT_OK(srm_vertex_distances(&r->mesh, &m, 1, d, NULL));
@@ -211,7 +205,7 @@ static void test_remesh_tiny_tunnel(void **state)
     (void)state;
     srm_mesh m;
     tcu_tiny_tunnel(&m);
-    srm_result *r = remesh_or_fail(&m, 30, 2);
+    srm_result *r = remesh_refined(&m, 30, 2, "the tiny tunnel");
     check_remesh_invariants_flips(&m, r, 0.01);
     srm_result_free(r);
     srm_mesh_free(&m);
