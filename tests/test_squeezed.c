@@ -211,6 +211,99 @@ static void test_remesh_tiny_tunnel(void **state)
     srm_mesh_free(&m);
 }
 
+/* Allocation hooks that fail the Nth call and count live blocks. */
+typedef struct failing {
+    size_t calls, fail_at, failed;
+    long live;
+} failing;
+
+static void *failing_malloc(size_t size, void *user)
+{
+    failing *f = user;
+    if (++f->calls == f->fail_at) {
+        f->failed++;
+        return NULL;
+    }
+    void *p = malloc(size ? size : 1);
+    if (p) f->live++;
+    return p;
+}
+
+static void *failing_realloc(void *p, size_t size, void *user)
+{
+    failing *f = user;
+    if (++f->calls == f->fail_at) {
+        f->failed++;
+        return NULL;
+    }
+    void *q = realloc(p, size ? size : 1);
+    if (q && !p) f->live++;
+    return q;
+}
+
+static void failing_free(void *p, void *user)
+{
+    if (p) ((failing *)user)->live--;
+    free(p);
+}
+
+/* Every allocation of the refining chartification fails once in turn, with the exaggerated
+ * shape as its own array (the anisotropic path) and following the positions: each run ends in
+ * SRM_ERR_NOMEM with a message or in success, and once the caller has freed its mesh, topology
+ * and shape (which the call may have replaced by refined ones) no block is left. Everything
+ * is allocated through the hooks, so the count covers the replaced arrays too. */
+static void test_refining_allocation_failures(void **state)
+{
+    (void)state;
+    for (int separate = 0; separate < 2; separate++) {
+        size_t runs = 0, nomem = 0;
+        bool succeeded = false;
+        for (size_t n = 1; !succeeded; n++) {
+            failing f = {0, 0, 0, 0};
+            srm_allocator a = {failing_malloc, failing_realloc, failing_free, &f};
+            srm_set_allocator(&a);
+            srm_mesh m;
+            tcu_load("@torus:1,0.1,48,4", &m);
+            srm_topo t;
+            SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+            double *shape = m.positions;
+            if (separate) {
+                shape = srm_alloc_array(m.vertex_count, 3 * sizeof(double));
+                for (size_t k = 0; k < 3 * m.vertex_count; k++) shape[k] = 1.5 * m.positions[k];
+            }
+            srm_chart_options o;
+            srm_chart_options_default(&o);
+            o.base_vertices = 12;
+            srm_tiling tiling;
+            srm_chart_stats stats;
+            srm_error err;
+            srm_error_clear(&err);
+            f.fail_at = f.calls + n;
+            srm_status st = srm_chart_tile_refining(&m, &t, &shape, &o, &tiling, &stats, &err);
+            const size_t failed = f.failed;
+            f.fail_at = 0;
+            if (st == SRM_OK) srm_tiling_free(&tiling);
+            if (separate) srm_free(shape);
+            srm_topo_free(&t);
+            srm_mesh_free(&m);
+            srm_set_allocator(NULL);
+            runs++;
+            if (f.live != 0) fail_msg("allocation %zu failing leaks %ld blocks (%s)", n, f.live, err.message);
+            if (st == SRM_OK) {
+                succeeded = failed == 0;
+                assert_true(stats.refine_rounds >= 1);
+            } else {
+                assert_int_equal(st, SRM_ERR_NOMEM);
+                assert_true(err.message[0] != '\0');
+                nomem++;
+            }
+        }
+        print_message("refining chartification (%s shape): %zu runs, %zu out of memory\n",
+                      separate ? "separate" : "following", runs, nomem);
+        assert_true(nomem > runs / 2);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -219,6 +312,7 @@ int main(void)
         cmocka_unit_test(test_split_everything),
         cmocka_unit_test(test_remesh_thin_torus),
         cmocka_unit_test(test_remesh_tiny_tunnel),
+        cmocka_unit_test(test_refining_allocation_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

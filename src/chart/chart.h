@@ -148,7 +148,8 @@ typedef struct srm_chart_check {
     uint8_t *new_seed_reason;                /* srm_chart_condition of each */
     uint32_t new_seed_count, new_seed_capacity;
     uint32_t unrepairable;   /* failures for which no free vertex was found */
-    uint32_t failed_tile[SRM_CHART_FAILED_TILES]; /* the first failing tiles (MN: both of a pair) */
+    uint32_t failed_tile[SRM_CHART_FAILED_TILES]; /* the first tiles failing a topology
+                                                   * condition (MN: both of a pair) */
     uint32_t failed_tile_count;
     uint32_t original_vertices; /* set by the caller: vertices from this index on are midpoints
                                  * of a local refinement, which do not count towards the size
@@ -215,12 +216,15 @@ srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positio
  * two rings of those tiles are split 1-to-4 at their edge midpoints and the tiling is run again
  * from its last seeds; where no valid tiling is reached at all (repairs with no free vertex,
  * or the iteration cap), the same is done around the tiles that still fail and the tiling
- * starts afresh. At most SRM_CHART_REFINE_ROUNDS times, then the error of the last attempt
- * (srm_chart_check_tile_sizes's, or the chartification's). The surface itself does not
- * change, only how finely it is sampled. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
+ * starts afresh. At most SRM_CHART_REFINE_ROUNDS refinements, then the error of the last
+ * attempt (srm_chart_check_tile_sizes's, or the chartification's; a vertex it names that is a
+ * midpoint is called so). The surface itself does not change, only how finely it is sampled;
+ * a halved triangle may be halved again in a later round, so angles can halve per round. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
  * array, or mesh->positions itself, which it then follows) are replaced; the original vertices
  * keep their indices, so a seed or a label of one of them still means the same vertex.
- * stats->refine_rounds and refined_vertices say what was done. */
+ * stats->refine_rounds and refined_vertices say what was done; iterations, seeds_added,
+ * lloyd_moves and small_tiles_removed are summed over the rounds, converged and reason are the
+ * last round's. */
 #define SRM_CHART_REFINE_ROUNDS 4
 srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shape,
                                    const srm_chart_options *opt, srm_tiling *out,
@@ -233,13 +237,21 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions,
                                  uint32_t initial_count, srm_tiling *out, srm_chart_stats *stats,
                                  srm_error *err);
 
-/* The same, for srm_chart_tile_refining: vertices from index `original_vertices` on (0: none)
- * are refinement midpoints (see srm_chart_check.original_vertices); when no valid tiling is
- * reached (repairs stuck, or the iteration cap), `crowded` (nullable, V entries, zeroed by the
- * caller) gets 1 at the vertices of the tiles that still failed: where the mesh needs more. */
-srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions,
+/* What srm_chart_tile_refining tells a re-run of the tiling. */
+typedef struct srm_chart_resume {
+    uint32_t original_vertices; /* vertices from this index on are refinement midpoints (see
+                                 * srm_chart_check.original_vertices); 0: none */
+    uint32_t keep_at_least;     /* small tiles are pruned only while there are more tiles than
+                                 * this (the first request); 0: the initial seeds */
+    uint8_t *crowded;           /* nullable, V entries, zeroed: when no valid tiling is reached
+                                 * (repairs stuck, or the iteration cap), set to 1 at the vertices
+                                 * of the tiles that still fail a topology condition (at most
+                                 * SRM_CHART_FAILED_TILES tiles): where the mesh needs more */
+} srm_chart_resume;
+/* srm_chart_tile_seeded with that (nullable) information. */
+srm_status srm_chart_tile_resumed(const srm_topo *topo, const double *positions,
                                   const srm_chart_options *opt, const uint32_t *initial,
-                                  uint32_t initial_count, uint32_t original_vertices, srm_tiling *out,
-                                  srm_chart_stats *stats, uint8_t *crowded, srm_error *err);
+                                  uint32_t initial_count, const srm_chart_resume *resume,
+                                  srm_tiling *out, srm_chart_stats *stats, srm_error *err);
 
 #endif

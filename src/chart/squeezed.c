@@ -70,51 +70,94 @@ static srm_status refine(srm_mesh *mesh, srm_topo *topo, double **shape, const u
     return SRM_OK;
 }
 
+/* Sums the counts of one round into the running totals (the rest of *round is the last round's). */
+static void add_round(srm_chart_stats *total, const srm_chart_stats *round, bool first)
+{
+    if (first) {
+        *total = *round;
+        return;
+    }
+    const srm_chart_stats sum = *total;
+    *total = *round;
+    total->initial_seeds = sum.initial_seeds;
+    total->iterations += sum.iterations;
+    total->lloyd_moves += sum.lloyd_moves;
+    total->small_tiles_removed += sum.small_tiles_removed;
+    for (int c = 0; c < SRM_CHART_CONDITIONS; c++) total->seeds_added[c] += sum.seeds_added[c];
+}
+
+/* Messages name tiles by their seed vertex: a seed that is a refinement midpoint is not in the
+ * caller's file, so "vertex N" with N >= original becomes "(a refinement midpoint)". */
+static void rename_midpoints(srm_error *err, uint32_t original)
+{
+    if (!err) return;
+    char out[sizeof err->message];
+    size_t w = 0;
+    for (const char *s = err->message; *s && w + 1 < sizeof out;) {
+        unsigned long v;
+        int used = 0;
+        if (!strncmp(s, "vertex ", 7) && sscanf(s + 7, "%lu%n", &v, &used) == 1 && v >= original) {
+            int n = snprintf(out + w, sizeof out - w, "(a refinement midpoint)");
+            if (n < 0 || (size_t)n >= sizeof out - w) break;
+            w += (size_t)n;
+            s += 7 + used;
+        } else {
+            out[w++] = *s++;
+        }
+    }
+    out[w] = '\0';
+    memcpy(err->message, out, w + 1);
+}
+
 srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shape,
                                    const srm_chart_options *opt, srm_tiling *out,
                                    srm_chart_stats *stats, srm_error *err)
 {
+    memset(out, 0, sizeof *out);
+    memset(stats, 0, sizeof *stats);
     srm_chart_options lenient = *opt; /* sizes are checked here, after the refinements */
     lenient.min_tile_vertices = 1;
     srm_chart_options again = lenient; /* from seeds that Lloyd already spread */
     again.max_iterations = opt->max_iterations / SQUEEZE_RETRY_SHARE > 0 ? opt->max_iterations / SQUEEZE_RETRY_SHARE : 1;
     const uint32_t original = topo->vertex_count;
-    uint32_t first_seeds = 0, rounds = 0, *seeds = NULL, seed_count = 0;
+    uint32_t rounds = 0, *seeds = NULL, seed_count = 0;
     srm_status st;
     for (;;) {
-        uint8_t *vertex_mark = srm_calloc((size_t)topo->vertex_count + 1, 1);
-        if (!vertex_mark) {
+        srm_chart_resume resume = {rounds ? original : 0, stats->initial_seeds, NULL};
+        resume.crowded = srm_calloc((size_t)topo->vertex_count + 1, 1);
+        if (!resume.crowded) {
             st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in chartification");
             break;
         }
-        st = srm_chart_tile_crowded(topo, *shape, seeds ? &again : &lenient, seeds, seed_count, rounds ? original : 0,
-                                    out, stats, vertex_mark, err);
+        srm_chart_stats round;
+        st = srm_chart_tile_resumed(topo, *shape, seeds ? &again : &lenient, seeds, seed_count, &resume, out, &round,
+                                    err);
+        add_round(stats, &round, rounds == 0);
         srm_free(seeds);
         seeds = NULL;
         seed_count = 0;
-        if (!rounds) first_seeds = stats->initial_seeds;
         bool refine_more = rounds < SRM_CHART_REFINE_ROUNDS;
         if (st == SRM_OK) {
             refine_more &= stats->min_tile_size < opt->min_tile_vertices;
             if (refine_more) { /* again from these seeds (original vertices keep their indices),
                                 * which already hold the tiles the topology asked for */
-                mark_small_tiles(out, opt->min_tile_vertices, vertex_mark);
+                mark_small_tiles(out, opt->min_tile_vertices, resume.crowded);
                 seeds = out->seed;
                 seed_count = out->tile_count;
                 out->seed = NULL;
                 srm_tiling_free(out);
             }
         } else { /* no valid tiling: refine where the tiles failed, then start afresh */
-            refine_more &= st == SRM_ERR_TOPOLOGY && memchr(vertex_mark, 1, topo->vertex_count);
+            refine_more &= st == SRM_ERR_TOPOLOGY && memchr(resume.crowded, 1, topo->vertex_count);
         }
         uint8_t *face_mark = refine_more ? srm_calloc((size_t)topo->face_count + 1, 1) : NULL;
         if (refine_more && !face_mark) st = srm_fail(err, SRM_ERR_NOMEM, "out of memory refining squeezed tiles");
         if (face_mark) {
-            mark_faces_around(mesh, vertex_mark, face_mark);
+            mark_faces_around(mesh, resume.crowded, face_mark);
             srm_error_clear(err);
             st = refine(mesh, topo, shape, face_mark, err);
         }
-        srm_free(vertex_mark);
+        srm_free(resume.crowded);
         srm_free(face_mark);
         if (!face_mark || st != SRM_OK) break;
         rounds++;
@@ -122,11 +165,9 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
     srm_free(seeds);
     stats->refine_rounds = rounds;
     stats->refined_vertices = topo->vertex_count - original;
-    if (st == SRM_OK) {
-        stats->initial_seeds = first_seeds;
-        st = srm_chart_check_tile_sizes(out, *shape, opt, stats, err);
-    }
+    if (st == SRM_OK) st = srm_chart_check_tile_sizes(out, *shape, opt, stats, err);
     if (st != SRM_OK && rounds && err) {
+        rename_midpoints(err, original);
         size_t n = strlen(err->message);
         snprintf(err->message + n, sizeof err->message - n,
                  " (after refining the input there %u times, %u vertices added)", rounds, stats->refined_vertices);

@@ -69,6 +69,7 @@ typedef struct driver {
     double *valid_dist;
     uint32_t valid_iteration;
     uint8_t *is_seed;
+    uint32_t prune_floor; /* small tiles are pruned only while there are more seeds than this */
     srm_tiling tiling;
     srm_chart_check check;
 } driver;
@@ -371,7 +372,7 @@ static srm_status prune_small_tiles(driver *d, const srm_chart_options *opt, srm
         qsort(keyed, small, 2 * sizeof *keyed, compare_pair);
     }
     /* never below the requested count: small tiles are pruned only among those repairs added */
-    for (uint32_t i = 0; st == SRM_OK && i < small && d->seed_count > stats->initial_seeds; i++) {
+    for (uint32_t i = 0; st == SRM_OK && i < small && d->seed_count > d->prune_floor; i++) {
         uint32_t drop = keyed[2 * i + 1], n = 0;
         for (uint32_t j = 0; j < d->seed_count; j++)
             if (d->seeds[j] != drop) trial[n++] = d->seeds[j];
@@ -406,7 +407,7 @@ srm_status srm_chart_tile_seeded(const srm_topo *topo, const double *positions, 
                                  const uint32_t *initial, uint32_t initial_count, srm_tiling *out,
                                  srm_chart_stats *stats, srm_error *err)
 {
-    return srm_chart_tile_crowded(topo, positions, opt, initial, initial_count, 0, out, stats, NULL, err);
+    return srm_chart_tile_resumed(topo, positions, opt, initial, initial_count, NULL, out, stats, err);
 }
 
 /* The vertices of the tiles that failed the last check (d->tiling is that check's tiling). */
@@ -420,9 +421,9 @@ static void mark_crowded(const driver *d, uint8_t *crowded)
     }
 }
 
-srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
-                                  const uint32_t *initial, uint32_t initial_count, uint32_t original_vertices,
-                                  srm_tiling *out, srm_chart_stats *stats_out, uint8_t *crowded, srm_error *err)
+srm_status srm_chart_tile_resumed(const srm_topo *topo, const double *positions, const srm_chart_options *opt,
+                                  const uint32_t *initial, uint32_t initial_count, const srm_chart_resume *resume,
+                                  srm_tiling *out, srm_chart_stats *stats_out, srm_error *err)
 {
     srm_chart_stats local;
     srm_chart_stats *stats = stats_out ? stats_out : &local;
@@ -432,9 +433,10 @@ srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions,
     if (st != SRM_OK) return st;
     driver d;
     memset(&d, 0, sizeof d);
-    d.check.original_vertices = original_vertices;
+    d.check.original_vertices = resume ? resume->original_vertices : 0;
     if ((st = setup(&d, topo, positions, opt, initial, initial_count, err)) != SRM_OK) goto done;
     stats->initial_seeds = d.seed_count;
+    d.prune_floor = resume && resume->keep_at_least ? resume->keep_at_least : d.seed_count;
     bool converged = false, stuck = false;
     uint32_t it = 0;
     while (it < opt->max_iterations && !converged && !stuck) {
@@ -450,7 +452,7 @@ srm_status srm_chart_tile_crowded(const srm_topo *topo, const double *positions,
         }
     }
     stats->iterations = it;
-    if (!d.valid_count) mark_crowded(&d, crowded); /* the error below, from finish or here */
+    if (!d.valid_count && resume) mark_crowded(&d, resume->crowded); /* the error below, from finish or here */
     if (stuck && !d.valid_count) {
         st = srm_fail(err, SRM_ERR_TOPOLOGY,
                       "chartification is stuck at iteration %u: %s, and no free vertex is left to repair it "

@@ -415,8 +415,8 @@ remesh_ok scaled_1e-30.obj - 1 0 --base 8
 
 # sharp features: the apexes squeeze their tiles to one vertex; remesh refines there (the
 # midpoints do not count towards the normal condition's exemption, so it does not split them
-# again); a correct remesh or a message naming the tile's seed vertex
-remesh_either double_cone.obj "seed vertex 40[01] at \(0, 0, (-)?1\)" 1 0
+# again); the spike: a correct remesh or a message naming the tile's seed vertex
+remesh_ok double_cone.obj "the input was refined there" 1 0
 remesh_either spike.obj "seed vertex" 1 0
 
 # ---- cleaned with a warning, then remeshed ------------------------------------------------

@@ -29,7 +29,8 @@ void cli_report(const char *cmd, srm_status st, const srm_error *err)
 void cli_report_file(const char *cmd, const char *path, srm_status st, const srm_error *err)
 {
     const char *what = err && err->message[0] ? err->message : srm_status_str(st);
-    if (strstr(what, path))
+    const size_t n = strlen(path); /* the readers' messages start with "PATH: " or "PATH:LINE: " */
+    if (!strncmp(what, path, n) && what[n] == ':')
         cli_error(cmd, "%s", what);
     else
         cli_error(cmd, "%s: %s", path, what);

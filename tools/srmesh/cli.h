@@ -33,7 +33,7 @@ int cmd_parameterize(int argc, char **argv);
 void cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Prints a library error (its message, or the status name) on stderr. */
 void cli_report(const char *cmd, srm_status st, const srm_error *err);
-/* The same, naming the input file first unless the message already does. */
+/* The same, naming the input file first unless the message already starts with it. */
 void cli_report_file(const char *cmd, const char *path, srm_status st, const srm_error *err);
 /* Prints the usage error and a hint to --help; returns EXIT_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
