@@ -3,22 +3,34 @@
 
 #include <string.h>
 
-/* Marks the edges of the marked faces, then closes the set: a face with exactly two marked
- * edges gets its third. A pass can only add edges, so this ends (at worst with every edge). */
-static void mark_edges(const srm_topo *t, const uint8_t *marked, uint8_t *split)
+/* The faces on the two sides of edge e (SRM_NONE across a boundary). */
+static void edge_faces(const srm_topo *t, uint32_t e, uint32_t face[2])
 {
-    for (uint32_t f = 0; f < t->face_count; f++)
+    const uint32_t h = t->edge_he[e], o = t->twin[h];
+    face[0] = h / 3;
+    face[1] = o == SRM_NONE ? SRM_NONE : o / 3;
+}
+
+/* Marks the edges of the marked faces, then closes the set: a face with exactly two marked
+ * edges gets its third. A worklist (`stack`, 2E + F entries) revisits only the faces next to a
+ * newly marked edge, so the closure costs O(F + E) however far it spreads. */
+static void mark_edges(const srm_topo *t, const uint8_t *marked, uint8_t *split, uint32_t *stack)
+{
+    size_t top = 0;
+    for (uint32_t f = 0; f < t->face_count; f++) {
         if (marked[f])
             for (unsigned k = 0; k < 3; k++) split[t->edge_of[3 * f + k]] = 1;
-    for (bool changed = true; changed;) {
-        changed = false;
-        for (uint32_t f = 0; f < t->face_count; f++) {
-            const uint32_t *e = t->edge_of + 3 * (size_t)f;
-            if (split[e[0]] + split[e[1]] + split[e[2]] == 2) {
-                split[e[0]] = split[e[1]] = split[e[2]] = 1;
-                changed = true;
-            }
-        }
+        stack[top++] = f;
+    }
+    while (top) {
+        const uint32_t f = stack[--top], *e = t->edge_of + 3 * (size_t)f;
+        if (split[e[0]] + split[e[1]] + split[e[2]] != 2) continue;
+        const uint32_t third = !split[e[0]] ? e[0] : !split[e[1]] ? e[1] : e[2];
+        split[third] = 1;
+        uint32_t next[2];
+        edge_faces(t, third, next);
+        for (unsigned i = 0; i < 2; i++)
+            if (next[i] != SRM_NONE && next[i] != f) stack[top++] = next[i];
     }
 }
 
@@ -63,8 +75,11 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
     const uint32_t nv = topo->vertex_count, nf = topo->face_count, ne = topo->edge_count;
     uint8_t *split = srm_calloc((size_t)ne + 1, 1);
     uint32_t *mid = srm_alloc_array((size_t)ne + 1, sizeof *mid);
-    if (!split || !mid) goto nomem;
-    mark_edges(topo, marked, split);
+    uint32_t *stack = srm_alloc_array(2 * (size_t)ne + nf + 1, sizeof *stack);
+    if (!split || !mid || !stack) goto nomem;
+    mark_edges(topo, marked, split, stack);
+    srm_free(stack);
+    stack = NULL;
     size_t mids = 0, faces = nf;
     for (uint32_t e = 0; e < ne; e++) mid[e] = split[e] ? nv + (uint32_t)mids++ : SRM_NONE;
     for (uint32_t f = 0; f < nf; f++) {
@@ -95,6 +110,7 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
 nomem:
     srm_free(split);
     srm_free(mid);
+    srm_free(stack);
     srm_mesh_free(out);
     if (shape_out) {
         srm_free(*shape_out);
