@@ -207,6 +207,8 @@ static void test_remesh_tiny_tunnel(void **state)
     tcu_tiny_tunnel(&m);
     srm_result *r = remesh_refined(&m, 30, 2, "the tiny tunnel");
     check_remesh_invariants_flips(&m, r, 0.01);
+    /* local: the tunnel and two rings around its tiles, not the sphere (2562 vertices) */
+    assert_true(r->stats.chart.refined_vertices < m.vertex_count / 4);
     srm_result_free(r);
     srm_mesh_free(&m);
 }
