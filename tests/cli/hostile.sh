@@ -317,21 +317,6 @@ remesh_ok() {
     rm -rf "${out:?}"/*
 }
 
-# remesh_either NAME PATTERN COMPONENTS GENUS [ARGS]: input the remesher may or may not handle
-# yet: a correct output (check_output), or exit 1 with a message naming the file and PATTERN.
-remesh_either() {
-    local name=$1 pattern=$2 comps=$3 genus=$4
-    shift 4
-    run remesh "$corpus/$name" -o "$out/r.ply" --stats "$out/r.json" --base 20 --level 2 "$@"
-    if [ "$rc" -eq 0 ]; then
-        check_output "$name" "$comps" "$genus"
-    else
-        error_expected remesh "$name" "$pattern"
-        [ -z "$(ls -A "$out")" ] || fail "remesh $name: a failed run wrote $(ls -A "$out")"
-    fi
-    rm -rf "${out:?}"/*
-}
-
 # ---- unreadable files: a reader error naming the file and the place -----------------------
 for f in empty.obj empty.off empty.ply empty.stl; do
     info_error "$f" "empty"
@@ -415,9 +400,9 @@ remesh_ok scaled_1e-30.obj - 1 0 --base 8
 
 # sharp features: the apexes squeeze their tiles to one vertex; remesh refines there (the
 # midpoints do not count towards the normal condition's exemption, so it does not split them
-# again); the spike: a correct remesh or a message naming the tile's seed vertex
+# again); the spike's tiles are large enough without it
 remesh_ok double_cone.obj "the input was refined there" 1 0
-remesh_either spike.obj "seed vertex" 1 0
+remesh_ok spike.obj - 1 0
 
 # ---- cleaned with a warning, then remeshed ------------------------------------------------
 remesh_ok degenerate_repeated.obj "dropped 1 faces that repeat a vertex" 1 0 --base 8
