@@ -69,7 +69,7 @@ static void check_split(const char *spec, bool (*pick)(const double *centroid), 
         marked_count += marked[f];
     }
     assert_true(marked_count > 0 && marked_count < m.face_count);
-    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, fine, NULL, NULL));
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, NULL, fine, NULL, NULL, NULL));
 
     assert_memory_equal(fine->positions, m.positions, 3 * sizeof(double) * m.vertex_count);
     for (size_t v = m.vertex_count; v < fine->vertex_count; v++)
@@ -139,14 +139,14 @@ static void test_split_everything(void **state)
     SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
     uint8_t *marked = calloc(m.face_count, 1);
     memset(marked, 1, m.face_count);
-    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, &fine, NULL, NULL));
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, NULL, &fine, NULL, NULL, NULL));
     assert_int_equal(fine.vertex_count, m.vertex_count + t.edge_count);
     assert_int_equal(fine.face_count, 4 * m.face_count);
     srm_mesh_free(&fine);
     /* the second coordinate set is extended with its own midpoints */
     double *shape = malloc(3 * sizeof(double) * m.vertex_count), *fine_shape = NULL;
     for (size_t i = 0; i < 3 * m.vertex_count; i++) shape[i] = 2.0 * m.positions[i];
-    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, shape, marked, &fine, &fine_shape, NULL));
+    SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, shape, marked, NULL, &fine, &fine_shape, NULL, NULL));
     for (size_t i = 0; i < 3 * fine.vertex_count; i++) assert_true(fine_shape[i] == 2.0 * fine.positions[i]);
     srm_free(fine_shape);
     free(shape);
@@ -154,6 +154,93 @@ static void test_split_everything(void **state)
     srm_mesh_free(&fine);
     srm_topo_free(&t);
     srm_mesh_free(&m);
+}
+
+/* The angle at corner a of triangle (a, b, c), in degrees. */
+static double corner_angle(const double *a, const double *b, const double *c)
+{
+    double uv = 0, uu = 0, vv = 0;
+    for (int d = 0; d < 3; d++) {
+        uv += (b[d] - a[d]) * (c[d] - a[d]);
+        uu += (b[d] - a[d]) * (b[d] - a[d]);
+        vv += (c[d] - a[d]) * (c[d] - a[d]);
+    }
+    return acos(uv / sqrt(uu * vv)) * 45.0 / atan(1.0);
+}
+
+static double triangle_min_angle(const double *a, const double *b, const double *c)
+{
+    return fmin(corner_angle(a, b, c), fmin(corner_angle(b, c, a), corner_angle(c, a, b)));
+}
+
+/* The smallest corner angle of a mesh; with `halving`, the smallest angle any face would have
+ * after one halving across any of its edges (what a single cut can do to this mesh). */
+static double min_angle(const srm_mesh *m, bool halving)
+{
+    double worst = 180.0;
+    for (size_t f = 0; f < m->face_count; f++)
+        for (int k = 0; k < 3; k++) {
+            const double *a = m->positions + 3 * (size_t)m->triangles[3 * f + k];
+            const double *b = m->positions + 3 * (size_t)m->triangles[3 * f + (k + 1) % 3];
+            const double *c = m->positions + 3 * (size_t)m->triangles[3 * f + (k + 2) % 3];
+            if (!halving) {
+                worst = fmin(worst, corner_angle(a, b, c));
+                continue;
+            }
+            double mid[3];
+            for (int d = 0; d < 3; d++) mid[d] = 0.5 * (a[d] + b[d]);
+            worst = fmin(worst, fmin(triangle_min_angle(a, mid, c), triangle_min_angle(mid, b, c)));
+        }
+    return worst;
+}
+
+/* Four rounds on a disk, each splitting the faces within 0.3 of a centre that moves by 0.15,
+ * so that every round's boundary crosses the faces the previous one halved. With the halved
+ * faces' flags passed on, no lineage is halved twice: the smallest angle stays at least what
+ * one halving of an input face gives. Without them it keeps falling (the scenario does
+ * exercise it). *once gets that bound. */
+static double rounds_min_angle(bool pass_flags, double *once)
+{
+    srm_mesh m;
+    tcu_load("@disk:8", &m);
+    *once = min_angle(&m, true);
+    uint8_t *halved = NULL;
+    for (int round = 0; round < 4; round++) {
+        srm_topo t;
+        SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+        uint8_t *marked = calloc(m.face_count, 1);
+        for (size_t f = 0; f < m.face_count; f++) {
+            double c[2] = {0, 0};
+            for (int k = 0; k < 3; k++)
+                for (int d = 0; d < 2; d++) c[d] += m.positions[3 * (size_t)m.triangles[3 * f + k] + d] / 3;
+            marked[f] = hypot(c[0] - 0.15 * round, c[1]) < 0.3;
+        }
+        srm_mesh fine;
+        uint8_t *fine_halved = NULL;
+        SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, pass_flags ? halved : NULL, &fine, NULL,
+                                             &fine_halved, NULL));
+        free(marked);
+        srm_free(halved);
+        halved = fine_halved;
+        srm_topo_free(&t);
+        srm_mesh_free(&m);
+        m = fine;
+    }
+    double a = min_angle(&m, false);
+    srm_free(halved);
+    srm_mesh_free(&m);
+    return a;
+}
+
+static void test_split_rounds_keep_angles(void **state)
+{
+    (void)state;
+    double once;
+    const double with = rounds_min_angle(true, &once), without = rounds_min_angle(false, &once);
+    print_message("smallest angle after 4 rounds: %.2f° with the halved flags, %.2f° without; one halving: %.2f°\n",
+                  with, without, once);
+    assert_true(with >= once - 1e-9);
+    assert_true(without < once - 1.0);
 }
 
 /* Remeshes m, which must need local refinement, and checks what the refinement promises. */
@@ -312,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_split_disk_half),
         cmocka_unit_test(test_split_torus_band),
         cmocka_unit_test(test_split_everything),
+        cmocka_unit_test(test_split_rounds_keep_angles),
         cmocka_unit_test(test_remesh_thin_torus),
         cmocka_unit_test(test_remesh_tiny_tunnel),
         cmocka_unit_test(test_refining_allocation_failures),

@@ -219,7 +219,7 @@ srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positio
  * starts afresh. At most SRM_CHART_REFINE_ROUNDS refinements, then the error of the last
  * attempt (srm_chart_check_tile_sizes's, or the chartification's; a vertex it names that is a
  * midpoint is called so). The surface itself does not change, only how finely it is sampled;
- * a halved triangle may be halved again in a later round, so angles can halve per round. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
+ * a triangle halved in one round is split 1-to-4, not halved again, in later ones. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
  * array, or mesh->positions itself, which it then follows) are replaced; the original vertices
  * keep their indices, so a seed or a label of one of them still means the same vertex.
  * stats->refine_rounds and refined_vertices say what was done; iterations, seeds_added,

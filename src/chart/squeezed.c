@@ -42,21 +42,24 @@ static void mark_faces_around(const srm_mesh *m, uint8_t *vertex_mark, uint8_t *
     }
 }
 
-/* Splits the marked faces; replaces mesh, topo and shape. */
-static srm_status refine(srm_mesh *mesh, srm_topo *topo, double **shape, const uint8_t *face_mark,
-                         srm_error *err)
+/* Splits the marked faces; replaces mesh, topo, shape and the flags of the faces that came out
+ * of a halving (*halved: NULL before the first round). */
+static srm_status refine(srm_mesh *mesh, srm_topo *topo, double **shape, uint8_t **halved,
+                         const uint8_t *face_mark, srm_error *err)
 {
     const bool follows = *shape == mesh->positions;
     srm_mesh fine;
     double *fine_shape = NULL;
-    srm_status st = srm_split_marked_faces(topo, mesh->positions, follows ? NULL : *shape, face_mark,
-                                           &fine, follows ? NULL : &fine_shape, err);
+    uint8_t *fine_halved = NULL;
+    srm_status st = srm_split_marked_faces(topo, mesh->positions, follows ? NULL : *shape, face_mark, *halved,
+                                           &fine, follows ? NULL : &fine_shape, &fine_halved, err);
     if (st != SRM_OK) return st;
     srm_topo fine_topo;
     st = srm_topo_build(&fine_topo, fine.triangles, fine.face_count, fine.vertex_count, err);
     if (st != SRM_OK) {
         srm_mesh_free(&fine);
         srm_free(fine_shape);
+        srm_free(fine_halved);
         return st == SRM_ERR_NOMEM ? srm_fail(err, st, "out of memory refining squeezed tiles")
                                    : srm_fail(err, SRM_ERR_INTERNAL, /* splitting keeps a manifold one */
                                               "internal error: the locally refined mesh is not manifold");
@@ -67,6 +70,8 @@ static srm_status refine(srm_mesh *mesh, srm_topo *topo, double **shape, const u
     srm_mesh_free(mesh);
     *mesh = fine;
     *shape = follows ? mesh->positions : fine_shape;
+    srm_free(*halved);
+    *halved = fine_halved;
     return SRM_OK;
 }
 
@@ -121,6 +126,7 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
     again.max_iterations = opt->max_iterations / SQUEEZE_RETRY_SHARE > 0 ? opt->max_iterations / SQUEEZE_RETRY_SHARE : 1;
     const uint32_t original = topo->vertex_count;
     uint32_t rounds = 0, *seeds = NULL, seed_count = 0;
+    uint8_t *halved = NULL; /* faces that came out of a halving: split 1-to-4 if split again */
     srm_status st;
     for (;;) {
         srm_chart_resume resume = {rounds ? original : 0, stats->initial_seeds, NULL};
@@ -155,7 +161,7 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
         if (face_mark) {
             mark_faces_around(mesh, resume.crowded, face_mark);
             srm_error_clear(err);
-            st = refine(mesh, topo, shape, face_mark, err);
+            st = refine(mesh, topo, shape, &halved, face_mark, err);
         }
         srm_free(resume.crowded);
         srm_free(face_mark);
@@ -163,6 +169,7 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
         rounds++;
     }
     srm_free(seeds);
+    srm_free(halved);
     stats->refine_rounds = rounds;
     stats->refined_vertices = topo->vertex_count - original;
     if (st == SRM_OK) st = srm_chart_check_tile_sizes(out, *shape, opt, stats, err);

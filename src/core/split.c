@@ -12,9 +12,11 @@ static void edge_faces(const srm_topo *t, uint32_t e, uint32_t face[2])
 }
 
 /* Marks the edges of the marked faces, then closes the set: a face with exactly two marked
- * edges gets its third. A worklist (`stack`, 2E + F entries) revisits only the faces next to a
- * newly marked edge, so the closure costs O(F + E) however far it spreads. */
-static void mark_edges(const srm_topo *t, const uint8_t *marked, uint8_t *split, uint32_t *stack)
+ * edges, or a halved face with any, gets all three. A worklist (`stack`, 2E + F entries)
+ * revisits only the faces next to a newly marked edge, so the closure costs O(F + E) however
+ * far it spreads. */
+static void mark_edges(const srm_topo *t, const uint8_t *marked, const uint8_t *halved, uint8_t *split,
+                       uint32_t *stack)
 {
     size_t top = 0;
     for (uint32_t f = 0; f < t->face_count; f++) {
@@ -24,13 +26,16 @@ static void mark_edges(const srm_topo *t, const uint8_t *marked, uint8_t *split,
     }
     while (top) {
         const uint32_t f = stack[--top], *e = t->edge_of + 3 * (size_t)f;
-        if (split[e[0]] + split[e[1]] + split[e[2]] != 2) continue;
-        const uint32_t third = !split[e[0]] ? e[0] : !split[e[1]] ? e[1] : e[2];
-        split[third] = 1;
-        uint32_t next[2];
-        edge_faces(t, third, next);
-        for (unsigned i = 0; i < 2; i++)
-            if (next[i] != SRM_NONE && next[i] != f) stack[top++] = next[i];
+        const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+        if (n == 3 || n == 0 || (n == 1 && !(halved && halved[f]))) continue;
+        for (unsigned k = 0; k < 3; k++) {
+            if (split[e[k]]) continue;
+            split[e[k]] = 1;
+            uint32_t next[2];
+            edge_faces(t, e[k], next);
+            for (unsigned i = 0; i < 2; i++)
+                if (next[i] != SRM_NONE && next[i] != f) stack[top++] = next[i];
+        }
     }
 }
 
@@ -39,13 +44,18 @@ static void midpoint(const double *x, uint32_t a, uint32_t b, double *m)
     for (unsigned d = 0; d < 3; d++) m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
 }
 
-/* Writes the pieces of face f: the first over f's own slot, the others at *next. */
+/* Writes the pieces of face f: the first over f's own slot, the others at *next; flags the
+ * pieces of a halving in halved_out (nullable). */
 static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, const uint32_t *mid,
-                       uint32_t *tri, size_t *next)
+                       const uint8_t *halved, uint32_t *tri, uint8_t *halved_out, size_t *next)
 {
     const uint32_t *c = t->tri + 3 * (size_t)f, *e = t->edge_of + 3 * (size_t)f;
     uint32_t *own = tri + 3 * (size_t)f;
     const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+    /* the pieces of a halving, and every piece of a face that came out of one (similar to it),
+     * are never halved again */
+    const uint8_t was = halved ? halved[f] : 0;
+    if (halved_out) halved_out[f] = n == 1 ? 1 : was;
     if (n == 0) {
         memcpy(own, c, 3 * sizeof *c);
         return;
@@ -55,6 +65,7 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
         const uint32_t pieces[4][3] = {{m0, m1, m2}, {c[0], m0, m2}, {m0, c[1], m1}, {m2, m1, c[2]}};
         memcpy(own, pieces[0], sizeof pieces[0]);
         memcpy(tri + 3 * *next, pieces[1], 3 * sizeof pieces[1]);
+        if (halved_out) memset(halved_out + *next, was, 3);
         *next += 3;
         return;
     }
@@ -63,21 +74,23 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
     const uint32_t pieces[2][3] = {{a, m, o}, {m, b, o}};
     memcpy(own, pieces[0], sizeof pieces[0]);
     memcpy(tri + 3 * *next, pieces[1], sizeof pieces[1]);
+    if (halved_out) halved_out[*next] = 1;
     *next += 1;
 }
 
 srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions, const double *shape,
-                                  const uint8_t *marked, srm_mesh *out, double **shape_out,
-                                  srm_error *err)
+                                  const uint8_t *marked, const uint8_t *halved, srm_mesh *out,
+                                  double **shape_out, uint8_t **halved_out, srm_error *err)
 {
     memset(out, 0, sizeof *out);
     if (shape_out) *shape_out = NULL;
+    if (halved_out) *halved_out = NULL;
     const uint32_t nv = topo->vertex_count, nf = topo->face_count, ne = topo->edge_count;
     uint8_t *split = srm_calloc((size_t)ne + 1, 1);
     uint32_t *mid = srm_alloc_array((size_t)ne + 1, sizeof *mid);
     uint32_t *stack = srm_alloc_array(2 * (size_t)ne + nf + 1, sizeof *stack);
     if (!split || !mid || !stack) goto nomem;
-    mark_edges(topo, marked, split, stack);
+    mark_edges(topo, marked, halved, split, stack);
     srm_free(stack);
     stack = NULL;
     size_t mids = 0, faces = nf;
@@ -94,6 +107,7 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
     }
     if (srm_mesh_init(out, (size_t)nv + mids, faces) != SRM_OK) goto nomem;
     if (shape && shape_out && !(*shape_out = srm_alloc_array((size_t)nv + mids, 3 * sizeof(double)))) goto nomem;
+    if (halved_out && !(*halved_out = srm_alloc_array(faces + 1, 1))) goto nomem;
     memcpy(out->positions, positions, 3 * sizeof(double) * nv);
     if (shape && shape_out) memcpy(*shape_out, shape, 3 * sizeof(double) * nv);
     for (uint32_t e = 0; e < ne; e++) {
@@ -103,7 +117,8 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
         if (shape && shape_out) midpoint(shape, a, b, *shape_out + 3 * (size_t)mid[e]);
     }
     size_t next = nf;
-    for (uint32_t f = 0; f < nf; f++) split_face(topo, f, split, mid, out->triangles, &next);
+    for (uint32_t f = 0; f < nf; f++)
+        split_face(topo, f, split, mid, halved, out->triangles, halved_out ? *halved_out : NULL, &next);
     srm_free(split);
     srm_free(mid);
     return SRM_OK;
@@ -115,6 +130,10 @@ nomem:
     if (shape_out) {
         srm_free(*shape_out);
         *shape_out = NULL;
+    }
+    if (halved_out) {
+        srm_free(*halved_out);
+        *halved_out = NULL;
     }
     return srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the mesh");
 }

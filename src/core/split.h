@@ -7,15 +7,19 @@
 #include "topo.h"
 
 /* Splits the faces marked in `marked` (topo->face_count entries) 1-to-4, and as many more as
- * needed to stay conforming: a face with two split edges gets its third split too (so repeated
- * rounds never make the three-piece triangles that degrade), and a face with one split edge is
- * halved across it. `out` gets a new mesh: the original vertices with their indices and
- * positions, then the midpoints; the faces in their order, each replaced by its first piece,
- * the other pieces appended; orientation is kept. `shape` (nullable, 3V) is a second
- * coordinate set (the exaggerated mesh of the anisotropic extension), extended the same way
- * into *shape_out. */
+ * needed to stay conforming: a face with two split edges gets its third split too, and a face
+ * with one split edge is halved across it. A face that came out of such a halving, or is a
+ * piece of one that did (`halved`, nullable, one flag per face: they are similar to a half), is
+ * split 1-to-4 instead of being halved again, so along any lineage an angle is cut at most once
+ * (red-green refinement without merging the halves back: a halved equilateral triangle keeps
+ * 30°). `out` gets a new mesh: the original
+ * vertices with their indices and positions, then the midpoints; the faces in their order,
+ * each replaced by its first piece, the other pieces appended; orientation is kept.
+ * *halved_out (nullable) gets the flags of the new faces for the next round. `shape`
+ * (nullable, 3V) is a second coordinate set (the exaggerated mesh of the anisotropic
+ * extension), extended the same way into *shape_out. */
 srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions, const double *shape,
-                                  const uint8_t *marked, srm_mesh *out, double **shape_out,
-                                  srm_error *err);
+                                  const uint8_t *marked, const uint8_t *halved, srm_mesh *out,
+                                  double **shape_out, uint8_t **halved_out, srm_error *err);
 
 #endif
