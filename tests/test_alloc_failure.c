@@ -13,48 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-typedef struct counting_hooks {
-    size_t calls;   /* malloc and realloc calls so far */
-    size_t fail_at; /* the call number that fails (1-based); 0: none */
-    size_t failed;  /* calls that were made to fail */
-    long live;      /* blocks allocated and not yet freed */
-} counting_hooks;
-
-static bool should_fail(counting_hooks *h)
-{
-    h->calls++;
-    if (h->fail_at && h->calls == h->fail_at) {
-        h->failed++;
-        return true;
-    }
-    return false;
-}
-
-static void *hook_malloc(size_t size, void *user)
-{
-    counting_hooks *h = user;
-    if (should_fail(h)) return NULL;
-    void *p = malloc(size);
-    if (p) h->live++;
-    return p;
-}
-
-static void *hook_realloc(void *ptr, size_t size, void *user)
-{
-    counting_hooks *h = user;
-    if (should_fail(h)) return NULL;
-    void *p = realloc(ptr, size);
-    if (p && !ptr) h->live++;
-    return p;
-}
-
-static void hook_free(void *ptr, void *user)
-{
-    counting_hooks *h = user;
-    if (ptr) h->live--;
-    free(ptr);
-}
-
 static void options(srm_options *opt)
 {
     srm_options_default(opt);
@@ -66,12 +24,12 @@ static void options(srm_options *opt)
 
 /* Runs srm_remesh with the hooks failing at call fail_at (0: never); returns its status and
  * leaves the hooks' counters for the caller. */
-static srm_status remesh_with_hooks(const srm_mesh *in, counting_hooks *h, size_t fail_at, srm_error *err)
+static srm_status remesh_with_hooks(const srm_mesh *in, srm_test_counting_hooks *h, size_t fail_at, srm_error *err)
 {
     srm_options opt;
     options(&opt);
-    *h = (counting_hooks){0, fail_at, 0, 0};
-    srm_allocator a = {hook_malloc, hook_realloc, hook_free, h};
+    *h = (srm_test_counting_hooks){0, fail_at, 0, 0};
+    srm_allocator a = srm_test_counting_allocator(h);
     srm_result *r = NULL;
     srm_error_clear(err);
     srm_set_allocator(&a);
@@ -87,7 +45,7 @@ static void check_model(const char *spec, size_t max_runs)
     srm_mesh in;
     srm_error err;
     SRM_ASSERT_OK(srm_procedural(spec, &in, &err));
-    counting_hooks h;
+    srm_test_counting_hooks h;
     srm_status st = remesh_with_hooks(&in, &h, 0, &err);
     if (st != SRM_OK) fail_msg("%s: the run without failures failed: %s", spec, err.message);
     assert_int_equal(h.live, 0);

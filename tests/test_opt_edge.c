@@ -169,6 +169,31 @@ static void test_steps_never_raise_energy(void **state)
 
 static const double PI = 3.14159265358979323846;
 
+/* One face, all corners fixed: the domain triangle (0,0), (1,0), (0,1) onto the surface
+ * triangle (0,0,0), (k,0,0), (0,1/k,0), a stretch by k and a squeeze by 1/k that keeps the area.
+ * Its singular values are Γ = k, γ = 1/k, so the term is c / (2 A_f) · (Γ² + γ²) with A_f = 1/2:
+ * c (k² + 1/k²). An area-only term would be the same for every k; the L2 stretch grows with
+ * the shear, and is 2c, its minimum, for the conformal k = 1. */
+static void test_stretch_of_an_area_preserving_shear(void **state)
+{
+    (void)state;
+    const double c = 0.7;
+    for (double k = 1.0; k <= 4.0; k *= 2.0) {
+        const double x[3][3] = {{0, 0, 0}, {k, 0, 0}, {0, 1.0 / k, 0}};
+        const uint32_t corners[3] = {0, 1, 2};
+        srm_stretch_face f;
+        memset(&f, 0, sizeof f);
+        srm_stretch_face_set(&f, c, &x[0][0], corners);
+        const double y[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+        for (int j = 0; j < 3; j++) {
+            f.var[j] = SRM_NONE;
+            f.y[j][0] = y[j][0];
+            f.y[j][1] = y[j][1];
+        }
+        SRM_ASSERT_NEAR(srm_stretch_energy(&f, 1, 0.0, NULL, NULL), c * (k * k + 1.0 / (k * k)), 1e-12);
+    }
+}
+
 /* Six faces of equal weight around one free vertex, ring on the unit hexagon; on the surface
  * the same hexagon in the plane z = 1 (an isometry at the centre). */
 static void hexagon_fan(srm_stretch_face f[6])
@@ -219,7 +244,7 @@ static void test_stretch_term_on_hexagon(void **state)
     assert_true(srm_stretch_energy(f, 6, floor, out, NULL) == INFINITY);
 }
 
-/* Σ c_f / d_f of the stretch faces of edge e's region under env (the term plus its floor). */
+/* The stretch term of edge e's region under env, without subtracting its floor. */
 static double stretch_cost(region_env *env, uint32_t e)
 {
     srm_opt_problem_index(&env->p);
@@ -335,6 +360,7 @@ int main(void)
         cmocka_unit_test(test_energy_is_the_dependent_part_of_J),
         cmocka_unit_test(test_outside_is_infinite),
         cmocka_unit_test(test_steps_never_raise_energy),
+        cmocka_unit_test(test_stretch_of_an_area_preserving_shear),
         cmocka_unit_test(test_stretch_term_on_hexagon),
         cmocka_unit_test(test_stretch_step_spreads_squeezed_fan),
         cmocka_unit_test(test_flat_torus_diamond_restored),

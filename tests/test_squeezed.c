@@ -300,40 +300,28 @@ static void test_remesh_tiny_tunnel(void **state)
     srm_mesh_free(&m);
 }
 
-/* Allocation hooks that fail the Nth call and count live blocks. */
-typedef struct failing {
-    size_t calls, fail_at, failed;
-    long live;
-} failing;
-
-static void *failing_malloc(size_t size, void *user)
+/* A tube three vertices around and 0.005 thick is too thin even after 4 refinements: the error
+ * says how much was refined, and a seed it names is one of the caller's vertices or is called a
+ * refinement midpoint, never a vertex number the input does not have. */
+static void test_refining_gives_up_clearly(void **state)
 {
-    failing *f = user;
-    if (++f->calls == f->fail_at) {
-        f->failed++;
-        return NULL;
-    }
-    void *p = malloc(size ? size : 1);
-    if (p) f->live++;
-    return p;
-}
-
-static void *failing_realloc(void *p, size_t size, void *user)
-{
-    failing *f = user;
-    if (++f->calls == f->fail_at) {
-        f->failed++;
-        return NULL;
-    }
-    void *q = realloc(p, size ? size : 1);
-    if (q && !p) f->live++;
-    return q;
-}
-
-static void failing_free(void *p, void *user)
-{
-    if (p) ((failing *)user)->live--;
-    free(p);
+    (void)state;
+    srm_mesh m;
+    tcu_load("@torus:1,0.005,600,3", &m);
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = 60;
+    srm_result *r = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    assert_int_equal(srm_remesh(&m, &opt, &r, &err), SRM_ERR_TOPOLOGY);
+    assert_null(r);
+    print_message("%s\n", err.message);
+    assert_non_null(strstr(err.message, "after refining the input there 4 times"));
+    const char *v = strstr(err.message, "seed vertex ");
+    if (v) assert_true(strtoul(v + 12, NULL, 10) < m.vertex_count);
+    else assert_non_null(strstr(err.message, "seed (a refinement midpoint)"));
+    srm_mesh_free(&m);
 }
 
 /* Every allocation of the refining chartification fails once in turn, with the exaggerated
@@ -348,8 +336,8 @@ static void test_refining_allocation_failures(void **state)
         size_t runs = 0, nomem = 0;
         bool succeeded = false;
         for (size_t n = 1; !succeeded; n++) {
-            failing f = {0, 0, 0, 0};
-            srm_allocator a = {failing_malloc, failing_realloc, failing_free, &f};
+            srm_test_counting_hooks f = {0, 0, 0, 0};
+            srm_allocator a = srm_test_counting_allocator(&f);
             srm_set_allocator(&a);
             srm_mesh m;
             tcu_load("@torus:1,0.1,48,4", &m);
@@ -403,6 +391,7 @@ int main(void)
         cmocka_unit_test(test_remesh_thin_torus),
         cmocka_unit_test(test_remesh_tiny_tunnel),
         cmocka_unit_test(test_refining_allocation_failures),
+        cmocka_unit_test(test_refining_gives_up_clearly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

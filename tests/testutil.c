@@ -1,6 +1,7 @@
 #include "testutil.h"
 
 #include <dirent.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,4 +75,44 @@ void srm_test_write_file(const char *path, const void *data, size_t size)
 void srm_test_write_text(const char *path, const char *text)
 {
     srm_test_write_file(path, text, strlen(text));
+}
+
+static bool should_fail(srm_test_counting_hooks *h)
+{
+    h->calls++;
+    if (h->fail_at && h->calls == h->fail_at) {
+        h->failed++;
+        return true;
+    }
+    return false;
+}
+
+static void *hook_malloc(size_t size, void *user)
+{
+    srm_test_counting_hooks *h = user;
+    if (should_fail(h)) return NULL;
+    void *p = malloc(size);
+    if (p) h->live++;
+    return p;
+}
+
+static void *hook_realloc(void *ptr, size_t size, void *user)
+{
+    srm_test_counting_hooks *h = user;
+    if (should_fail(h)) return NULL;
+    void *p = realloc(ptr, size);
+    if (p && !ptr) h->live++;
+    return p;
+}
+
+static void hook_free(void *ptr, void *user)
+{
+    srm_test_counting_hooks *h = user;
+    if (ptr) h->live--;
+    free(ptr);
+}
+
+srm_allocator srm_test_counting_allocator(srm_test_counting_hooks *h)
+{
+    return (srm_allocator){hook_malloc, hook_realloc, hook_free, h};
 }

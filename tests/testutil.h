@@ -26,6 +26,16 @@ void srm_test_write_file(const char *path, const void *data, size_t size);
 /* Writes a NUL-terminated string to path. */
 void srm_test_write_text(const char *path, const char *text);
 
+/* Allocation hooks (srm_set_allocator) that make call number fail_at fail (1-based; 0: none)
+ * and count the blocks still live, so a leak shows up in the very run that caused it. */
+typedef struct srm_test_counting_hooks {
+    size_t calls;   /* malloc and realloc calls so far */
+    size_t fail_at; /* the call number that fails (1-based); 0: none */
+    size_t failed;  /* calls that were made to fail */
+    long live;      /* blocks allocated and not yet freed */
+} srm_test_counting_hooks;
+srm_allocator srm_test_counting_allocator(srm_test_counting_hooks *h);
+
 #define SRM_ASSERT_OK(expr)                                                                        \
     do {                                                                                           \
         srm_status st_ = (expr);                                                                   \

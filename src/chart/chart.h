@@ -209,7 +209,11 @@ srm_status srm_chart_tile(const srm_topo *topo, const double *positions,
  * parameterization needs them (paper §2: topological noise such as tiny tunnels drives tiles
  * down to single vertices). */
 srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positions, const srm_chart_options *opt,
-                                      srm_chart_stats *stats, srm_error *err);
+                                      uint32_t original_vertices, srm_chart_stats *stats, srm_error *err);
+/* How messages name the seed vertex of a tile: "seed vertex N", or "seed (a refinement
+ * midpoint)" for a vertex from index original_vertices on (0: none is), which is not in the
+ * caller's file. */
+void srm_chart_seed_name(char *buf, size_t size, uint32_t seed, uint32_t original_vertices);
 /* ---- squeezed.c: local refinement where the topology squeezes tiles ---- */
 /* srm_chart_tile, except that where a tile ends below opt->min_tile_vertices (the topology
  * repairs shrink tiles around a thin neck, fin or tunnel to a vertex or two), the faces within
@@ -217,8 +221,8 @@ srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positio
  * from its last seeds; where no valid tiling is reached at all (repairs with no free vertex,
  * or the iteration cap), the same is done around the tiles that still fail and the tiling
  * starts afresh. At most SRM_CHART_REFINE_ROUNDS refinements, then the error of the last
- * attempt (srm_chart_check_tile_sizes's, or the chartification's; a vertex it names that is a
- * midpoint is called so). The surface itself does not change, only how finely it is sampled;
+ * attempt (srm_chart_check_tile_sizes's, or the chartification's; a seed that is a midpoint
+ * is called so, srm_chart_seed_name). The surface itself does not change, only how finely it is sampled;
  * a triangle halved in one round is split 1-to-4, not halved again, in later ones. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
  * array, or mesh->positions itself, which it then follows) are replaced; the original vertices
  * keep their indices, so a seed or a label of one of them still means the same vertex.

@@ -91,29 +91,6 @@ static void add_round(srm_chart_stats *total, const srm_chart_stats *round, bool
     for (int c = 0; c < SRM_CHART_CONDITIONS; c++) total->seeds_added[c] += sum.seeds_added[c];
 }
 
-/* Messages name tiles by their seed vertex: a seed that is a refinement midpoint is not in the
- * caller's file, so "vertex N" with N >= original becomes "(a refinement midpoint)". */
-static void rename_midpoints(srm_error *err, uint32_t original)
-{
-    if (!err) return;
-    char out[sizeof err->message];
-    size_t w = 0;
-    for (const char *s = err->message; *s && w + 1 < sizeof out;) {
-        unsigned long v;
-        int used = 0;
-        if (!strncmp(s, "vertex ", 7) && sscanf(s + 7, "%lu%n", &v, &used) == 1 && v >= original) {
-            int n = snprintf(out + w, sizeof out - w, "(a refinement midpoint)");
-            if (n < 0 || (size_t)n >= sizeof out - w) break;
-            w += (size_t)n;
-            s += 7 + used;
-        } else {
-            out[w++] = *s++;
-        }
-    }
-    out[w] = '\0';
-    memcpy(err->message, out, w + 1);
-}
-
 srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shape,
                                    const srm_chart_options *opt, srm_tiling *out,
                                    srm_chart_stats *stats, srm_error *err)
@@ -172,9 +149,8 @@ srm_status srm_chart_tile_refining(srm_mesh *mesh, srm_topo *topo, double **shap
     srm_free(halved);
     stats->refine_rounds = rounds;
     stats->refined_vertices = topo->vertex_count - original;
-    if (st == SRM_OK) st = srm_chart_check_tile_sizes(out, *shape, opt, stats, err);
+    if (st == SRM_OK) st = srm_chart_check_tile_sizes(out, *shape, opt, rounds ? original : 0, stats, err);
     if (st != SRM_OK && rounds && err) {
-        rename_midpoints(err, original);
         size_t n = strlen(err->message);
         snprintf(err->message + n, sizeof err->message - n,
                  " (after refining the input there %u times, %u vertices added)", rounds, stats->refined_vertices);

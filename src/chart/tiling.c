@@ -238,8 +238,16 @@ static srm_status check_options(const srm_chart_options *opt, srm_error *err)
     return SRM_OK;
 }
 
+void srm_chart_seed_name(char *buf, size_t size, uint32_t seed, uint32_t original_vertices)
+{
+    if (original_vertices && seed >= original_vertices)
+        snprintf(buf, size, "seed (a refinement midpoint)");
+    else
+        snprintf(buf, size, "seed vertex %u", seed);
+}
+
 srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positions, const srm_chart_options *opt,
-                                      srm_chart_stats *stats, srm_error *err)
+                                      uint32_t original_vertices, srm_chart_stats *stats, srm_error *err)
 {
     uint32_t small = SRM_NONE;
     stats->min_tile_size = UINT32_MAX;
@@ -257,10 +265,12 @@ srm_status srm_chart_check_tile_sizes(const srm_tiling *t, const double *positio
     const double *x = positions + 3 * (size_t)s;
     /* With few vertices per tile on average the mesh itself is too coarse, not noisy. */
     const bool coarse = (uint64_t)t->vertex_count < 4ull * opt->min_tile_vertices * t->tile_count;
+    char seed[64];
+    srm_chart_seed_name(seed, sizeof seed, s, original_vertices);
     return srm_fail(err, SRM_ERR_TOPOLOGY,
                     "chartification produced a tile too small for the parameterization: tile %u has %u "
-                    "vertices (minimum %u), seed vertex %u at (%g, %g, %g); %s", small, stats->min_tile_size,
-                    opt->min_tile_vertices, s, x[0], x[1], x[2],
+                    "vertices (minimum %u), %s at (%g, %g, %g); %s", small, stats->min_tile_size,
+                    opt->min_tile_vertices, seed, x[0], x[1], x[2],
                     coarse ? "the mesh is too coarse for this many tiles (its topology and shape needed "
                              "them): subdivide the input, or use fewer base vertices"
                            : "the topology repairs shrink tiles like this around topological noise (a tiny "
@@ -306,7 +316,7 @@ static srm_status finish(driver *d, const srm_chart_options *opt, bool converged
     for (uint32_t T = 0; T < d->tiling.tile_count; T++)
         if (nerr[T] > stats->max_normal_error) stats->max_normal_error = nerr[T];
     srm_free(nerr);
-    return srm_chart_check_tile_sizes(&d->tiling, d->p, opt, stats, err);
+    return srm_chart_check_tile_sizes(&d->tiling, d->p, opt, d->check.original_vertices, stats, err);
 }
 
 /* Whether the tiling flooded from seeds[0..count) passes every check; on success d->tiling holds

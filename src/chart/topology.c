@@ -156,9 +156,10 @@ static void describe(srm_chart_check *k, const srm_tiling *t, const double *p, u
 {
     if (k->first_failure[0]) return;
     uint32_t s = t->seed[T];
-    snprintf(k->first_failure, sizeof k->first_failure,
-             "tile %u (%u vertices, seed vertex %u at (%g, %g, %g)) %s", T,
-             t->tile_start[T + 1] - t->tile_start[T], s, p[3 * (size_t)s], p[3 * (size_t)s + 1],
+    char seed[64];
+    srm_chart_seed_name(seed, sizeof seed, s, k->original_vertices);
+    snprintf(k->first_failure, sizeof k->first_failure, "tile %u (%u vertices, %s at (%g, %g, %g)) %s", T,
+             t->tile_start[T + 1] - t->tile_start[T], seed, p[3 * (size_t)s], p[3 * (size_t)s + 1],
              p[3 * (size_t)s + 2], what);
 }
 

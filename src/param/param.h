@@ -502,7 +502,8 @@ typedef struct srm_stretch_face {
     uint32_t var[3];
     double y[3][2];
     double c;          /* the face's weight c_f (its share of the floor) */
-    double gram[3][3]; /* G' = c_f / (2 A_f) · (q_i · q_j), corners relative to corner 0 */
+    double gram[3];    /* G' = c_f / (2 A_f) · (q_i · q_j) with the corners taken relative to
+                        * corner 0, so that only its 1–2 block is non-zero: G'_11, G'_12, G'_22 */
 } srm_stretch_face;
 
 /* The weights c_f = γ d̄ A_f a_f of every input face (stretch.c): the term of a conformal

@@ -61,14 +61,14 @@ void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *position
 {
     sf->c = c;
     double q[3][3];
-    for (int k = 0; k < 3; k++) /* relative to corner 0: N only sees differences (Σα = Σβ = 0) */
+    for (int k = 1; k < 3; k++) /* relative to corner 0: N only sees differences (Σα = Σβ = 0) */
         for (int i = 0; i < 3; i++)
             q[k][i] = positions[3 * (size_t)corners[k] + i] - positions[3 * (size_t)corners[0] + i];
     double area = face_area(positions, corners);
     double s = area > 0.0 ? c / (2.0 * area) : 0.0; /* c / (2 A_f) = γ d̄ A_f (D / A) / 2 */
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++)
-            sf->gram[a][b] = s * (q[a][0] * q[b][0] + q[a][1] * q[b][1] + q[a][2] * q[b][2]);
+    sf->gram[0] = s * (q[1][0] * q[1][0] + q[1][1] * q[1][1] + q[1][2] * q[1][2]);
+    sf->gram[1] = s * (q[1][0] * q[2][0] + q[1][1] * q[2][1] + q[1][2] * q[2][2]);
+    sf->gram[2] = s * (q[2][0] * q[2][0] + q[2][1] * q[2][1] + q[2][2] * q[2][2]);
 }
 
 double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3][2])
@@ -104,14 +104,14 @@ static double face_energy(const srm_stretch_face *sf, double c[3][2], double d2,
         al[i] = c[(i + 1) % 3][1] - c[(i + 2) % 3][1];
         be[i] = c[(i + 2) % 3][0] - c[(i + 1) % 3][0];
     }
-    for (int i = 0; i < 3; i++) { /* ga = ∂N/∂α = 2 G' α, gb = ∂N/∂β */
-        ga[i] = gb[i] = 0.0;
-        for (int j = 0; j < 3; j++) {
-            ga[i] += 2.0 * sf->gram[i][j] * al[j];
-            gb[i] += 2.0 * sf->gram[i][j] * be[j];
-        }
-        n += 0.5 * (al[i] * ga[i] + be[i] * gb[i]);
-    }
+    /* ga = ∂N/∂α = 2 G' α, gb = ∂N/∂β; row and column 0 of G' are zero */
+    const double g11 = sf->gram[0], g12 = sf->gram[1], g22 = sf->gram[2];
+    ga[0] = gb[0] = 0.0;
+    ga[1] = 2.0 * g11 * al[1] + 2.0 * g12 * al[2];
+    gb[1] = 2.0 * g11 * be[1] + 2.0 * g12 * be[2];
+    ga[2] = 2.0 * g12 * al[1] + 2.0 * g22 * al[2];
+    gb[2] = 2.0 * g12 * be[1] + 2.0 * g22 * be[2];
+    for (int i = 1; i < 3; i++) n += 0.5 * (al[i] * ga[i] + be[i] * gb[i]);
     double inv = 1.0 / (d2 * d2), e = n * inv;
     if (grad)
         for (int k = 0; k < 3; k++) {
