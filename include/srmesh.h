@@ -619,6 +619,9 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt, srm_
  * that stage done, 0..1. Called from the calling thread only. */
 typedef void (*srm_progress_fn)(const char *stage, double fraction, void *user);
 
+/* The largest distance, in grid steps, from a point of the domain to its nearest grid point
+ * (1/sqrt(3), in the equilateral layout of a base face): as a snapping radius, every one. */
+#define SRM_SNAP_ALL 0.57735026918962584
 typedef struct srm_options {
     srm_chart_options chart; /* base count (chart.base_vertices: 100), seed, normal eps, ... */
     uint32_t level;          /* finest refinement level L (0 = the base mesh): 4 */
@@ -633,6 +636,11 @@ typedef struct srm_options {
                                 shear), beyond the paper (0 = the paper's smoothness energy
                                 alone): 3. Last, so that code built against the previous
                                 layout keeps its offsets. */
+    double snap;             /* snapping radius in grid steps (beyond the paper; sample/snap.h):
+                                an input vertex whose nearest grid point is at most this far
+                                moves that output vertex onto itself, so the output passes
+                                through it; SRM_SNAP_ALL (the default) takes every nearest grid
+                                point, 0 turns snapping off */
 } srm_options;
 void srm_options_default(srm_options *opt);
 
@@ -651,6 +659,7 @@ typedef struct srm_remesh_stats {
                                           * vertices were sampled from, after resampling */
         uint32_t folded_faces;           /* ... after unfolding (sample/unfold.c) */
         uint32_t unfolded_vertices;      /* vertex moves of the unfolding */
+        uint32_t snapped_vertices;       /* output vertices moved onto an input vertex */
     } output;
     struct {
         double energy_initial, energy_final;

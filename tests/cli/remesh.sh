@@ -56,6 +56,15 @@ PY
 expect 0 remesh @icosphere:3 -o "$tmp/j.ply" --base 20 --level 1 --json -q
 python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$tmp/out" || fail "--json output is not JSON"
 
+# --snap: on by default and counted; 0 turns it off; a radius beyond 1 grid step is refused
+expect 0 remesh @bumpy -o "$tmp/sn.ply" --base 20 --level 3 --json -q
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["output"]["snapped_vertices"] > 0 and s["options"]["snap"] > 0.5))' \
+    "$tmp/out" || fail "default remesh snapped no output vertex"
+expect 0 remesh @bumpy -o "$tmp/sn0.ply" --base 20 --level 3 --snap 0 --json -q
+python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["output"]["snapped_vertices"] != 0)' \
+    "$tmp/out" || fail "--snap 0 still snapped"
+expect 2 remesh @bumpy -o "$tmp/sn2.ply" --snap 2
+
 # --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
 expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1
 expect 0 remesh @torus -o "$tmp/h.obj" --base 30 --level 1 --remove-handles 0.35 --stats "$tmp/h.json"
