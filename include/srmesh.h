@@ -639,8 +639,13 @@ typedef struct srm_options {
     double snap;             /* snapping radius in grid steps (beyond the paper; sample/snap.h):
                                 an input vertex whose nearest grid point is at most this far
                                 moves that output vertex onto itself, so the output passes
-                                through it; SRM_SNAP_ALL (the default) takes every nearest grid
-                                point, 0 turns snapping off */
+                                through it (where the move pays, sample/snap.h); SRM_SNAP_ALL (the
+                                default) reaches any nearest grid point, 0 turns snapping off */
+    double snap_edges;       /* edge snapping radius in grid steps (beyond the paper): after the
+                                vertices, an output vertex within this distance of an edge of the
+                                input face under it moves onto that edge, so output edges follow
+                                the input's creases (closer to the input, less round triangles);
+                                0 (the default) turns it off */
 } srm_options;
 void srm_options_default(srm_options *opt);
 
@@ -660,6 +665,7 @@ typedef struct srm_remesh_stats {
         uint32_t folded_faces;           /* ... after unfolding (sample/unfold.c) */
         uint32_t unfolded_vertices;      /* vertex moves of the unfolding */
         uint32_t snapped_vertices;       /* output vertices moved onto an input vertex */
+        uint32_t snapped_to_edges;       /* output vertices moved onto an input edge */
     } output;
     struct {
         double energy_initial, energy_final;

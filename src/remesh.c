@@ -154,6 +154,9 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
         return srm_fail(err, SRM_ERR_INVALID, "level %u is above the maximum %d", opt->level, SRM_MAX_LEVELS);
     if (!(opt->snap >= 0.0) || opt->snap > 1.0)
         return srm_fail(err, SRM_ERR_INVALID, "snapping radius %g is out of range: it must lie in [0, 1] grid steps", opt->snap);
+    if (!(opt->snap_edges >= 0.0) || opt->snap_edges > 1.0)
+        return srm_fail(err, SRM_ERR_INVALID, "edge snapping radius %g is out of range: it must lie in [0, 1] grid steps",
+                        opt->snap_edges);
     if (!(opt->stretch >= 0.0) || opt->stretch > 1e6)
         return srm_fail(err, SRM_ERR_INVALID, "stretch weight %g is out of range: it must lie in [0, 1e6]", opt->stretch);
     if (!(opt->aniso >= 0.0) || opt->aniso > 100.0)
@@ -319,9 +322,9 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     st = srm_resample(&p->charts, &p->atlas, p->in->positions, p->in->triangles, &p->ref,
                       r->mesh.positions, source, &rs, err);
     srm_snap_stats ss = {0};
-    if (st == SRM_OK && p->opt->snap > 0)
+    if (st == SRM_OK && (p->opt->snap > 0 || p->opt->snap_edges > 0))
         st = srm_snap_samples(&p->ref, &p->topo, p->uv, p->in->positions, (uint32_t)p->caller->vertex_count,
-                              p->opt->snap, &r->mesh, source, &ss, err);
+                              p->opt->snap, p->opt->snap_edges, &r->mesh, source, &ss, err);
     srm_unfold_stats us;
     if (st == SRM_OK) st = srm_unfold(p->in, &p->topo, &r->mesh, source, p->ref.base_vertex_count, &us, err);
     srm_free(source);
@@ -330,6 +333,7 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     s->output.folded_faces = us.folded_after;
     s->output.unfolded_vertices = us.moved;
     s->output.snapped_vertices = ss.snapped;
+    s->output.snapped_to_edges = ss.snapped_to_edges;
     r->level = p->opt->level;
     memcpy(r->level_vertex_count, p->ref.level_vertex_count, sizeof r->level_vertex_count);
     s->param.uncovered_samples = rs.uncovered_samples;

@@ -1,11 +1,13 @@
 /* Snapping output samples onto input vertices (src/sample/snap.c).
  *
  * On a planar square split into two base faces the parameterization is the identity, so the
- * output is its own domain: every claim of snap.h can be checked exactly. Moved vertices sit
- * bit for bit on input vertices whose nearest grid point they are (at most 1/sqrt(3) grid steps
- * away in the equilateral metric); no output triangle turns over or degenerates; no two moved
- * vertices are neighbours, base vertices stay, boundary stays boundary; and the greedy choice is
- * maximal: an input vertex is left out only when its grid point or a neighbour of it is taken.
+ * output is its own domain (up to an affine map per base face, which keeps area ratios): every
+ * claim of snap.h can be checked exactly. Moved vertices sit bit for bit on distinct input
+ * vertices, within the radius of their grid point (equilateral metric), and a point on a base
+ * edge only on the input vertex it is nearest to; every output triangle keeps a third of its
+ * area; base vertices stay, boundary stays boundary; where input vertices crowd, one whose
+ * nearest grid point is taken takes another; and the greedy choice is maximal: an input vertex
+ * is left out only when its grid point or a neighbour of it has moved.
  * End to end, a noisy sphere's output passes through as many input vertices as were snapped,
  * and is closer to the input's vertices than without snapping. */
 #include "testutil.h"
@@ -24,6 +26,12 @@ static double hash01(uint32_t k)
 {
     k ^= k >> 16, k *= 0x7feb352du, k ^= k >> 15, k *= 0x846ca68bu, k ^= k >> 16;
     return (k & 0xffffff) / 16777216.0;
+}
+
+static double signed_area(const double *P, const uint32_t *t)
+{
+    const double *a = P + 3 * (size_t)t[0], *b = P + 3 * (size_t)t[1], *c = P + 3 * (size_t)t[2];
+    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
 }
 
 /* An m x m grid of the unit square, interior vertices jittered by up to `jitter` cells and
@@ -46,6 +54,8 @@ static void jittered_grid(uint32_t m, double jitter, srm_mesh *in)
             uint32_t a = j * m + i, b = a + 1, c = a + m, d = c + 1;
             *t++ = a, *t++ = b, *t++ = d, *t++ = a, *t++ = d, *t++ = c;
         }
+    for (size_t f = 0; f < in->face_count; f++) /* no input triangle turned over */
+        assert_true(signed_area(in->positions, in->triangles + 3 * f) > 0);
 }
 
 /* Barycentric coordinates of (x, y) in base face f of the square. */
@@ -73,11 +83,6 @@ static void site_position(const srm_refinement *ref, uint32_t w, double p[3])
     }
 }
 
-static double signed_area(const double *P, const uint32_t *t)
-{
-    const double *a = P + 3 * (size_t)t[0], *b = P + 3 * (size_t)t[1], *c = P + 3 * (size_t)t[2];
-    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-}
 
 /* Grid-step distance in the equilateral metric of face f between two points of the plane. */
 static double grid_distance(uint32_t f, uint32_t n, const double p[2], const double q[2])
@@ -111,10 +116,9 @@ typedef struct planar_case {
     srm_snap_stats stats;
 } planar_case;
 
-static void planar_setup(planar_case *c, uint32_t m, double jitter, uint32_t level, double radius)
+/* Everything but the snapping, for the input already in c->in. */
+static void planar_build(planar_case *c, uint32_t level)
 {
-    memset(c, 0, sizeof *c);
-    jittered_grid(m, jitter, &c->in);
     SRM_ASSERT_OK(srm_topo_build(&c->in_topo, c->in.triangles, c->in.face_count, c->in.vertex_count, NULL));
     SRM_ASSERT_OK(srm_topo_build(&c->base_topo, SQUARE_TRI, 2, 4, NULL));
     SRM_ASSERT_OK(srm_refine_build(&c->ref, &c->base_topo, level, NULL));
@@ -128,8 +132,92 @@ static void planar_setup(planar_case *c, uint32_t m, double jitter, uint32_t lev
     memcpy(c->grid, c->out.positions, 3 * c->out.vertex_count * sizeof *c->grid);
     c->source = malloc(c->out.vertex_count * sizeof *c->source);
     for (size_t w = 0; w < c->out.vertex_count; w++) c->source[w] = SRM_NONE;
+}
+
+static void planar_snap_edges(planar_case *c, double radius, double edge_radius)
+{
     SRM_ASSERT_OK(srm_snap_samples(&c->ref, &c->in_topo, c->uv, c->in.positions, (uint32_t)c->in.vertex_count,
-                                   radius, &c->out, c->source, &c->stats, NULL));
+                                   radius, edge_radius, &c->out, c->source, &c->stats, NULL));
+}
+
+static void planar_snap(planar_case *c, double radius) { planar_snap_edges(c, radius, 0); }
+
+/* The input face under each output vertex, as resampling reports it (brute force). */
+static void locate_sources(planar_case *c)
+{
+    for (uint32_t w = 0; w < c->out.vertex_count; w++) {
+        const double *g = c->grid + 3 * (size_t)w;
+        for (uint32_t f = 0; f < c->in.face_count && c->source[w] == SRM_NONE; f++) {
+            const uint32_t *t = c->in.triangles + 3 * (size_t)f;
+            double total = signed_area(c->in.positions, t), inside = 1;
+            for (int k = 0; k < 3; k++) {
+                double q[9];
+                for (int m = 0; m < 3; m++) memcpy(q + 3 * m, m == k ? g : c->in.positions + 3 * (size_t)t[m], 3 * sizeof(double));
+                static const uint32_t local[3] = {0, 1, 2};
+                inside = fmin(inside, signed_area(q, local) / total);
+            }
+            if (inside >= -1e-12) c->source[w] = f;
+        }
+    }
+}
+
+/* Distance from p to the nearest edge of input face f (in the plane). */
+static double edge_distance(const srm_mesh *in, uint32_t f, const double p[3])
+{
+    double best = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        const double *a = in->positions + 3 * (size_t)in->triangles[3 * f + k];
+        const double *b = in->positions + 3 * (size_t)in->triangles[3 * f + (k + 1) % 3];
+        double dx = b[0] - a[0], dy = b[1] - a[1], t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy);
+        t = fmax(0, fmin(1, t));
+        best = fmin(best, hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]));
+    }
+    return best;
+}
+
+/* The jittered m x m grid as input, everything built, nothing snapped yet. */
+static void planar_prepare(planar_case *c, uint32_t m, double jitter, uint32_t level)
+{
+    memset(c, 0, sizeof *c);
+    jittered_grid(m, jitter, &c->in);
+    planar_build(c, level);
+}
+
+static void planar_setup(planar_case *c, uint32_t m, double jitter, uint32_t level, double radius)
+{
+    planar_prepare(c, m, jitter, level);
+    planar_snap(c, radius);
+}
+
+/* The square's corners and a few interior vertices (x, y) with the given triangles, level 2
+ * (grid step 1/4). */
+static void crafted_build(planar_case *c, const double (*xy)[2], uint32_t interior, const uint32_t *tri,
+                          uint32_t faces)
+{
+    memset(c, 0, sizeof *c);
+    SRM_ASSERT_OK(srm_mesh_init(&c->in, 4 + interior, faces));
+    for (uint32_t v = 0; v < 4 + interior; v++) {
+        const double *p = v < 4 ? SQUARE[v] : xy[v - 4];
+        c->in.positions[3 * v] = p[0], c->in.positions[3 * v + 1] = p[1], c->in.positions[3 * v + 2] = 0;
+    }
+    memcpy(c->in.triangles, tri, 3 * faces * sizeof *tri);
+    planar_build(c, 2);
+}
+
+static void crafted_setup(planar_case *c, const double (*xy)[2], uint32_t interior, const uint32_t *tri,
+                          uint32_t faces)
+{
+    crafted_build(c, xy, interior, tri, faces);
+    planar_snap(c, SRM_SNAP_ALL);
+}
+
+/* The output vertex at grid point (x, y) of the square. */
+static uint32_t grid_vertex(const planar_case *c, double x, double y)
+{
+    for (uint32_t w = 0; w < c->out.vertex_count; w++)
+        if (fabs(c->grid[3 * (size_t)w] - x) < 1e-12 && fabs(c->grid[3 * (size_t)w + 1] - y) < 1e-12) return w;
+    fail_msg("no grid point at (%g, %g)", x, y);
+    return SRM_NONE;
 }
 
 static void planar_free(planar_case *c)
@@ -155,16 +243,6 @@ static uint32_t snapped_input(const planar_case *c, uint32_t w)
     for (uint32_t v = 0; v < c->in.vertex_count; v++)
         if (!memcmp(c->out.positions + 3 * (size_t)w, c->in.positions + 3 * (size_t)v, 3 * sizeof(double))) return v;
     return SRM_NONE;
-}
-
-static bool adjacent(const srm_mesh *m, uint32_t a, uint32_t b)
-{
-    for (size_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = m->triangles + 3 * f;
-        bool ha = t[0] == a || t[1] == a || t[2] == a, hb = t[0] == b || t[1] == b || t[2] == b;
-        if (ha && hb) return true;
-    }
-    return false;
 }
 
 static bool neighbour_moved(const planar_case *c, uint32_t w)
@@ -193,46 +271,75 @@ static uint32_t nearest_grid(const planar_case *c, uint32_t v, double *dist)
     return best;
 }
 
-static void check_planar(uint32_t m, double jitter, uint32_t level, double radius)
+static bool on_base_edge(const srm_refinement *ref, uint32_t w)
+{
+    const srm_sample_site *s = &ref->site[w];
+    return s->i == 0 || s->j == 0 || s->i + s->j == ref->n;
+}
+
+typedef struct planar_counts {
+    uint32_t not_nearest;      /* moves onto an input vertex whose nearest grid point it is not */
+    uint32_t moved_neighbours; /* output edges whose two ends both moved */
+} planar_counts;
+
+static planar_counts check_planar(uint32_t m, double jitter, uint32_t level, double radius)
 {
     planar_case c;
     planar_setup(&c, m, jitter, level, radius);
     uint32_t count = 0;
+    planar_counts k = {0, 0};
     double min_area = INFINITY;
+    uint8_t *owns = calloc(c.in.vertex_count, 1);
     for (size_t f = 0; f < c.out.face_count; f++) {
         double before = signed_area(c.grid, c.out.triangles + 3 * f);
         double after = signed_area(c.out.positions, c.out.triangles + 3 * f);
         min_area = fmin(min_area, after / before);
     }
-    assert_true(min_area > 0); /* nothing turned over or collapsed */
+    assert_true(min_area >= 1.0 / 3.0 - 1e-9); /* nothing turned over or squashed */
     for (uint32_t w = 0; w < c.out.vertex_count; w++) {
         if (!moved(&c, w)) continue;
         count++;
         assert_true(w >= c.ref.base_vertex_count);
         uint32_t v = snapped_input(&c, w);
         assert_int_not_equal(v, SRM_NONE);
+        assert_false(owns[v]);
+        owns[v] = 1;
+        const double *g = c.grid + 3 * (size_t)w, *p = c.in.positions + 3 * (size_t)v;
+        assert_true(in_face(c.uv[v].face, g));
+        assert_true(grid_distance(c.uv[v].face, c.ref.n, p, g) <= radius + 1e-9);
         double d;
-        assert_int_equal(nearest_grid(&c, v, &d), w);
-        assert_true(d <= fmin(radius, 1 / sqrt(3.0)) + 1e-9);
+        bool nearest = nearest_grid(&c, v, &d) == w;
+        if (on_base_edge(&c.ref, w)) assert_true(nearest);
+        k.not_nearest += !nearest;
         assert_int_equal(on_square_boundary(c.grid + 3 * (size_t)w), on_square_boundary(c.in.positions + 3 * (size_t)v));
         const uint32_t *t = c.in.triangles + 3 * (size_t)c.source[w];
         assert_true(t[0] == v || t[1] == v || t[2] == v);
-        for (uint32_t x = 0; x < w; x++)
-            if (moved(&c, x)) assert_false(adjacent(&c.out, w, x));
     }
     assert_int_equal(count, c.stats.snapped);
     assert_true(c.stats.snapped <= c.stats.candidates && c.stats.snapped > 0);
     /* maximal: an input vertex is left out only for a taken grid point or neighbour */
     for (uint32_t v = 0; v < c.in.vertex_count; v++) {
+        if (owns[v]) continue;
         double d;
         uint32_t w = nearest_grid(&c, v, &d);
         const double *p = c.in.positions + 3 * (size_t)v;
         if (d > radius || w < c.ref.base_vertex_count || on_square_boundary(c.grid + 3 * (size_t)w) != on_square_boundary(p))
             continue;
-        if (memcmp(c.out.positions + 3 * (size_t)w, p, sizeof(double[3])))
-            assert_true(moved(&c, w) || neighbour_moved(&c, w));
+        assert_true(moved(&c, w) || neighbour_moved(&c, w));
     }
+    for (size_t e = 0; e < 3 * c.out.face_count; e++)
+        k.moved_neighbours += moved(&c, c.out.triangles[e]) && moved(&c, c.out.triangles[e / 3 * 3 + (e + 1) % 3]);
+    free(owns);
     planar_free(&c);
+    return k;
+}
+
+/* About 1.7 input vertices per grid point: some lose their nearest grid point to a nearer one
+ * and take the next. */
+static void test_planar_crowded(void **state)
+{
+    (void)state;
+    assert_true(check_planar(21, 0.3, 4, SRM_SNAP_ALL).not_nearest > 0);
 }
 
 /* Grid coarser than the input, similar, and finer: several input vertices per grid point,
@@ -246,13 +353,14 @@ static void test_planar_coarse_grid(void **state)
 static void test_planar_similar_grid(void **state)
 {
     (void)state;
-    check_planar(17, 0.3, 4, SRM_SNAP_ALL);
+    planar_counts k = check_planar(17, 0.3, 4, SRM_SNAP_ALL);
+    assert_true(k.moved_neighbours > 0); /* the area rule, not a ban on moved neighbours */
 }
 
 static void test_planar_fine_grid(void **state)
 {
     (void)state;
-    check_planar(9, 0.45, 5, SRM_SNAP_ALL);
+    check_planar(9, 0.3, 5, SRM_SNAP_ALL);
 }
 
 /* A smaller radius takes only the input vertices that close to their grid point, all of them
@@ -269,38 +377,259 @@ static void test_planar_radius(void **state)
 static void test_boundary_kept(void **state)
 {
     (void)state;
-    static const double P[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.3, 0.02, 0}};
+    static const double inner[1][2] = {{0.3, 0.02}};
     static const uint32_t T[12] = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
     planar_case c;
-    memset(&c, 0, sizeof c);
-    SRM_ASSERT_OK(srm_mesh_init(&c.in, 5, 4));
-    memcpy(c.in.positions, P, sizeof P);
-    memcpy(c.in.triangles, T, sizeof T);
-    SRM_ASSERT_OK(srm_topo_build(&c.in_topo, T, 4, 5, NULL));
-    SRM_ASSERT_OK(srm_topo_build(&c.base_topo, SQUARE_TRI, 2, 4, NULL));
-    SRM_ASSERT_OK(srm_refine_build(&c.ref, &c.base_topo, 2, NULL));
-    srm_uv uv[5];
-    for (int v = 0; v < 5; v++) uv[v] = square_uv(P[v][0], P[v][1]);
-    SRM_ASSERT_OK(srm_mesh_init(&c.out, c.ref.vertex_count, srm_refine_face_count(&c.ref, 2)));
-    srm_refine_faces(&c.ref, 2, c.out.triangles);
-    for (uint32_t w = 0; w < c.ref.vertex_count; w++) site_position(&c.ref, w, c.out.positions + 3 * (size_t)w);
-    double before[3 * 25];
-    assert_true(c.out.vertex_count <= 25);
-    memcpy(before, c.out.positions, 3 * c.out.vertex_count * sizeof(double));
-    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, uv, c.in.positions, 5, SRM_SNAP_ALL, &c.out, NULL, &c.stats, NULL));
+    crafted_setup(&c, inner, 1, T, 4);
     assert_int_equal(c.stats.snapped, 0);
-    assert_memory_equal(before, c.out.positions, 3 * c.out.vertex_count * sizeof(double));
+    assert_memory_equal(c.grid, c.out.positions, 3 * c.out.vertex_count * sizeof(double));
+    planar_free(&c);
     /* moved up to 0.2, its nearest grid point is interior and it is taken */
-    double up[3] = {0.3, 0.2, 0};
-    memcpy(c.in.positions + 12, up, sizeof up);
-    uv[4] = square_uv(up[0], up[1]);
-    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, uv, c.in.positions, 5, SRM_SNAP_ALL, &c.out, NULL, &c.stats, NULL));
+    static const double up[1][2] = {{0.3, 0.2}};
+    crafted_setup(&c, up, 1, T, 4);
     assert_int_equal(c.stats.snapped, 1);
-    srm_topo_free(&c.in_topo);
-    srm_topo_free(&c.base_topo);
-    srm_refine_free(&c.ref);
-    srm_mesh_free(&c.in);
-    srm_mesh_free(&c.out);
+    planar_free(&c);
+}
+
+/* A grid point on a base edge (here the square's diagonal) moves only to the input vertex it is
+ * nearest to, and only while its neighbours stay: then it stays in its Voronoi cell. */
+static void test_base_edge_rules(void **state)
+{
+    (void)state;
+    static const uint32_t T1[12] = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
+    static const uint32_t T2[18] = {0, 1, 4, 1, 2, 4, 2, 3, 5, 3, 0, 5, 0, 4, 5, 4, 2, 5};
+    planar_case c;
+    /* on the diagonal, 0.48 steps from the base vertex (0, 0) and 0.52 from the diagonal's
+     * next grid point (1/4, 1/4), which is not its nearest: nothing moves */
+    static const double near_corner[1][2] = {{0.12, 0.12}};
+    crafted_setup(&c, near_corner, 1, T1, 4);
+    assert_int_equal(c.stats.snapped, 0);
+    planar_free(&c);
+    /* next to the interior grid point (3/4, 1/2), which it takes first; the second is nearest to
+     * the diagonal's (1/2, 1/2), a neighbour of it, which therefore stays */
+    static const double pair[2][2] = {{0.74, 0.5}, {0.52, 0.48}};
+    crafted_setup(&c, pair, 2, T2, 6);
+    assert_true(moved(&c, grid_vertex(&c, 0.75, 0.5)));
+    assert_false(moved(&c, grid_vertex(&c, 0.5, 0.5)));
+    planar_free(&c);
+}
+
+/* Where the map bends, input vertices in a line on the surface can sit at the three corners of a
+ * grid triangle in the domain: the domain rule lets all three snap, the surface rule keeps the
+ * sliver out. Here u places a, b, c exactly on the grid points (1/2, 1/4), (3/4, 1/4), (3/4, 1/2)
+ * while c lies between a and b on the surface. */
+static void test_surface_sliver_refused(void **state)
+{
+    (void)state;
+    static const double xy[3][2] = {{0.5, 0.25}, {0.75, 0.25}, {0.625, 0.25}};
+    static const uint32_t T[24] = {0, 1, 4, 1, 5, 4, 1, 2, 5, 4, 5, 6, 5, 2, 6, 6, 2, 3, 6, 3, 4, 4, 3, 0};
+    planar_case c;
+    crafted_build(&c, xy, 3, T, 8);
+    c.uv[6] = square_uv(0.75, 0.5); /* the bent map */
+    planar_snap(&c, SRM_SNAP_ALL);
+    assert_int_equal(c.stats.snapped, 2);
+    assert_false(moved(&c, grid_vertex(&c, 0.75, 0.5)));
+    planar_free(&c);
+}
+
+/* A move that keeps every area but turns output triangles over against the input is refused:
+ * u puts v on the grid point (1/2, 1/4), but on the surface v lies at (1/2, -1/4), below the
+ * star's lower edge, where the two triangles on that edge would face down. */
+static void test_surface_turn_refused(void **state)
+{
+    (void)state;
+    static const double xy[1][2] = {{0.5, -0.25}};
+    static const uint32_t T[12] = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
+    planar_case c;
+    crafted_build(&c, xy, 1, T, 4);
+    c.uv[4] = square_uv(0.5, 0.25);
+    for (size_t w = 0; w < c.out.vertex_count; w++) c.source[w] = 1; /* faces up */
+    planar_snap(&c, SRM_SNAP_ALL);
+    assert_int_equal(c.stats.snapped, 0);
+    assert_memory_equal(c.grid, c.out.positions, 3 * c.out.vertex_count * sizeof(double));
+    planar_free(&c);
+}
+
+/* Snapping onto edges as well: each output vertex moved but not onto an input vertex lies on an
+ * edge of the input face under it, at an interior grid point within the edge radius; every
+ * output triangle still keeps a third of its area, and more vertices lie on the input's edges
+ * than without. */
+static void check_planar_edges(double edge_radius)
+{
+    planar_case c;
+    planar_prepare(&c, 9, 0.3, 5);
+    locate_sources(&c);
+    planar_snap_edges(&c, SRM_SNAP_ALL, edge_radius);
+    uint32_t on_edges = 0;
+    for (size_t f = 0; f < c.out.face_count; f++)
+        assert_true(signed_area(c.out.positions, c.out.triangles + 3 * f) >=
+                    (1.0 / 3.0 - 1e-9) * signed_area(c.grid, c.out.triangles + 3 * f));
+    for (uint32_t w = 0; w < c.out.vertex_count; w++) {
+        if (!moved(&c, w) || snapped_input(&c, w) != SRM_NONE) continue;
+        on_edges++;
+        assert_false(on_base_edge(&c.ref, w));
+        const double *p = c.out.positions + 3 * (size_t)w;
+        assert_true(edge_distance(&c.in, c.source[w], p) < 1e-12);
+        assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <= edge_radius + 1e-9);
+    }
+    assert_int_equal(on_edges, c.stats.snapped_to_edges);
+    assert_true(on_edges > 0);
+    planar_free(&c);
+}
+
+/* A smooth warp of the square that keeps its sides: the map u of the warped test below. */
+static void warp(const double p[3], double out[3])
+{
+    const double a = 0.15, pi = 3.14159265358979324;
+    out[0] = p[0] + a * sin(pi * p[0]) * sin(2 * pi * p[1]);
+    out[1] = p[1] + a * sin(2 * pi * p[0]) * sin(pi * p[1]);
+    out[2] = 0;
+}
+
+/* The point the warp takes to q (Newton's method; the warp is close to the identity). */
+static void unwarp(const double q[3], double p[3])
+{
+    memcpy(p, q, 3 * sizeof(double));
+    for (int it = 0; it < 50; it++) {
+        double f[3], fx[3], fy[3], h = 1e-7, e[3] = {p[0] + h, p[1], 0}, g[3] = {p[0], p[1] + h, 0};
+        warp(p, f), warp(e, fx), warp(g, fy);
+        double a = (fx[0] - f[0]) / h, b = (fy[0] - f[0]) / h, c = (fx[1] - f[1]) / h, d = (fy[1] - f[1]) / h;
+        double rx = q[0] - f[0], ry = q[1] - f[1], det = a * d - b * c;
+        p[0] += (d * rx - b * ry) / det, p[1] += (a * ry - c * rx) / det;
+    }
+}
+
+/* Where output vertex w sits in the domain: its grid point, u of the input vertex it moved
+ * onto, or u interpolated along the input edge it moved onto. */
+static void domain_position(const planar_case *c, uint32_t w, double d[3])
+{
+    const double *p = c->out.positions + 3 * (size_t)w;
+    if (!moved(c, w)) {
+        site_position(&c->ref, w, d);
+        return;
+    }
+    uint32_t v = snapped_input(c, w);
+    if (v != SRM_NONE) {
+        warp(p, d);
+        return;
+    }
+    const uint32_t *t = c->in.triangles + 3 * (size_t)c->source[w];
+    for (int k = 0; k < 3; k++) {
+        const double *a = c->in.positions + 3 * (size_t)t[k], *b = c->in.positions + 3 * (size_t)t[(k + 1) % 3];
+        double ab = hypot(b[0] - a[0], b[1] - a[1]), ap = hypot(p[0] - a[0], p[1] - a[1]), pb = hypot(b[0] - p[0], b[1] - p[1]);
+        if (ap + pb > ab * (1 + 1e-12)) continue;
+        double wa[3], wb[3], x = ap / ab;
+        warp(a, wa), warp(b, wb);
+        for (int m = 0; m < 3; m++) d[m] = (1 - x) * wa[m] + x * wb[m];
+        return;
+    }
+    fail_msg("output vertex %u moved off its input face's edges", w);
+}
+
+/* With u warped against the surface (the plane), the domain rule and the surface rule differ:
+ * each must hold on its own, for moves onto vertices and onto edges. */
+static void test_warped_rules(void **state)
+{
+    (void)state;
+    planar_case c;
+    planar_prepare(&c, 17, 0.3, 4);
+    for (size_t v = 0; v < c.in.vertex_count; v++) {
+        double q[3];
+        warp(c.in.positions + 3 * v, q);
+        c.uv[v] = square_uv(q[0], q[1]);
+    }
+    /* resampled: the surface point whose u is the grid point */
+    for (uint32_t w = 0; w < c.out.vertex_count; w++) {
+        double g[3];
+        site_position(&c.ref, w, g);
+        unwarp(g, c.grid + 3 * (size_t)w);
+        memcpy(c.out.positions + 3 * (size_t)w, c.grid + 3 * (size_t)w, 3 * sizeof(double));
+    }
+    locate_sources(&c);
+    planar_snap_edges(&c, SRM_SNAP_ALL, 1.0);
+    assert_true(c.stats.snapped > 0 && c.stats.snapped_to_edges > 0);
+    double *dom = malloc(3 * c.out.vertex_count * sizeof *dom);
+    for (uint32_t w = 0; w < c.out.vertex_count; w++) domain_position(&c, w, dom + 3 * (size_t)w);
+    double *sites = malloc(3 * c.out.vertex_count * sizeof *sites);
+    for (uint32_t w = 0; w < c.out.vertex_count; w++) site_position(&c.ref, w, sites + 3 * (size_t)w);
+    for (size_t f = 0; f < c.out.face_count; f++) {
+        const uint32_t *t = c.out.triangles + 3 * f;
+        assert_true(signed_area(dom, t) >= (1.0 / 3.0 - 1e-9) * signed_area(sites, t));
+        assert_true(signed_area(c.out.positions, t) >= (1.0 / 3.0 - 1e-9) * signed_area(c.grid, t));
+    }
+    free(sites);
+    free(dom);
+    planar_free(&c);
+}
+
+static void test_planar_edges(void **state)
+{
+    (void)state;
+    check_planar_edges(0.25);
+    check_planar_edges(SRM_SNAP_ALL);
+}
+
+/* The square rolled isometrically onto a cylinder of radius 0.3 (about the x axis). */
+static void roll(double *p)
+{
+    const double radius = 0.3;
+    double y = p[1];
+    p[1] = radius * sin(y / radius), p[2] = radius * (1 - cos(y / radius));
+}
+
+/* On a curved surface a move must remove a deeper tip than the sagitta it adds by lengthening
+ * output edges; on the plane every move pays. The same input rolled onto a cylinder (the
+ * parameterization unchanged) therefore snaps fewer of its vertices, and those it snaps sit
+ * bit for bit on input vertices. */
+static void test_curved_moves_pay_off(void **state)
+{
+    (void)state;
+    uint32_t snapped[2];
+    for (int rolled = 0; rolled < 2; rolled++) {
+        planar_case c;
+        planar_prepare(&c, 17, 0.3, 4);
+        if (rolled) {
+            for (size_t v = 0; v < c.in.vertex_count; v++) roll(c.in.positions + 3 * v);
+            for (size_t w = 0; w < c.out.vertex_count; w++) roll(c.out.positions + 3 * w), roll(c.grid + 3 * w);
+        }
+        planar_snap(&c, SRM_SNAP_ALL);
+        snapped[rolled] = c.stats.snapped;
+        for (uint32_t w = 0; w < c.out.vertex_count; w++)
+            if (moved(&c, w)) assert_int_not_equal(snapped_input(&c, w), SRM_NONE);
+        planar_free(&c);
+    }
+    assert_true(snapped[1] > 0);
+    assert_true(snapped[1] < snapped[0]);
+}
+
+/* Each allocation of the snapping fails once in turn: the call ends in SRM_ERR_NOMEM with a
+ * message and the output untouched, or succeeds; no block is left either way. */
+static void test_allocation_failures(void **state)
+{
+    (void)state;
+    planar_case c;
+    planar_prepare(&c, 9, 0.3, 3);
+    locate_sources(&c);
+    size_t nomem = 0;
+    for (size_t n = 1;; n++) {
+        srm_test_counting_hooks f = {0, n, 0, 0};
+        srm_allocator a = srm_test_counting_allocator(&f);
+        srm_set_allocator(&a);
+        srm_error err;
+        srm_error_clear(&err);
+        memcpy(c.out.positions, c.grid, 3 * c.out.vertex_count * sizeof(double));
+        srm_status st = srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
+                                         SRM_SNAP_ALL, SRM_SNAP_ALL, &c.out, c.source, &c.stats, &err);
+        srm_set_allocator(NULL);
+        if (f.live != 0) fail_msg("allocation %zu failing leaks %ld blocks", n, f.live);
+        if (st == SRM_OK && f.failed == 0) break;
+        assert_int_equal(st, SRM_ERR_NOMEM);
+        assert_true(err.message[0] != '\0');
+        assert_memory_equal(c.out.positions, c.grid, 3 * c.out.vertex_count * sizeof(double));
+        nomem++;
+    }
+    assert_true(nomem >= 6); /* candidates, owners, resampled copy, edge points, the CSR pair */
+    planar_free(&c);
 }
 
 /* A grid point already on an input vertex is not moved, and snapping twice changes nothing. */
@@ -313,7 +642,7 @@ static void test_idempotent(void **state)
     memcpy(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     srm_snap_stats again;
     SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
-                                   SRM_SNAP_ALL, &c.out, NULL, &again, NULL));
+                                   SRM_SNAP_ALL, 0, &c.out, NULL, &again, NULL));
     assert_memory_equal(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     free(once);
     planar_free(&c);
@@ -372,6 +701,22 @@ static void test_remesh_passes_through_input(void **state)
     assert_true(exact_with + with->stats.output.unfolded_vertices >= with->stats.output.snapped_vertices);
     assert_true(exact_with > exact_without + with->stats.output.snapped_vertices / 2);
     assert_true(rms_with < 0.5 * rms_without);
+    /* onto edges as well: closer to the input again, on both sides */
+    srm_result *edges = NULL;
+    opt.snap = SRM_SNAP_ALL;
+    opt.snap_edges = SRM_SNAP_ALL;
+    SRM_ASSERT_OK(srm_remesh(&in, &opt, &edges, NULL));
+    check_remesh_invariants(&in, edges);
+    assert_true(edges->stats.output.snapped_to_edges > 0);
+    assert_int_equal(with->stats.output.snapped_to_edges, 0);
+    srm_distance_result d_with, d_edges;
+    SRM_ASSERT_OK(srm_mesh_distance(&in, &with->mesh, NULL, &d_with, NULL));
+    SRM_ASSERT_OK(srm_mesh_distance(&in, &edges->mesh, NULL, &d_edges, NULL));
+    assert_true(d_edges.both.rms < d_with.both.rms);
+    opt.snap_edges = -1;
+    assert_int_equal(srm_remesh(&in, &opt, &bad, &err), SRM_ERR_INVALID);
+    assert_non_null(strstr(err.message, "edge snapping radius"));
+    srm_result_free(edges);
     srm_result_free(with);
     srm_result_free(without);
     srm_mesh_free(&in);
@@ -383,8 +728,16 @@ int main(void)
         cmocka_unit_test(test_planar_coarse_grid),
         cmocka_unit_test(test_planar_similar_grid),
         cmocka_unit_test(test_planar_fine_grid),
+        cmocka_unit_test(test_planar_crowded),
         cmocka_unit_test(test_planar_radius),
         cmocka_unit_test(test_boundary_kept),
+        cmocka_unit_test(test_base_edge_rules),
+        cmocka_unit_test(test_surface_sliver_refused),
+        cmocka_unit_test(test_surface_turn_refused),
+        cmocka_unit_test(test_planar_edges),
+        cmocka_unit_test(test_warped_rules),
+        cmocka_unit_test(test_curved_moves_pay_off),
+        cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_idempotent),
         cmocka_unit_test(test_remesh_passes_through_input),
     };

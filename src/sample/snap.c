@@ -1,26 +1,60 @@
-/* Snapping output samples onto input vertices (beyond the paper; snap.h). */
+/* Snapping output samples onto input vertices and edges (beyond the paper; snap.h). */
 #include "sample/snap.h"
+
+#include "core/bvh.h"
+#include "core/validate.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+/* A moved grid point keeps every grid triangle around it at least this share of its area (in
+ * the equilateral layout): what a lone move inside the point's Voronoi cell always keeps (the
+ * cell's corners are the centroids of the grid triangles). The small slack absorbs rounding
+ * at those corners. The same share is asked of each output triangle around a moved vertex on
+ * the surface (against its area as resampled): the domain rule alone lets three snapped
+ * corners of one triangle land on three nearly collinear input vertices where the piecewise
+ * linear map bends, a sliver that faces nowhere. */
+#define SNAP_MIN_AREA_SHARE (1.0 / 3.0 - 1e-9)
+#define SQRT3_2 0.86602540378443865
+
 typedef struct snap_candidate {
-    double dist;     /* in grid steps, in the equilateral metric of the base face */
-    uint32_t input;  /* input vertex */
-    uint32_t output; /* output vertex at the nearest grid point */
+    double dist; /* to the nearest grid point (edge point), in grid steps (equilateral metric) */
+    uint32_t id; /* input vertex (output vertex) */
 } snap_candidate;
+
+typedef struct snap_state {
+    const srm_refinement *ref;
+    const srm_topo *input_topo;
+    const srm_uv *uv;
+    const double *input_positions;
+    double radius;
+    uint32_t *owner;         /* per output vertex: the input vertex it was moved onto, or SRM_NONE */
+    const srm_mesh *out;     /* the output, positions as moved so far */
+    double *resampled;       /* its positions before snapping */
+    uint32_t *source;        /* nullable: the input face under each output vertex */
+    const uint32_t *input_triangles;
+    uint32_t *start, *faces; /* the output faces around each output vertex (CSR) */
+    double *on_edge;         /* nullable: per output vertex, the grid coordinates (i, j) it was
+                              * moved to on an input edge, NAN while it was not */
+} snap_state;
+
+/* A grid point of base face f: barycentric (n − i − j, i, j) / n. */
+typedef struct grid_point {
+    uint32_t i, j;
+    double dist; /* from u(v), in grid steps */
+} grid_point;
 
 static int by_distance(const void *a, const void *b)
 {
     const snap_candidate *x = a, *y = b;
     if (x->dist != y->dist) return x->dist < y->dist ? -1 : 1;
-    return x->input < y->input ? -1 : x->input > y->input;
+    return x->id < y->id ? -1 : x->id > y->id;
 }
 
-/* Squared distance in grid steps between barycentric grid offsets (di, dj) when the base face
- * is laid out equilateral: the metric in which every grid triangle has unit edges. */
-static double grid_dist2(double di, double dj) { return di * di + di * dj + dj * dj; }
+/* Distance in grid steps between barycentric grid offsets (di, dj) when the base face is laid
+ * out equilateral: the metric in which every grid triangle has unit edges. */
+static double grid_dist(double di, double dj) { return sqrt(di * di + di * dj + dj * dj); }
 
 /* Which base edges of face f the grid point (i, j) lies on: bit k for half-edge 3f + k. */
 static unsigned grid_edges(uint32_t n, uint32_t i, uint32_t j)
@@ -35,96 +69,324 @@ static bool on_base_boundary(const srm_refinement *ref, uint32_t f, unsigned edg
     return false;
 }
 
-/* The grid point of u's base face nearest to u: one corner of the grid triangle holding it. */
-static void nearest_grid_point(uint32_t n, const srm_uv *u, uint32_t *gi, uint32_t *gj, double *dist)
+/* The grid points of u's base face around u (the corners of the grid rhombus holding it),
+ * nearest first; returns how many. */
+static unsigned grid_points_around(uint32_t n, const srm_uv *u, grid_point out[4])
 {
     double ri = u->bary[1] * n, rj = u->bary[2] * n;
-    double fi = floor(ri), fj = floor(rj), best = INFINITY;
+    double fi = floor(ri), fj = floor(rj);
+    unsigned count = 0;
     for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) {
             double i = fi + a, j = fj + b;
-            if (i < 0 || j < 0 || i + j > n) continue;
-            double d2 = grid_dist2(ri - i, rj - j);
-            if (d2 < best) best = d2, *gi = (uint32_t)i, *gj = (uint32_t)j;
+            if (!(i >= 0 && j >= 0 && i + j <= n)) continue;
+            grid_point g = {(uint32_t)i, (uint32_t)j, grid_dist(ri - i, rj - j)};
+            unsigned k = count++;
+            for (; k > 0 && out[k - 1].dist > g.dist; k--) out[k] = out[k - 1];
+            out[k] = g;
         }
-    *dist = sqrt(best);
+    return count;
 }
 
-static uint32_t collect(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
-                        uint32_t vertex_count, double radius, snap_candidate *cand)
+static bool neighbour_moved(const snap_state *s, uint32_t w)
 {
-    uint32_t count = 0, n = ref->n;
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        for (int c = 0; c < 3; c++)
+            if (t[c] != w && s->owner[t[c]] != SRM_NONE) return true;
+    }
+    return false;
+}
+
+/* How well an output triangle with normal n agrees with the input under its corners: the sum
+ * of the cosines between n and the normals of their source faces (w's being `face`). Negative:
+ * it is turned over (as srm_face_agreement judges the unfolding). */
+static double agreement(const snap_state *s, const uint32_t *t, uint32_t w, uint32_t face, const double n[3])
+{
+    double sum = 0;
+    for (int c = 0; c < 3; c++) {
+        uint32_t f = t[c] == w ? face : s->source ? s->source[t[c]] : SRM_NONE;
+        if (f == SRM_NONE) continue;
+        double m[3];
+        srm_face_normal(s->input_positions, s->input_triangles + 3 * (size_t)f, m);
+        sum += srm_normal_cosine(n, m);
+    }
+    return sum;
+}
+
+static double distance3(const double *a, const double *b)
+{
+    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+/* Whether moving output vertex w to p removes more than it adds. It removes the tip the grid
+ * samples cut off: p's distance to w's resampled star. It adds sagitta: a chord of length L on
+ * a surface of curvature k stands off it by k L^2 / 8, and the move lengthens the star's edges
+ * from l0 to l1. The curvature is the largest angle between the normals of the resampled star's
+ * faces over their mean edge length (opposite faces of a star have centroids about one edge
+ * length apart). On a smooth surface that an input vertex barely leaves this keeps the grid;
+ * on a scan's noise it snaps. */
+static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
+{
+    enum { MAX_STAR = 16 }; /* faces around an output vertex: 6 (4 on the boundary) off the base */
+    double cut2 = INFINITY, growth = 0, length = 0, min_cos = 1, normal[MAX_STAR][3];
+    uint32_t spokes = 0, faces = 0;
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        const double *r = s->resampled;
+        double q[3], bary[3], n[3];
+        cut2 = fmin(cut2, srm_closest_point_triangle3(p, r + 3 * (size_t)t[0], r + 3 * (size_t)t[1],
+                                                      r + 3 * (size_t)t[2], q, bary));
+        for (int c = 0; c < 3; c++) {
+            if (t[c] == w) continue;
+            double l0 = distance3(r + 3 * (size_t)w, r + 3 * (size_t)t[c]);
+            double l1 = distance3(p, s->out->positions + 3 * (size_t)t[c]);
+            growth = fmax(growth, l1 * l1 - l0 * l0);
+            length += l0, spokes++;
+        }
+        srm_face_normal(r, t, n);
+        if (faces == MAX_STAR) return false; /* a base vertex's star: never moved */
+        for (uint32_t m = 0; m < faces; m++) min_cos = fmin(min_cos, srm_normal_cosine(n, normal[m]));
+        memcpy(normal[faces++], n, sizeof n);
+    }
+    if (spokes == 0 || !(length > 0)) return false;
+    double curvature = acos(fmax(-1.0, min_cos)) / (length / spokes);
+    return sqrt(cut2) >= curvature * growth / 8;
+}
+
+/* Whether moving output vertex w to p (on input face `face`) keeps every output triangle around
+ * it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves none
+ * turned over against the input that was not before. */
+static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const double p[3], uint32_t face)
+{
+    if (!move_pays_off(s, w, p)) return false;
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        double before[3], corner[3][3], after[3];
+        srm_face_normal(s->resampled, t, before);
+        for (int c = 0; c < 3; c++)
+            memcpy(corner[c], t[c] == w ? p : s->out->positions + 3 * (size_t)t[c], sizeof corner[c]);
+        static const uint32_t local[3] = {0, 1, 2};
+        srm_face_normal(&corner[0][0], local, after);
+        double area_before = sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
+        double area_after = sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
+        if (!(area_before > 0)) continue; /* degenerate as resampled: nothing to keep */
+        if (!(area_after >= SNAP_MIN_AREA_SHARE * area_before)) return false;
+        double now[3];
+        srm_face_normal(s->out->positions, t, now);
+        uint32_t face_now = s->source ? s->source[w] : SRM_NONE;
+        double agree = agreement(s, t, w, face, after);
+        if (agree < 0 && agree < agreement(s, t, w, face_now, now)) return false;
+    }
+    return true;
+}
+
+/* Where grid point (i, j) of face f is now, in f's equilateral layout; false when it was moved
+ * to a point of another face (then not compared, and the move is refused). */
+static bool current_position(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double xy[2])
+{
+    double gi = i, gj = j;
+    uint32_t w = srm_refine_vertex(s->ref, f, i, j), v = s->owner[w];
+    if (s->on_edge && !isnan(s->on_edge[2 * (size_t)w])) { /* only interior points: f's own */
+        gi = s->on_edge[2 * (size_t)w], gj = s->on_edge[2 * (size_t)w + 1];
+    } else if (v != SRM_NONE) {
+        if (s->uv[v].face != f) return false;
+        gi = s->uv[v].bary[1] * s->ref->n, gj = s->uv[v].bary[2] * s->ref->n;
+    }
+    xy[0] = gi + 0.5 * gj, xy[1] = SQRT3_2 * gj;
+    return true;
+}
+
+/* Whether moving the interior grid point (i, j) of face f to grid coordinates (ti, tj) of f
+ * keeps each of its six grid triangles, with its neighbours where they are now, at
+ * SNAP_MIN_AREA_SHARE of its area. */
+static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double ti, double tj)
+{
+    static const int ring[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}}; /* CCW */
+    double nb[6][2];
+    for (int k = 0; k < 6; k++)
+        if (!current_position(s, f, (uint32_t)((int)i + ring[k][0]), (uint32_t)((int)j + ring[k][1]), nb[k]))
+            return false;
+    double px = ti + 0.5 * tj, py = SQRT3_2 * tj;
+    const double min_area = SNAP_MIN_AREA_SHARE * 0.5 * SQRT3_2; /* grid triangle: sqrt(3)/4 */
+    for (int k = 0; k < 6; k++) {
+        const double *a = nb[k], *b = nb[(k + 1) % 6];
+        double area = 0.5 * ((a[0] - px) * (b[1] - py) - (a[1] - py) * (b[0] - px));
+        if (!(area >= min_area)) return false;
+    }
+    return true;
+}
+
+/* Whether input vertex v may move grid point g of its face (nearest: g is its nearest one). A
+ * point on a base edge moves only to the nearest input vertex and only while its neighbours
+ * (in two faces) stay: then it stays inside its Voronoi cell. An interior point moves when the
+ * area rule holds around it. */
+static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool nearest, uint32_t *w)
+{
+    uint32_t f = s->uv[v].face, n = s->ref->n;
+    unsigned edges = grid_edges(n, g->i, g->j);
+    if (edges == 3u || edges == 5u || edges == 6u) return false; /* a base vertex: fixed */
+    if (on_base_boundary(s->ref, f, edges) != srm_topo_is_boundary_vertex(s->input_topo, v)) return false;
+    *w = srm_refine_vertex(s->ref, f, g->i, g->j);
+    if (s->owner[*w] != SRM_NONE) return false;
+    bool domain_ok = edges ? nearest && !neighbour_moved(s, *w)
+                           : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
+    return domain_ok &&
+           surface_star_keeps_shape(s, *w, s->input_positions + 3 * (size_t)v, srm_he_face(s->input_topo->out[v]));
+}
+
+/* Moves the grid point nearest to u(v) that may move, within the radius; returns it or
+ * SRM_NONE. */
+static uint32_t snap_one(snap_state *s, uint32_t v)
+{
+    grid_point around[4];
+    unsigned count = grid_points_around(s->ref->n, &s->uv[v], around);
+    for (unsigned k = 0; k < count && around[k].dist <= s->radius; k++) {
+        uint32_t w;
+        if (may_move(s, v, &around[k], k == 0, &w)) {
+            s->owner[w] = v;
+            return w;
+        }
+    }
+    return SRM_NONE;
+}
+
+static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candidate *cand)
+{
+    uint32_t count = 0;
     for (uint32_t v = 0; v < vertex_count; v++) {
-        if (input_topo->out[v] == SRM_NONE || uv[v].face == SRM_NONE) continue;
-        uint32_t i = 0, j = 0, f = uv[v].face;
-        double d;
-        nearest_grid_point(n, &uv[v], &i, &j, &d);
-        if (!(d <= radius)) continue; /* also: no grid point (u(v) far outside its face) */
-        unsigned edges = grid_edges(n, i, j);
-        if (edges == 3u || edges == 5u || edges == 6u) continue; /* a base vertex: fixed */
-        if (on_base_boundary(ref, f, edges) != srm_topo_is_boundary_vertex(input_topo, v)) continue;
-        cand[count++] = (snap_candidate){d, v, srm_refine_vertex(ref, f, i, j)};
+        if (s->input_topo->out[v] == SRM_NONE || s->uv[v].face == SRM_NONE) continue;
+        grid_point around[4];
+        if (grid_points_around(s->ref->n, &s->uv[v], around) == 0 || !(around[0].dist <= s->radius)) continue;
+        cand[count++] = (snap_candidate){around[0].dist, v};
     }
     return count;
 }
 
-/* Output vertex adjacency (CSR) from the output triangles. */
-static srm_status build_neighbours(const srm_mesh *out, uint32_t **start, uint32_t **adj)
+/* The point of an edge of input face t nearest to interior grid point w of face f, in f's grid
+ * coordinates (target) and as the edge's corners a, b and parameter along it; returns its
+ * distance in grid steps, INFINITY when a corner of t is not parameterized in f. */
+static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, double target[2], uint32_t *a,
+                                 uint32_t *b, double *along)
+{
+    const srm_sample_site *g = &s->ref->site[w];
+    const uint32_t *tri = s->input_triangles + 3 * (size_t)t;
+    double n = s->ref->n, corner[3][2], best = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        const srm_uv *u = &s->uv[tri[k]];
+        if (u->face != g->face) return INFINITY;
+        corner[k][0] = u->bary[1] * n, corner[k][1] = u->bary[2] * n;
+    }
+    for (int k = 0; k < 3; k++) {
+        const double *p = corner[k], *q = corner[(k + 1) % 3];
+        double di = q[0] - p[0], dj = q[1] - p[1], ei = g->i - p[0], ej = g->j - p[1];
+        double len2 = grid_dist(di, dj) * grid_dist(di, dj);
+        if (!(len2 > 0)) continue;
+        /* projection in the equilateral metric: <e, d> = ei di + (ei dj + ej di) / 2 + ej dj */
+        double x = (ei * di + 0.5 * (ei * dj + ej * di) + ej * dj) / len2;
+        x = x < 0 ? 0 : x > 1 ? 1 : x;
+        double ti = p[0] + x * di, tj = p[1] + x * dj, d = grid_dist(ti - g->i, tj - g->j);
+        if (d < best) best = d, target[0] = ti, target[1] = tj, *a = tri[k], *b = tri[(k + 1) % 3], *along = x;
+    }
+    return best;
+}
+
+/* Output vertices at interior grid points that snapping onto a vertex left where they were,
+ * within radius of an edge of their input face: candidates for moving onto that edge. */
+static uint32_t collect_edge_candidates(const snap_state *s, double radius, snap_candidate *cand)
+{
+    uint32_t count = 0, n = s->ref->n;
+    for (uint32_t w = s->ref->base_vertex_count; w < s->out->vertex_count; w++) {
+        const srm_sample_site *g = &s->ref->site[w];
+        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE) continue;
+        double target[2], along;
+        uint32_t a, b;
+        double d = nearest_edge_point(s, w, s->source[w], target, &a, &b, &along);
+        if (d <= radius) cand[count++] = (snap_candidate){d, w};
+    }
+    return count;
+}
+
+/* Moves output vertices at interior grid points onto the nearest edge of their input face
+ * (nearest first), under the same rules as the vertex moves; returns how many moved. */
+static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *cand)
+{
+    uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
+    qsort(cand, count, sizeof *cand, by_distance);
+    for (uint32_t k = 0; k < count; k++) {
+        uint32_t w = cand[k].id, t = s->source[w], a, b;
+        const srm_sample_site *g = &s->ref->site[w];
+        double target[2], along, p[3];
+        nearest_edge_point(s, w, t, target, &a, &b, &along);
+        if (!star_keeps_area(s, g->face, g->i, g->j, target[0], target[1])) continue;
+        for (int c = 0; c < 3; c++)
+            p[c] = (1 - along) * s->input_positions[3 * (size_t)a + c] + along * s->input_positions[3 * (size_t)b + c];
+        if (!surface_star_keeps_shape(s, w, p, t)) continue;
+        s->on_edge[2 * (size_t)w] = target[0], s->on_edge[2 * (size_t)w + 1] = target[1];
+        memcpy(s->out->positions + 3 * (size_t)w, p, sizeof p);
+        moved++;
+    }
+    return moved;
+}
+
+/* The output faces around each output vertex (CSR). */
+static srm_status build_vertex_faces(const srm_mesh *out, uint32_t **start, uint32_t **faces)
 {
     size_t nv = out->vertex_count, nf = out->face_count;
     *start = srm_alloc_array(nv + 1, sizeof **start);
-    *adj = srm_alloc_array(6 * nf, sizeof **adj);
-    if (!*start || !*adj) return SRM_ERR_NOMEM;
-    memset(*start, 0, (nv + 1) * sizeof **start);
-    for (size_t k = 0; k < 3 * nf; k++) (*start)[out->triangles[k] + 1] += 2;
-    for (size_t v = 0; v < nv; v++) (*start)[v + 1] += (*start)[v];
+    *faces = srm_alloc_array(3 * nf, sizeof **faces);
     uint32_t *fill = srm_alloc_array(nv, sizeof *fill);
-    if (!fill) return SRM_ERR_NOMEM;
-    memcpy(fill, *start, nv * sizeof *fill);
-    for (size_t f = 0; f < nf; f++)
-        for (unsigned k = 0; k < 3; k++) {
-            uint32_t a = out->triangles[3 * f + k];
-            (*adj)[fill[a]++] = out->triangles[3 * f + (k + 1) % 3];
-            (*adj)[fill[a]++] = out->triangles[3 * f + (k + 2) % 3];
-        }
+    srm_status st = *start && *faces && fill ? SRM_OK : SRM_ERR_NOMEM;
+    if (st == SRM_OK) {
+        memset(*start, 0, (nv + 1) * sizeof **start);
+        for (size_t k = 0; k < 3 * nf; k++) (*start)[out->triangles[k] + 1]++;
+        for (size_t v = 0; v < nv; v++) (*start)[v + 1] += (*start)[v];
+        memcpy(fill, *start, nv * sizeof *fill);
+        for (size_t k = 0; k < 3 * nf; k++) (*faces)[fill[out->triangles[k]]++] = (uint32_t)(k / 3);
+    }
     srm_free(fill);
-    return SRM_OK;
-}
-
-static bool neighbour_taken(const uint32_t *start, const uint32_t *adj, const uint8_t *taken, uint32_t w)
-{
-    for (uint32_t k = start[w]; k < start[w + 1]; k++)
-        if (taken[adj[k]]) return true;
-    return false;
+    return st;
 }
 
 srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
                             const double *positions, uint32_t vertex_count, double radius,
-                            srm_mesh *out, uint32_t *source, srm_snap_stats *stats, srm_error *err)
+                            double edge_radius, srm_mesh *out, uint32_t *source, srm_snap_stats *stats,
+                            srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
-    snap_candidate *cand = srm_alloc_array(vertex_count ? vertex_count : 1, sizeof *cand);
-    uint8_t *taken = srm_alloc_array(out->vertex_count, 1);
-    uint32_t *start = NULL, *adj = NULL;
-    srm_status st = cand && taken ? build_neighbours(out, &start, &adj) : SRM_ERR_NOMEM;
+    snap_state s = {ref, input_topo, uv, positions, radius, NULL, out, NULL, source, input_topo->tri, NULL, NULL, NULL};
+    bool edges = edge_radius > 0 && source;
+    size_t slots = edges && out->vertex_count > vertex_count ? out->vertex_count : vertex_count;
+    snap_candidate *cand = srm_alloc_array(slots ? slots : 1, sizeof *cand);
+    s.owner = srm_alloc_array(out->vertex_count, sizeof *s.owner);
+    s.resampled = srm_alloc_array(out->vertex_count, 3 * sizeof *s.resampled);
+    if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
+    srm_status st = cand && s.owner && s.resampled && (!edges || s.on_edge)
+                        ? build_vertex_faces(out, &s.start, &s.faces) : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
-        uint32_t count = collect(ref, input_topo, uv, vertex_count, radius, cand);
+        for (size_t w = 0; w < out->vertex_count; w++) s.owner[w] = SRM_NONE;
+        if (edges)
+            for (size_t k = 0; k < 2 * out->vertex_count; k++) s.on_edge[k] = NAN;
+        memcpy(s.resampled, out->positions, 3 * out->vertex_count * sizeof *s.resampled);
+        uint32_t count = collect(&s, vertex_count, cand);
         qsort(cand, count, sizeof *cand, by_distance);
-        memset(taken, 0, out->vertex_count);
         for (uint32_t k = 0; k < count; k++) {
-            uint32_t w = cand[k].output, v = cand[k].input;
-            if (taken[w] || neighbour_taken(start, adj, taken, w)) continue;
-            taken[w] = 1;
+            uint32_t v = cand[k].id, w = snap_one(&s, v);
+            if (w == SRM_NONE) continue;
             memcpy(out->positions + 3 * (size_t)w, positions + 3 * (size_t)v, 3 * sizeof(double));
             if (source) source[w] = srm_he_face(input_topo->out[v]);
             stats->snapped++;
         }
         stats->candidates = count;
+        if (edges) stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand);
     }
     srm_free(cand);
-    srm_free(taken);
-    srm_free(start);
-    srm_free(adj);
+    srm_free(s.owner);
+    srm_free(s.resampled);
+    srm_free(s.start);
+    srm_free(s.faces);
+    srm_free(s.on_edge);
     if (st != SRM_OK) return srm_fail(err, st, "out of memory for snapping the samples");
     return SRM_OK;
 }

@@ -1,4 +1,4 @@
-/* Snapping output samples onto input vertices (beyond the paper).
+/* Snapping output samples onto input vertices and edges (beyond the paper).
  *
  * Blending reproduces an input vertex exactly only where a sample falls on its parameter value
  * u(v) (paper §3.4: the error "will be zero on the vertices of the original mesh"). On a scan,
@@ -8,13 +8,29 @@
  * vertex of the grid point nearest to u(v) to u(v), where the blend is v's position: the
  * output stays on the input and passes through v.
  *
- * No domain triangle is inverted. Measured in the equilateral layout of the base face (unit
- * grid triangles), the nearest grid point is at most 1/sqrt(3) away: u(v) lies in its Voronoi
- * cell, a hexagon inside the star of its six grid neighbours. A grid point is moved only while
- * none of its neighbours is, nearest input vertices first, so each moved point stays inside the
- * star of fixed neighbours. Cells do not cross base edges, so the grid points of u(v)'s base
- * face (its edges included) are the only candidates. Base vertices are not moved; a grid point
- * on the surface boundary takes only boundary input vertices, an interior one interior ones. */
+ * No domain triangle is inverted or squashed: every grid triangle keeps at least a third of its
+ * area in the equilateral layout of its base face (unit grid triangles). A third is what a lone
+ * move inside a grid point's Voronoi cell keeps (the cell, at most 1/sqrt(3) from the point,
+ * has the centroids of the grid triangles as corners), so input vertices are taken nearest
+ * first, each by the nearest of the grid points around u(v) whose move keeps the rule with its
+ * neighbours where they are by then (an input vertex whose nearest grid point is taken may take
+ * the next one). A grid point on a base edge, whose star spans two faces, moves only to the
+ * input vertex it is nearest to and only while none of its neighbours has moved. On the surface
+ * too, each output triangle around a moved vertex keeps a third of its resampled area (where the
+ * map bends, three input vertices in a line can sit at the corners of one grid triangle), and
+ * none turns over against the input faces under its corners unless it already was. And a move
+ * must pay: the tip it removes (the input point's distance to the resampled star) must be at
+ * least the sagitta it adds by lengthening the star's edges on a curved surface (curvature k, a
+ * chord of length L stands off by k L^2 / 8): on a scan's noise it snaps, on a smooth surface
+ * that an input vertex barely leaves it keeps the grid. Base vertices are not moved; a grid
+ * point on the surface boundary takes only boundary input vertices, an interior one only
+ * interior ones.
+ *
+ * Then, optionally (edge_radius > 0), output vertices at interior grid points still in place
+ * move onto the nearest edge of the input face under them when it is within edge_radius grid
+ * steps in the domain (nearest first, under the same rules), to the point of the edge whose u
+ * is that nearest point: output edges then follow the input's creases instead of cutting them
+ * (closer to the input, less round triangles). */
 #ifndef SRM_SNAP_H
 #define SRM_SNAP_H
 
@@ -22,16 +38,19 @@
 #include "sample/refine.h"
 
 typedef struct srm_snap_stats {
-    uint32_t candidates; /* input vertices within radius of a movable nearest grid point */
-    uint32_t snapped;    /* output vertices moved onto an input vertex */
+    uint32_t candidates;       /* input vertices whose nearest grid point is within radius */
+    uint32_t snapped;          /* output vertices moved onto an input vertex */
+    uint32_t snapped_to_edges; /* output vertices moved onto an input edge */
 } srm_snap_stats;
 
-/* Moves output vertices of ref (out: the resampled mesh, positions changed in place) onto input
- * vertices 0..vertex_count-1 whose nearest grid point is at most radius grid steps away (uv: their parameter values, positions: theirs; input_topo: the
- * input's half-edges). source (nullable): the input face each output vertex was sampled from,
- * set to a face around v for the moved ones. */
+/* Moves output vertices of ref (out: the resampled mesh, positions changed in place) onto the
+ * input vertices 0..vertex_count-1 whose nearest grid point is at most radius grid steps away
+ * (uv: their parameter values, positions: theirs, input_topo: the input's half-edges), then,
+ * when edge_radius > 0 and source is given, onto input edges. source (nullable): the input face
+ * each output vertex was sampled from, set to a face around v for those moved onto v. */
 srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
                             const double *positions, uint32_t vertex_count, double radius,
-                            srm_mesh *out, uint32_t *source, srm_snap_stats *stats, srm_error *err);
+                            double edge_radius, srm_mesh *out, uint32_t *source, srm_snap_stats *stats,
+                            srm_error *err);
 
 #endif

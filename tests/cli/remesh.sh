@@ -64,6 +64,10 @@ expect 0 remesh @bumpy -o "$tmp/sn0.ply" --base 20 --level 3 --snap 0 --json -q
 python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["output"]["snapped_vertices"] != 0)' \
     "$tmp/out" || fail "--snap 0 still snapped"
 expect 2 remesh @bumpy -o "$tmp/sn2.ply" --snap 2
+expect 0 remesh @bumpy -o "$tmp/sne.ply" --base 20 --level 3 --snap-edges 0.5 --json -q
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["output"]["snapped_to_edges"] > 0 and s["options"]["snap_edges"] == 0.5))' \
+    "$tmp/out" || fail "--snap-edges moved no output vertex onto an edge"
+expect 2 remesh @bumpy -o "$tmp/sne2.ply" --snap-edges -1
 
 # --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
 expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1

@@ -56,7 +56,10 @@ static void usage(FILE *f)
             "                         0 = the paper's smoothness energy alone (default %g)\n"
             "  --snap R               an input vertex whose nearest grid point is at most R grid\n"
             "                         steps away moves that output vertex onto itself, so the\n"
-            "                         output passes through it; 0 = off (default %.3g: every one)\n"
+            "                         output passes through it; 0 = off (default %.3g: any)\n"
+            "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
+            "                         the input face under it moves onto that edge: closer to\n"
+            "                         the input, less round triangles; 0 = off (default %g)\n"
             "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
             "  --seed S               random seed of the chartification (default %llu)\n"
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
@@ -78,7 +81,7 @@ static void usage(FILE *f)
             "  -h, --help             this help\n\n"
             "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
             d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1,
-            d.chart.normal_eps, d.passes, d.stretch, d.snap, d.aniso, (unsigned long long)d.chart.seed, d.threads,
+            d.chart.normal_eps, d.passes, d.stretch, d.snap, d.snap_edges, d.aniso, (unsigned long long)d.chart.seed, d.threads,
             SMALL_COMPONENT_VERTICES);
 }
 
@@ -122,6 +125,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         {"--aniso", 0, 100, &a->opt.aniso},
         {"--stretch", 0, 1e6, &a->opt.stretch},
         {"--snap", 0, 1, &a->opt.snap},
+        {"--snap-edges", 0, 1, &a->opt.snap_edges},
         {"--remove-handles", 0, 1, &a->handles},
     };
     const char *v;
@@ -229,9 +233,9 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
     json_real(f, s->input.bbox_diagonal);
     fprintf(f, "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
                "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"aniso\": %g, "
-               "\"snap\": %g, \"seed\": %llu},\n",
+               "\"snap\": %g, \"snap_edges\": %g, \"seed\": %llu},\n",
             a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
-            a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.aniso, a->opt.snap,
+            a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.aniso, a->opt.snap, a->opt.snap_edges,
             (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
@@ -244,10 +248,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
                 s->chart.seeds_added[c]);
     fprintf(f, "}},\n  \"output\": {\"level\": %u, \"vertices\": %u, \"faces\": %u, "
                "\"irregular_vertices\": %u, \"folded_faces_resampled\": %u, \"folded_faces\": %u, "
-               "\"unfolded_vertices\": %u, \"snapped_vertices\": %u},\n",
+               "\"unfolded_vertices\": %u, \"snapped_vertices\": %u, \"snapped_to_edges\": %u},\n",
             s->output.level, s->output.vertices, s->output.faces, s->output.irregular_vertices,
             s->output.folded_faces_resampled, s->output.folded_faces, s->output.unfolded_vertices,
-            s->output.snapped_vertices);
+            s->output.snapped_vertices, s->output.snapped_to_edges);
     fprintf(f, "  \"param\": {\"energy_initial\": ");
     json_real(f, s->param.energy_initial);
     fprintf(f, ", \"energy_final\": ");
