@@ -4,8 +4,8 @@
  * output is its own domain (up to an affine map per base face, which keeps area ratios): every
  * claim of snap.h can be checked exactly. Moved vertices sit bit for bit on distinct input
  * vertices, within the radius of their grid point (equilateral metric), and a point on a base
- * edge only on the input vertex it is nearest to; every output triangle keeps a third of its
- * area; base vertices stay, boundary stays boundary; where input vertices crowd, one whose
+ * edge only for an input vertex whose nearest grid point it is; every output triangle keeps a
+ * third of its area; base vertices stay, boundary stays boundary; where input vertices crowd, one whose
  * nearest grid point is taken takes another; and the greedy choice is maximal: an input vertex
  * is left out only when its grid point or a neighbour of it has moved.
  * End to end, a noisy sphere's output passes through as many input vertices as were snapped,
@@ -391,8 +391,9 @@ static void test_boundary_kept(void **state)
     planar_free(&c);
 }
 
-/* A grid point on a base edge (here the square's diagonal) moves only to the input vertex it is
- * nearest to, and only while its neighbours stay: then it stays in its Voronoi cell. */
+/* A grid point on a base edge (here the square's diagonal) moves only for an input vertex whose
+ * nearest grid point it is, and only while its neighbours stay: then it stays in its Voronoi
+ * cell. */
 static void test_base_edge_rules(void **state)
 {
     (void)state;
@@ -451,9 +452,8 @@ static void test_surface_turn_refused(void **state)
 }
 
 /* Snapping onto edges as well: each output vertex moved but not onto an input vertex lies on an
- * edge of the input face under it, at an interior grid point within the edge radius; every
- * output triangle still keeps a third of its area, and more vertices lie on the input's edges
- * than without. */
+ * edge of the input face under it, at an interior grid point within the edge radius, as many as
+ * the stats count (some); every output triangle still keeps a third of its area. */
 static void check_planar_edges(double edge_radius)
 {
     planar_case c;
@@ -477,12 +477,15 @@ static void check_planar_edges(double edge_radius)
     planar_free(&c);
 }
 
-/* A smooth warp of the square that keeps its sides: the map u of the warped test below. */
+/* A warp of the square that keeps its sides, wavy at the scale of the level-4 grid (period
+ * two grid steps, the Jacobian's diagonal between 0.2 and 1.8): the map u of the warped test
+ * below. A map nearly affine over a grid star keeps area ratios, so the domain and the surface
+ * rule would agree; this one makes them differ. */
 static void warp(const double p[3], double out[3])
 {
-    const double a = 0.15, pi = 3.14159265358979324;
-    out[0] = p[0] + a * sin(pi * p[0]) * sin(2 * pi * p[1]);
-    out[1] = p[1] + a * sin(2 * pi * p[0]) * sin(pi * p[1]);
+    const double a = 0.016, k = 16 * 3.14159265358979324, pi = 3.14159265358979324;
+    out[0] = p[0] + a * sin(k * p[0]) * sin(pi * p[1]);
+    out[1] = p[1] + a * sin(k * p[1]) * sin(pi * p[0]);
     out[2] = 0;
 }
 
@@ -632,7 +635,7 @@ static void test_allocation_failures(void **state)
     planar_free(&c);
 }
 
-/* A grid point already on an input vertex is not moved, and snapping twice changes nothing. */
+/* Snapping twice gives the same positions (the second pass takes the same grid points). */
 static void test_idempotent(void **state)
 {
     (void)state;
@@ -716,6 +719,7 @@ static void test_remesh_passes_through_input(void **state)
     opt.snap_edges = -1;
     assert_int_equal(srm_remesh(&in, &opt, &bad, &err), SRM_ERR_INVALID);
     assert_non_null(strstr(err.message, "edge snapping radius"));
+    assert_null(bad);
     srm_result_free(edges);
     srm_result_free(with);
     srm_result_free(without);

@@ -155,9 +155,9 @@ static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
     return sqrt(cut2) >= curvature * growth / 8;
 }
 
-/* Whether moving output vertex w to p (on input face `face`) keeps every output triangle around
- * it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves none
- * turned over against the input that was not before. */
+/* Whether moving output vertex w to p (on input face `face`) pays, keeps every output triangle
+ * around it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves none
+ * turned over against the input unless it already was, and then no worse. */
 static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const double p[3], uint32_t face)
 {
     if (!move_pays_off(s, w, p)) return false;
@@ -171,8 +171,8 @@ static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const doub
         srm_face_normal(&corner[0][0], local, after);
         double area_before = sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
         double area_after = sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
-        if (!(area_before > 0)) continue; /* degenerate as resampled: nothing to keep */
-        if (!(area_after >= SNAP_MIN_AREA_SHARE * area_before)) return false;
+        /* degenerate as resampled: no area to keep, but the turn is still judged */
+        if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) return false;
         double now[3];
         srm_face_normal(s->out->positions, t, now);
         uint32_t face_now = s->source ? s->source[w] : SRM_NONE;
@@ -218,9 +218,9 @@ static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_
     return true;
 }
 
-/* Whether input vertex v may move grid point g of its face (nearest: g is its nearest one). A
- * point on a base edge moves only to the nearest input vertex and only while its neighbours
- * (in two faces) stay: then it stays inside its Voronoi cell. An interior point moves when the
+/* Whether input vertex v may move grid point g of its face (nearest: g is v's nearest one). A
+ * point on a base edge moves only for an input vertex whose nearest grid point it is, and only
+ * while its neighbours (in two faces) stay: then it stays inside its Voronoi cell. An interior point moves when the
  * area rule holds around it. */
 static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool nearest, uint32_t *w)
 {
@@ -255,6 +255,7 @@ static uint32_t snap_one(snap_state *s, uint32_t v)
 static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candidate *cand)
 {
     uint32_t count = 0;
+    if (!(s->radius > 0)) return 0; /* off: not even exact hits (edges may still be asked for) */
     for (uint32_t v = 0; v < vertex_count; v++) {
         if (s->input_topo->out[v] == SRM_NONE || s->uv[v].face == SRM_NONE) continue;
         grid_point around[4];

@@ -14,11 +14,12 @@
  * has the centroids of the grid triangles as corners), so input vertices are taken nearest
  * first, each by the nearest of the grid points around u(v) whose move keeps the rule with its
  * neighbours where they are by then (an input vertex whose nearest grid point is taken may take
- * the next one). A grid point on a base edge, whose star spans two faces, moves only to the
- * input vertex it is nearest to and only while none of its neighbours has moved. On the surface
+ * the next one). A grid point on a base edge, whose star spans two faces, moves only for an
+ * input vertex whose nearest grid point it is, and only while none of its neighbours has moved. On the surface
  * too, each output triangle around a moved vertex keeps a third of its resampled area (where the
  * map bends, three input vertices in a line can sit at the corners of one grid triangle), and
- * none turns over against the input faces under its corners unless it already was. And a move
+ * none is left turned over against the input faces under its corners unless it already was
+ * (and then no worse). And a move
  * must pay: the tip it removes (the input point's distance to the resampled star) must be at
  * least the sagitta it adds by lengthening the star's edges on a curved surface (curvature k, a
  * chord of length L stands off by k L^2 / 8): on a scan's noise it snaps, on a smooth surface
