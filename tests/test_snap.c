@@ -5,11 +5,11 @@
  * claim of snap.h can be checked exactly. Moved vertices sit bit for bit on distinct input
  * vertices, within the radius of their grid point (equilateral metric), and a point on a base
  * edge only for an input vertex whose nearest grid point it is; every output triangle keeps a
- * third of its area; base vertices stay, boundary stays boundary; where input vertices crowd, one whose
- * nearest grid point is taken takes another; and the greedy choice is maximal: an input vertex
- * is left out only when its grid point or a neighbour of it has moved.
- * End to end, a noisy sphere's output passes through as many input vertices as were snapped,
- * and is closer to the input's vertices than without snapping. */
+ * third of its area; base vertices stay, boundary stays boundary; where input vertices crowd, one
+ * whose nearest grid point is taken takes another; and the greedy choice is maximal: an input
+ * vertex is left out only when its grid point or a neighbour of it has moved. End to end, a noisy
+ * sphere's output passes through as many input vertices as were snapped, and is closer to the
+ * input's vertices than without snapping. */
 #include "testutil.h"
 
 #include "remesh_check.h"
@@ -61,8 +61,10 @@ static void jittered_grid(uint32_t m, double jitter, srm_mesh *in)
 /* Barycentric coordinates of (x, y) in base face f of the square. */
 static void square_bary(uint32_t f, double x, double y, double b[3])
 {
-    if (f == 0) b[0] = 1 - x, b[1] = x - y, b[2] = y;
-    else b[0] = 1 - y, b[1] = x, b[2] = y - x;
+    if (f == 0)
+        b[0] = 1 - x, b[1] = x - y, b[2] = y;
+    else
+        b[0] = 1 - y, b[1] = x, b[2] = y - x;
 }
 
 static srm_uv square_uv(double x, double y)
@@ -75,14 +77,14 @@ static srm_uv square_uv(double x, double y)
 static void site_position(const srm_refinement *ref, uint32_t w, double p[3])
 {
     const srm_sample_site *s = &ref->site[w];
-    double b[3] = {(double)(ref->n - s->i - s->j) / ref->n, (double)s->i / ref->n, (double)s->j / ref->n};
+    double b[3] = {(double)(ref->n - s->i - s->j) / ref->n, (double)s->i / ref->n,
+                   (double)s->j / ref->n};
     p[0] = p[1] = p[2] = 0;
     for (int k = 0; k < 3; k++) {
         const double *c = SQUARE[SQUARE_TRI[3 * s->face + k]];
         p[0] += b[k] * c[0], p[1] += b[k] * c[1];
     }
 }
-
 
 /* Grid-step distance in the equilateral metric of face f between two points of the plane. */
 static double grid_distance(uint32_t f, uint32_t n, const double p[2], const double q[2])
@@ -119,28 +121,36 @@ typedef struct planar_case {
 /* Everything but the snapping, for the input already in c->in. */
 static void planar_build(planar_case *c, uint32_t level)
 {
-    SRM_ASSERT_OK(srm_topo_build(&c->in_topo, c->in.triangles, c->in.face_count, c->in.vertex_count, NULL));
+    SRM_ASSERT_OK(
+        srm_topo_build(&c->in_topo, c->in.triangles, c->in.face_count, c->in.vertex_count, NULL));
     SRM_ASSERT_OK(srm_topo_build(&c->base_topo, SQUARE_TRI, 2, 4, NULL));
     SRM_ASSERT_OK(srm_refine_build(&c->ref, &c->base_topo, level, NULL));
     c->uv = malloc(c->in.vertex_count * sizeof *c->uv);
     for (size_t v = 0; v < c->in.vertex_count; v++)
         c->uv[v] = square_uv(c->in.positions[3 * v], c->in.positions[3 * v + 1]);
-    SRM_ASSERT_OK(srm_mesh_init(&c->out, c->ref.vertex_count, srm_refine_face_count(&c->ref, level)));
+    SRM_ASSERT_OK(
+        srm_mesh_init(&c->out, c->ref.vertex_count, srm_refine_face_count(&c->ref, level)));
     srm_refine_faces(&c->ref, level, c->out.triangles);
-    for (uint32_t w = 0; w < c->ref.vertex_count; w++) site_position(&c->ref, w, c->out.positions + 3 * (size_t)w);
+    for (uint32_t w = 0; w < c->ref.vertex_count; w++)
+        site_position(&c->ref, w, c->out.positions + 3 * (size_t)w);
     c->grid = malloc(3 * c->out.vertex_count * sizeof *c->grid);
     memcpy(c->grid, c->out.positions, 3 * c->out.vertex_count * sizeof *c->grid);
     c->source = malloc(c->out.vertex_count * sizeof *c->source);
-    for (size_t w = 0; w < c->out.vertex_count; w++) c->source[w] = SRM_NONE;
+    for (size_t w = 0; w < c->out.vertex_count; w++)
+        c->source[w] = SRM_NONE;
 }
 
 static void planar_snap_edges(planar_case *c, double radius, double edge_radius)
 {
-    SRM_ASSERT_OK(srm_snap_samples(&c->ref, &c->in_topo, c->uv, c->in.positions, (uint32_t)c->in.vertex_count,
-                                   radius, edge_radius, &c->out, c->source, &c->stats, NULL));
+    SRM_ASSERT_OK(srm_snap_samples(&c->ref, &c->in_topo, c->uv, c->in.positions,
+                                   (uint32_t)c->in.vertex_count, radius, edge_radius, &c->out,
+                                   c->source, &c->stats, NULL));
 }
 
-static void planar_snap(planar_case *c, double radius) { planar_snap_edges(c, radius, 0); }
+static void planar_snap(planar_case *c, double radius)
+{
+    planar_snap_edges(c, radius, 0);
+}
 
 /* The input face under each output vertex, as resampling reports it (brute force). */
 static void locate_sources(planar_case *c)
@@ -152,7 +162,9 @@ static void locate_sources(planar_case *c)
             double total = signed_area(c->in.positions, t), inside = 1;
             for (int k = 0; k < 3; k++) {
                 double q[9];
-                for (int m = 0; m < 3; m++) memcpy(q + 3 * m, m == k ? g : c->in.positions + 3 * (size_t)t[m], 3 * sizeof(double));
+                for (int m = 0; m < 3; m++)
+                    memcpy(q + 3 * m, m == k ? g : c->in.positions + 3 * (size_t)t[m],
+                           3 * sizeof(double));
                 static const uint32_t local[3] = {0, 1, 2};
                 inside = fmin(inside, signed_area(q, local) / total);
             }
@@ -168,7 +180,8 @@ static double edge_distance(const srm_mesh *in, uint32_t f, const double p[3])
     for (int k = 0; k < 3; k++) {
         const double *a = in->positions + 3 * (size_t)in->triangles[3 * f + k];
         const double *b = in->positions + 3 * (size_t)in->triangles[3 * f + (k + 1) % 3];
-        double dx = b[0] - a[0], dy = b[1] - a[1], t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy);
+        double dx = b[0] - a[0], dy = b[1] - a[1],
+               t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy);
         t = fmax(0, fmin(1, t));
         best = fmin(best, hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]));
     }
@@ -191,21 +204,22 @@ static void planar_setup(planar_case *c, uint32_t m, double jitter, uint32_t lev
 
 /* The square's corners and a few interior vertices (x, y) with the given triangles, level 2
  * (grid step 1/4). */
-static void crafted_build(planar_case *c, const double (*xy)[2], uint32_t interior, const uint32_t *tri,
-                          uint32_t faces)
+static void crafted_build(planar_case *c, const double (*xy)[2], uint32_t interior,
+                          const uint32_t *tri, uint32_t faces)
 {
     memset(c, 0, sizeof *c);
     SRM_ASSERT_OK(srm_mesh_init(&c->in, 4 + interior, faces));
     for (uint32_t v = 0; v < 4 + interior; v++) {
         const double *p = v < 4 ? SQUARE[v] : xy[v - 4];
-        c->in.positions[3 * v] = p[0], c->in.positions[3 * v + 1] = p[1], c->in.positions[3 * v + 2] = 0;
+        c->in.positions[3 * v] = p[0], c->in.positions[3 * v + 1] = p[1],
+                            c->in.positions[3 * v + 2] = 0;
     }
     memcpy(c->in.triangles, tri, 3 * faces * sizeof *tri);
     planar_build(c, 2);
 }
 
-static void crafted_setup(planar_case *c, const double (*xy)[2], uint32_t interior, const uint32_t *tri,
-                          uint32_t faces)
+static void crafted_setup(planar_case *c, const double (*xy)[2], uint32_t interior,
+                          const uint32_t *tri, uint32_t faces)
 {
     crafted_build(c, xy, interior, tri, faces);
     planar_snap(c, SRM_SNAP_ALL);
@@ -215,7 +229,9 @@ static void crafted_setup(planar_case *c, const double (*xy)[2], uint32_t interi
 static uint32_t grid_vertex(const planar_case *c, double x, double y)
 {
     for (uint32_t w = 0; w < c->out.vertex_count; w++)
-        if (fabs(c->grid[3 * (size_t)w] - x) < 1e-12 && fabs(c->grid[3 * (size_t)w + 1] - y) < 1e-12) return w;
+        if (fabs(c->grid[3 * (size_t)w] - x) < 1e-12 &&
+            fabs(c->grid[3 * (size_t)w + 1] - y) < 1e-12)
+            return w;
     fail_msg("no grid point at (%g, %g)", x, y);
     return SRM_NONE;
 }
@@ -234,14 +250,17 @@ static void planar_free(planar_case *c)
 
 static bool moved(const planar_case *c, uint32_t w)
 {
-    return memcmp(c->out.positions + 3 * (size_t)w, c->grid + 3 * (size_t)w, 3 * sizeof(double)) != 0;
+    return memcmp(c->out.positions + 3 * (size_t)w, c->grid + 3 * (size_t)w, 3 * sizeof(double)) !=
+           0;
 }
 
 /* The input vertex an output vertex was moved onto (bitwise equal position), or SRM_NONE. */
 static uint32_t snapped_input(const planar_case *c, uint32_t w)
 {
     for (uint32_t v = 0; v < c->in.vertex_count; v++)
-        if (!memcmp(c->out.positions + 3 * (size_t)w, c->in.positions + 3 * (size_t)v, 3 * sizeof(double))) return v;
+        if (!memcmp(c->out.positions + 3 * (size_t)w, c->in.positions + 3 * (size_t)v,
+                    3 * sizeof(double)))
+            return v;
     return SRM_NONE;
 }
 
@@ -311,7 +330,8 @@ static planar_counts check_planar(uint32_t m, double jitter, uint32_t level, dou
         bool nearest = nearest_grid(&c, v, &d) == w;
         if (on_base_edge(&c.ref, w)) assert_true(nearest);
         k.not_nearest += !nearest;
-        assert_int_equal(on_square_boundary(c.grid + 3 * (size_t)w), on_square_boundary(c.in.positions + 3 * (size_t)v));
+        assert_int_equal(on_square_boundary(c.grid + 3 * (size_t)w),
+                         on_square_boundary(c.in.positions + 3 * (size_t)v));
         const uint32_t *t = c.in.triangles + 3 * (size_t)c.source[w];
         assert_true(t[0] == v || t[1] == v || t[2] == v);
     }
@@ -323,12 +343,14 @@ static planar_counts check_planar(uint32_t m, double jitter, uint32_t level, dou
         double d;
         uint32_t w = nearest_grid(&c, v, &d);
         const double *p = c.in.positions + 3 * (size_t)v;
-        if (d > radius || w < c.ref.base_vertex_count || on_square_boundary(c.grid + 3 * (size_t)w) != on_square_boundary(p))
+        if (d > radius || w < c.ref.base_vertex_count ||
+            on_square_boundary(c.grid + 3 * (size_t)w) != on_square_boundary(p))
             continue;
         assert_true(moved(&c, w) || neighbour_moved(&c, w));
     }
     for (size_t e = 0; e < 3 * c.out.face_count; e++)
-        k.moved_neighbours += moved(&c, c.out.triangles[e]) && moved(&c, c.out.triangles[e / 3 * 3 + (e + 1) % 3]);
+        k.moved_neighbours +=
+            moved(&c, c.out.triangles[e]) && moved(&c, c.out.triangles[e / 3 * 3 + (e + 1) % 3]);
     free(owns);
     planar_free(&c);
     return k;
@@ -423,7 +445,8 @@ static void test_surface_sliver_refused(void **state)
 {
     (void)state;
     static const double xy[3][2] = {{0.5, 0.25}, {0.75, 0.25}, {0.625, 0.25}};
-    static const uint32_t T[24] = {0, 1, 4, 1, 5, 4, 1, 2, 5, 4, 5, 6, 5, 2, 6, 6, 2, 3, 6, 3, 4, 4, 3, 0};
+    static const uint32_t T[24] = {0, 1, 4, 1, 5, 4, 1, 2, 5, 4, 5, 6,
+                                   5, 2, 6, 6, 2, 3, 6, 3, 4, 4, 3, 0};
     planar_case c;
     crafted_build(&c, xy, 3, T, 8);
     c.uv[6] = square_uv(0.75, 0.5); /* the bent map */
@@ -444,7 +467,8 @@ static void test_surface_turn_refused(void **state)
     planar_case c;
     crafted_build(&c, xy, 1, T, 4);
     c.uv[4] = square_uv(0.5, 0.25);
-    for (size_t w = 0; w < c.out.vertex_count; w++) c.source[w] = 1; /* faces up */
+    for (size_t w = 0; w < c.out.vertex_count; w++)
+        c.source[w] = 1; /* faces up */
     planar_snap(&c, SRM_SNAP_ALL);
     assert_int_equal(c.stats.snapped, 0);
     assert_memory_equal(c.grid, c.out.positions, 3 * c.out.vertex_count * sizeof(double));
@@ -470,7 +494,8 @@ static void check_planar_edges(double edge_radius)
         assert_false(on_base_edge(&c.ref, w));
         const double *p = c.out.positions + 3 * (size_t)w;
         assert_true(edge_distance(&c.in, c.source[w], p) < 1e-12);
-        assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <= edge_radius + 1e-9);
+        assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <=
+                    edge_radius + 1e-9);
     }
     assert_int_equal(on_edges, c.stats.snapped_to_edges);
     assert_true(on_edges > 0);
@@ -496,7 +521,8 @@ static void unwarp(const double q[3], double p[3])
     for (int it = 0; it < 50; it++) {
         double f[3], fx[3], fy[3], h = 1e-7, e[3] = {p[0] + h, p[1], 0}, g[3] = {p[0], p[1] + h, 0};
         warp(p, f), warp(e, fx), warp(g, fy);
-        double a = (fx[0] - f[0]) / h, b = (fy[0] - f[0]) / h, c = (fx[1] - f[1]) / h, d = (fy[1] - f[1]) / h;
+        double a = (fx[0] - f[0]) / h, b = (fy[0] - f[0]) / h, c = (fx[1] - f[1]) / h,
+               d = (fy[1] - f[1]) / h;
         double rx = q[0] - f[0], ry = q[1] - f[1], det = a * d - b * c;
         p[0] += (d * rx - b * ry) / det, p[1] += (a * ry - c * rx) / det;
     }
@@ -518,12 +544,15 @@ static void domain_position(const planar_case *c, uint32_t w, double d[3])
     }
     const uint32_t *t = c->in.triangles + 3 * (size_t)c->source[w];
     for (int k = 0; k < 3; k++) {
-        const double *a = c->in.positions + 3 * (size_t)t[k], *b = c->in.positions + 3 * (size_t)t[(k + 1) % 3];
-        double ab = hypot(b[0] - a[0], b[1] - a[1]), ap = hypot(p[0] - a[0], p[1] - a[1]), pb = hypot(b[0] - p[0], b[1] - p[1]);
+        const double *a = c->in.positions + 3 * (size_t)t[k],
+                     *b = c->in.positions + 3 * (size_t)t[(k + 1) % 3];
+        double ab = hypot(b[0] - a[0], b[1] - a[1]), ap = hypot(p[0] - a[0], p[1] - a[1]),
+               pb = hypot(b[0] - p[0], b[1] - p[1]);
         if (ap + pb > ab * (1 + 1e-12)) continue;
         double wa[3], wb[3], x = ap / ab;
         warp(a, wa), warp(b, wb);
-        for (int m = 0; m < 3; m++) d[m] = (1 - x) * wa[m] + x * wb[m];
+        for (int m = 0; m < 3; m++)
+            d[m] = (1 - x) * wa[m] + x * wb[m];
         return;
     }
     fail_msg("output vertex %u moved off its input face's edges", w);
@@ -552,9 +581,11 @@ static void test_warped_rules(void **state)
     planar_snap_edges(&c, SRM_SNAP_ALL, 1.0);
     assert_true(c.stats.snapped > 0 && c.stats.snapped_to_edges > 0);
     double *dom = malloc(3 * c.out.vertex_count * sizeof *dom);
-    for (uint32_t w = 0; w < c.out.vertex_count; w++) domain_position(&c, w, dom + 3 * (size_t)w);
+    for (uint32_t w = 0; w < c.out.vertex_count; w++)
+        domain_position(&c, w, dom + 3 * (size_t)w);
     double *sites = malloc(3 * c.out.vertex_count * sizeof *sites);
-    for (uint32_t w = 0; w < c.out.vertex_count; w++) site_position(&c.ref, w, sites + 3 * (size_t)w);
+    for (uint32_t w = 0; w < c.out.vertex_count; w++)
+        site_position(&c.ref, w, sites + 3 * (size_t)w);
     for (size_t f = 0; f < c.out.face_count; f++) {
         const uint32_t *t = c.out.triangles + 3 * f;
         assert_true(signed_area(dom, t) >= (1.0 / 3.0 - 1e-9) * signed_area(sites, t));
@@ -592,8 +623,10 @@ static void test_curved_moves_pay_off(void **state)
         planar_case c;
         planar_prepare(&c, 17, 0.3, 4);
         if (rolled) {
-            for (size_t v = 0; v < c.in.vertex_count; v++) roll(c.in.positions + 3 * v);
-            for (size_t w = 0; w < c.out.vertex_count; w++) roll(c.out.positions + 3 * w), roll(c.grid + 3 * w);
+            for (size_t v = 0; v < c.in.vertex_count; v++)
+                roll(c.in.positions + 3 * v);
+            for (size_t w = 0; w < c.out.vertex_count; w++)
+                roll(c.out.positions + 3 * w), roll(c.grid + 3 * w);
         }
         planar_snap(&c, SRM_SNAP_ALL);
         snapped[rolled] = c.stats.snapped;
@@ -621,8 +654,9 @@ static void test_allocation_failures(void **state)
         srm_error err;
         srm_error_clear(&err);
         memcpy(c.out.positions, c.grid, 3 * c.out.vertex_count * sizeof(double));
-        srm_status st = srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
-                                         SRM_SNAP_ALL, SRM_SNAP_ALL, &c.out, c.source, &c.stats, &err);
+        srm_status st =
+            srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
+                             SRM_SNAP_ALL, SRM_SNAP_ALL, &c.out, c.source, &c.stats, &err);
         srm_set_allocator(NULL);
         if (f.live != 0) fail_msg("allocation %zu failing leaks %ld blocks", n, f.live);
         if (st == SRM_OK && f.failed == 0) break;
@@ -644,8 +678,9 @@ static void test_idempotent(void **state)
     double *once = malloc(3 * c.out.vertex_count * sizeof *once);
     memcpy(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     srm_snap_stats again;
-    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
-                                   SRM_SNAP_ALL, 0, &c.out, NULL, &again, NULL));
+    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions,
+                                   (uint32_t)c.in.vertex_count, SRM_SNAP_ALL, 0, &c.out, NULL,
+                                   &again, NULL));
     assert_memory_equal(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     free(once);
     planar_free(&c);
@@ -657,11 +692,13 @@ static void noisy_sphere(srm_mesh *m)
     SRM_ASSERT_OK(srm_procedural("@icosphere:4", m, NULL));
     for (size_t v = 0; v < m->vertex_count; v++) {
         double s = 1 + 0.01 * (2 * hash01((uint32_t)v + 7u) - 1);
-        for (int k = 0; k < 3; k++) m->positions[3 * v + k] *= s;
+        for (int k = 0; k < 3; k++)
+            m->positions[3 * v + k] *= s;
     }
 }
 
-static double rms_at_input_vertices(const srm_mesh *in, const srm_mesh *out, uint32_t *exact, double tol)
+static double rms_at_input_vertices(const srm_mesh *in, const srm_mesh *out, uint32_t *exact,
+                                    double tol)
 {
     double *d = malloc(in->vertex_count * sizeof *d), sum = 0;
     SRM_ASSERT_OK(srm_vertex_distances(in, out, 1, d, NULL));
@@ -701,7 +738,8 @@ static void test_remesh_passes_through_input(void **state)
     double rms_with = rms_at_input_vertices(&in, &with->mesh, &exact_with, 1e-12);
     double rms_without = rms_at_input_vertices(&in, &without->mesh, &exact_without, 1e-12);
     /* each snapped output vertex lies on its own input vertex (the unfolding may move a few) */
-    assert_true(exact_with + with->stats.output.unfolded_vertices >= with->stats.output.snapped_vertices);
+    assert_true(exact_with + with->stats.output.unfolded_vertices >=
+                with->stats.output.snapped_vertices);
     assert_true(exact_with > exact_without + with->stats.output.snapped_vertices / 2);
     assert_true(rms_with < 0.5 * rms_without);
     /* onto edges as well: closer to the input again, on both sides */

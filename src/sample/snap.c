@@ -29,10 +29,10 @@ typedef struct snap_state {
     const srm_uv *uv;
     const double *input_positions;
     double radius;
-    uint32_t *owner;         /* per output vertex: the input vertex it was moved onto, or SRM_NONE */
-    const srm_mesh *out;     /* the output, positions as moved so far */
-    double *resampled;       /* its positions before snapping */
-    uint32_t *source;        /* nullable: the input face under each output vertex */
+    uint32_t *owner;     /* per output vertex: the input vertex it was moved onto, or SRM_NONE */
+    const srm_mesh *out; /* the output, positions as moved so far */
+    double *resampled;   /* its positions before snapping */
+    uint32_t *source;    /* nullable: the input face under each output vertex */
     const uint32_t *input_triangles;
     uint32_t *start, *faces; /* the output faces around each output vertex (CSR) */
     double *on_edge;         /* nullable: per output vertex, the grid coordinates (i, j) it was
@@ -54,7 +54,10 @@ static int by_distance(const void *a, const void *b)
 
 /* Distance in grid steps between barycentric grid offsets (di, dj) when the base face is laid
  * out equilateral: the metric in which every grid triangle has unit edges. */
-static double grid_dist(double di, double dj) { return sqrt(di * di + di * dj + dj * dj); }
+static double grid_dist(double di, double dj)
+{
+    return sqrt(di * di + di * dj + dj * dj);
+}
 
 /* Which base edges of face f the grid point (i, j) lies on: bit k for half-edge 3f + k. */
 static unsigned grid_edges(uint32_t n, uint32_t i, uint32_t j)
@@ -82,7 +85,8 @@ static unsigned grid_points_around(uint32_t n, const srm_uv *u, grid_point out[4
             if (!(i >= 0 && j >= 0 && i + j <= n)) continue;
             grid_point g = {(uint32_t)i, (uint32_t)j, grid_dist(ri - i, rj - j)};
             unsigned k = count++;
-            for (; k > 0 && out[k - 1].dist > g.dist; k--) out[k] = out[k - 1];
+            for (; k > 0 && out[k - 1].dist > g.dist; k--)
+                out[k] = out[k - 1];
             out[k] = g;
         }
     return count;
@@ -101,7 +105,8 @@ static bool neighbour_moved(const snap_state *s, uint32_t w)
 /* How well an output triangle with normal n agrees with the input under its corners: the sum
  * of the cosines between n and the normals of their source faces (w's being `face`). Negative:
  * it is turned over (as srm_face_agreement judges the unfolding). */
-static double agreement(const snap_state *s, const uint32_t *t, uint32_t w, uint32_t face, const double n[3])
+static double agreement(const snap_state *s, const uint32_t *t, uint32_t w, uint32_t face,
+                        const double n[3])
 {
     double sum = 0;
     for (int c = 0; c < 3; c++) {
@@ -147,7 +152,8 @@ static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
         }
         srm_face_normal(r, t, n);
         if (faces == MAX_STAR) return false; /* a base vertex's star: never moved */
-        for (uint32_t m = 0; m < faces; m++) min_cos = fmin(min_cos, srm_normal_cosine(n, normal[m]));
+        for (uint32_t m = 0; m < faces; m++)
+            min_cos = fmin(min_cos, srm_normal_cosine(n, normal[m]));
         memcpy(normal[faces++], n, sizeof n);
     }
     if (spokes == 0 || !(length > 0)) return false;
@@ -158,7 +164,8 @@ static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
 /* Whether moving output vertex w to p (on input face `face`) pays, keeps every output triangle
  * around it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves none
  * turned over against the input unless it already was, and then no worse. */
-static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const double p[3], uint32_t face)
+static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const double p[3],
+                                     uint32_t face)
 {
     if (!move_pays_off(s, w, p)) return false;
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
@@ -166,10 +173,12 @@ static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const doub
         double before[3], corner[3][3], after[3];
         srm_face_normal(s->resampled, t, before);
         for (int c = 0; c < 3; c++)
-            memcpy(corner[c], t[c] == w ? p : s->out->positions + 3 * (size_t)t[c], sizeof corner[c]);
+            memcpy(corner[c], t[c] == w ? p : s->out->positions + 3 * (size_t)t[c],
+                   sizeof corner[c]);
         static const uint32_t local[3] = {0, 1, 2};
         srm_face_normal(&corner[0][0], local, after);
-        double area_before = sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
+        double area_before =
+            sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
         double area_after = sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
         /* degenerate as resampled: no area to keep, but the turn is still judged */
         if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) return false;
@@ -201,12 +210,14 @@ static bool current_position(const snap_state *s, uint32_t f, uint32_t i, uint32
 /* Whether moving the interior grid point (i, j) of face f to grid coordinates (ti, tj) of f
  * keeps each of its six grid triangles, with its neighbours where they are now, at
  * SNAP_MIN_AREA_SHARE of its area. */
-static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double ti, double tj)
+static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double ti,
+                            double tj)
 {
     static const int ring[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}}; /* CCW */
     double nb[6][2];
     for (int k = 0; k < 6; k++)
-        if (!current_position(s, f, (uint32_t)((int)i + ring[k][0]), (uint32_t)((int)j + ring[k][1]), nb[k]))
+        if (!current_position(s, f, (uint32_t)((int)i + ring[k][0]),
+                              (uint32_t)((int)j + ring[k][1]), nb[k]))
             return false;
     double px = ti + 0.5 * tj, py = SQRT3_2 * tj;
     const double min_area = SNAP_MIN_AREA_SHARE * 0.5 * SQRT3_2; /* grid triangle: sqrt(3)/4 */
@@ -220,20 +231,23 @@ static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_
 
 /* Whether input vertex v may move grid point g of its face (nearest: g is v's nearest one). A
  * point on a base edge moves only for an input vertex whose nearest grid point it is, and only
- * while its neighbours (in two faces) stay: then it stays inside its Voronoi cell. An interior point moves when the
- * area rule holds around it. */
-static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool nearest, uint32_t *w)
+ * while its neighbours (in two faces) stay: then it stays inside its Voronoi cell. An interior
+ * point moves when the area rule holds around it. */
+static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool nearest,
+                     uint32_t *w)
 {
     uint32_t f = s->uv[v].face, n = s->ref->n;
     unsigned edges = grid_edges(n, g->i, g->j);
     if (edges == 3u || edges == 5u || edges == 6u) return false; /* a base vertex: fixed */
-    if (on_base_boundary(s->ref, f, edges) != srm_topo_is_boundary_vertex(s->input_topo, v)) return false;
+    if (on_base_boundary(s->ref, f, edges) != srm_topo_is_boundary_vertex(s->input_topo, v))
+        return false;
     *w = srm_refine_vertex(s->ref, f, g->i, g->j);
     if (s->owner[*w] != SRM_NONE) return false;
-    bool domain_ok = edges ? nearest && !neighbour_moved(s, *w)
-                           : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
-    return domain_ok &&
-           surface_star_keeps_shape(s, *w, s->input_positions + 3 * (size_t)v, srm_he_face(s->input_topo->out[v]));
+    bool domain_ok =
+        edges ? nearest && !neighbour_moved(s, *w)
+              : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
+    return domain_ok && surface_star_keeps_shape(s, *w, s->input_positions + 3 * (size_t)v,
+                                                 srm_he_face(s->input_topo->out[v]));
 }
 
 /* Moves the grid point nearest to u(v) that may move, within the radius; returns it or
@@ -259,7 +273,8 @@ static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candida
     for (uint32_t v = 0; v < vertex_count; v++) {
         if (s->input_topo->out[v] == SRM_NONE || s->uv[v].face == SRM_NONE) continue;
         grid_point around[4];
-        if (grid_points_around(s->ref->n, &s->uv[v], around) == 0 || !(around[0].dist <= s->radius)) continue;
+        if (grid_points_around(s->ref->n, &s->uv[v], around) == 0 || !(around[0].dist <= s->radius))
+            continue;
         cand[count++] = (snap_candidate){around[0].dist, v};
     }
     return count;
@@ -268,8 +283,8 @@ static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candida
 /* The point of an edge of input face t nearest to interior grid point w of face f, in f's grid
  * coordinates (target) and as the edge's corners a, b and parameter along it; returns its
  * distance in grid steps, INFINITY when a corner of t is not parameterized in f. */
-static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, double target[2], uint32_t *a,
-                                 uint32_t *b, double *along)
+static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, double target[2],
+                                 uint32_t *a, uint32_t *b, double *along)
 {
     const srm_sample_site *g = &s->ref->site[w];
     const uint32_t *tri = s->input_triangles + 3 * (size_t)t;
@@ -288,7 +303,9 @@ static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, do
         double x = (ei * di + 0.5 * (ei * dj + ej * di) + ej * dj) / len2;
         x = x < 0 ? 0 : x > 1 ? 1 : x;
         double ti = p[0] + x * di, tj = p[1] + x * dj, d = grid_dist(ti - g->i, tj - g->j);
-        if (d < best) best = d, target[0] = ti, target[1] = tj, *a = tri[k], *b = tri[(k + 1) % 3], *along = x;
+        if (d < best)
+            best = d, target[0] = ti, target[1] = tj, *a = tri[k], *b = tri[(k + 1) % 3],
+            *along = x;
     }
     return best;
 }
@@ -300,7 +317,8 @@ static uint32_t collect_edge_candidates(const snap_state *s, double radius, snap
     uint32_t count = 0, n = s->ref->n;
     for (uint32_t w = s->ref->base_vertex_count; w < s->out->vertex_count; w++) {
         const srm_sample_site *g = &s->ref->site[w];
-        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE) continue;
+        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE)
+            continue;
         double target[2], along;
         uint32_t a, b;
         double d = nearest_edge_point(s, w, s->source[w], target, &a, &b, &along);
@@ -322,7 +340,8 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
         nearest_edge_point(s, w, t, target, &a, &b, &along);
         if (!star_keeps_area(s, g->face, g->i, g->j, target[0], target[1])) continue;
         for (int c = 0; c < 3; c++)
-            p[c] = (1 - along) * s->input_positions[3 * (size_t)a + c] + along * s->input_positions[3 * (size_t)b + c];
+            p[c] = (1 - along) * s->input_positions[3 * (size_t)a + c] +
+                   along * s->input_positions[3 * (size_t)b + c];
         if (!surface_star_keeps_shape(s, w, p, t)) continue;
         s->on_edge[2 * (size_t)w] = target[0], s->on_edge[2 * (size_t)w + 1] = target[1];
         memcpy(s->out->positions + 3 * (size_t)w, p, sizeof p);
@@ -341,10 +360,13 @@ static srm_status build_vertex_faces(const srm_mesh *out, uint32_t **start, uint
     srm_status st = *start && *faces && fill ? SRM_OK : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
         memset(*start, 0, (nv + 1) * sizeof **start);
-        for (size_t k = 0; k < 3 * nf; k++) (*start)[out->triangles[k] + 1]++;
-        for (size_t v = 0; v < nv; v++) (*start)[v + 1] += (*start)[v];
+        for (size_t k = 0; k < 3 * nf; k++)
+            (*start)[out->triangles[k] + 1]++;
+        for (size_t v = 0; v < nv; v++)
+            (*start)[v + 1] += (*start)[v];
         memcpy(fill, *start, nv * sizeof *fill);
-        for (size_t k = 0; k < 3 * nf; k++) (*faces)[fill[out->triangles[k]]++] = (uint32_t)(k / 3);
+        for (size_t k = 0; k < 3 * nf; k++)
+            (*faces)[fill[out->triangles[k]]++] = (uint32_t)(k / 3);
     }
     srm_free(fill);
     return st;
@@ -352,11 +374,12 @@ static srm_status build_vertex_faces(const srm_mesh *out, uint32_t **start, uint
 
 srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
                             const double *positions, uint32_t vertex_count, double radius,
-                            double edge_radius, srm_mesh *out, uint32_t *source, srm_snap_stats *stats,
-                            srm_error *err)
+                            double edge_radius, srm_mesh *out, uint32_t *source,
+                            srm_snap_stats *stats, srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
-    snap_state s = {ref, input_topo, uv, positions, radius, NULL, out, NULL, source, input_topo->tri, NULL, NULL, NULL};
+    snap_state s = {ref,    input_topo,      uv,   positions, radius, NULL, out, NULL,
+                    source, input_topo->tri, NULL, NULL,      NULL};
     bool edges = edge_radius > 0 && source;
     size_t slots = edges && out->vertex_count > vertex_count ? out->vertex_count : vertex_count;
     snap_candidate *cand = srm_alloc_array(slots ? slots : 1, sizeof *cand);
@@ -364,11 +387,14 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_top
     s.resampled = srm_alloc_array(out->vertex_count, 3 * sizeof *s.resampled);
     if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
     srm_status st = cand && s.owner && s.resampled && (!edges || s.on_edge)
-                        ? build_vertex_faces(out, &s.start, &s.faces) : SRM_ERR_NOMEM;
+                        ? build_vertex_faces(out, &s.start, &s.faces)
+                        : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
-        for (size_t w = 0; w < out->vertex_count; w++) s.owner[w] = SRM_NONE;
+        for (size_t w = 0; w < out->vertex_count; w++)
+            s.owner[w] = SRM_NONE;
         if (edges)
-            for (size_t k = 0; k < 2 * out->vertex_count; k++) s.on_edge[k] = NAN;
+            for (size_t k = 0; k < 2 * out->vertex_count; k++)
+                s.on_edge[k] = NAN;
         memcpy(s.resampled, out->positions, 3 * out->vertex_count * sizeof *s.resampled);
         uint32_t count = collect(&s, vertex_count, cand);
         qsort(cand, count, sizeof *cand, by_distance);

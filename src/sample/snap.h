@@ -15,17 +15,16 @@
  * first, each by the nearest of the grid points around u(v) whose move keeps the rule with its
  * neighbours where they are by then (an input vertex whose nearest grid point is taken may take
  * the next one). A grid point on a base edge, whose star spans two faces, moves only for an
- * input vertex whose nearest grid point it is, and only while none of its neighbours has moved. On the surface
- * too, each output triangle around a moved vertex keeps a third of its resampled area (where the
- * map bends, three input vertices in a line can sit at the corners of one grid triangle), and
- * none is left turned over against the input faces under its corners unless it already was
- * (and then no worse). And a move
- * must pay: the tip it removes (the input point's distance to the resampled star) must be at
- * least the sagitta it adds by lengthening the star's edges on a curved surface (curvature k, a
- * chord of length L stands off by k L^2 / 8): on a scan's noise it snaps, on a smooth surface
- * that an input vertex barely leaves it keeps the grid. Base vertices are not moved; a grid
- * point on the surface boundary takes only boundary input vertices, an interior one only
- * interior ones.
+ * input vertex whose nearest grid point it is, and only while none of its neighbours has moved. On
+ * the surface too, each output triangle around a moved vertex keeps a third of its resampled area
+ * (where the map bends, three input vertices in a line can sit at the corners of one grid
+ * triangle), and none is left turned over against the input faces under its corners unless it
+ * already was (and then no worse). And a move must pay: the tip it removes (the input point's
+ * distance to the resampled star) must be at least the sagitta it adds by lengthening the star's
+ * edges on a curved surface (curvature k, a chord of length L stands off by k L^2 / 8): on a scan's
+ * noise it snaps, on a smooth surface that an input vertex barely leaves it keeps the grid. Base
+ * vertices are not moved; a grid point on the surface boundary takes only boundary input vertices,
+ * an interior one only interior ones.
  *
  * Then, optionally (edge_radius > 0), output vertices at interior grid points still in place
  * move onto the nearest edge of the input face under them when it is within edge_radius grid
@@ -51,7 +50,7 @@ typedef struct srm_snap_stats {
  * each output vertex was sampled from, set to a face around v for those moved onto v. */
 srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
                             const double *positions, uint32_t vertex_count, double radius,
-                            double edge_radius, srm_mesh *out, uint32_t *source, srm_snap_stats *stats,
-                            srm_error *err);
+                            double edge_radius, srm_mesh *out, uint32_t *source,
+                            srm_snap_stats *stats, srm_error *err);
 
 #endif
