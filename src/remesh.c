@@ -114,6 +114,12 @@ static srm_status normalize_input(pipeline *p, const srm_mesh_report *rep, srm_e
 
 /* The stages name positions of the scaled mesh in their messages ("seed vertex 5 at (x, y, z)"):
  * rewrite every "at (x, y, z)" into the caller's units. */
+/* A point of the work mesh in the caller's units. */
+static void denormalize_point(const pipeline *p, const double x[3], double out[3])
+{
+    for (int k = 0; k < 3; k++) out[k] = p->centre[k] + p->scale * x[k];
+}
+
 static void denormalize_message(const pipeline *p, srm_error *err)
 {
     if (!err || !p->work.positions) return;
@@ -124,7 +130,7 @@ static void denormalize_message(const pipeline *p, srm_error *err)
         double x[3];
         int used = 0;
         if (!strncmp(s, "at (", 4) && sscanf(s + 4, "%lf, %lf, %lf)%n", &x[0], &x[1], &x[2], &used) == 3 && used > 0) {
-            for (int k = 0; k < 3; k++) x[k] = p->centre[k] + p->scale * x[k];
+            denormalize_point(p, x, x);
             int n = snprintf(out + w, sizeof out - w, "at (%g, %g, %g)", x[0], x[1], x[2]);
             if (n < 0 || (size_t)n >= sizeof out - w) break;
             w += (size_t)n;
@@ -139,8 +145,7 @@ static void denormalize_message(const pipeline *p, srm_error *err)
 
 static void denormalize(const pipeline *p, srm_mesh *m)
 {
-    for (size_t i = 0; i < 3 * m->vertex_count; i++)
-        m->positions[i] = p->centre[i % 3] + p->scale * m->positions[i];
+    for (size_t v = 0; v < m->vertex_count; v++) denormalize_point(p, m->positions + 3 * v, m->positions + 3 * v);
 }
 
 static void progress(const pipeline *p, const char *stage, double fraction)
@@ -323,8 +328,8 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
                       r->mesh.positions, source, &rs, err);
     srm_snap_stats ss = {0};
     if (st == SRM_OK && (p->opt->snap > 0 || p->opt->snap_edges > 0))
-        st = srm_snap_samples(&p->ref, &p->topo, p->uv, p->in->positions, (uint32_t)p->caller->vertex_count,
-                              p->opt->snap, p->opt->snap_edges, &r->mesh, source, &ss, err);
+        st = srm_snap_samples(&p->ref, p->in, &p->topo, p->uv, (uint32_t)p->caller->vertex_count, p->opt->snap,
+                              p->opt->snap_edges, &r->mesh, source, &ss, err);
     srm_unfold_stats us;
     if (st == SRM_OK) st = srm_unfold(p->in, &p->topo, &r->mesh, source, p->ref.base_vertex_count, &us, err);
     srm_free(source);
@@ -370,7 +375,7 @@ static srm_status finish(pipeline *p, srm_error *err)
         double *x = r->base.positions + 3 * (size_t)b;
         if (v < nv) memcpy(x, p->caller->positions + 3 * (size_t)v, 3 * sizeof(double));
         else /* a midpoint of the local refinement */
-            for (int k = 0; k < 3; k++) x[k] = p->centre[k] + p->scale * p->work.positions[3 * (size_t)v + k];
+            denormalize_point(p, p->work.positions + 3 * (size_t)v, x);
     }
     r->stats.output.irregular_vertices = count_irregular(&p->base.topo);
     return SRM_OK;

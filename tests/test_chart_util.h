@@ -93,28 +93,31 @@ static inline void tcu_load(const char *spec, srm_mesh *m)
         fail_msg("cleaning %s: %s", spec, err.message);
 }
 
+static inline void tcu_face_centroid(const srm_mesh *m, uint32_t f, double c[3])
+{
+    const uint32_t *t = m->triangles + 3 * (size_t)f;
+    for (int k = 0; k < 3; k++)
+        c[k] = (m->positions[3 * (size_t)t[0] + k] + m->positions[3 * (size_t)t[1] + k] +
+                m->positions[3 * (size_t)t[2] + k]) /
+               3;
+}
+
 /* A sphere (@icosphere:4) with a tiny handle: two triangles a few edges apart replaced by a
  * three-sided tube between them (genus 1, closed). */
 static inline void tcu_tiny_tunnel(srm_mesh *m)
 {
     srm_mesh s;
     tcu_load("@icosphere:4", &s);
-    /* f1: the face whose centroid is closest to (0, 0, 1); f2: the closest face 0.25 away */
+    /* f1: the face whose centroid is closest to (0, 0, 1); f2: the closest face 0.25 away that
+     * shares no vertex with it (edges are ~0.08: no edge joins the two) */
     uint32_t f1 = 0, f2 = SRM_NONE;
-    double best = INFINITY, c1[3];
+    double best = INFINITY, c1[3], c[3];
     for (uint32_t f = 0; f < s.face_count; f++) {
-        const uint32_t *t = s.triangles + 3 * (size_t)f;
-        double z =
-            (s.positions[3 * t[0] + 2] + s.positions[3 * t[1] + 2] + s.positions[3 * t[2] + 2]) / 3;
-        if (1 - z < best) {
-            best = 1 - z;
-            f1 = f;
-        }
+        tcu_face_centroid(&s, f, c);
+        if (1 - c[2] < best) best = 1 - c[2], f1 = f;
     }
     const uint32_t *a = s.triangles + 3 * (size_t)f1;
-    for (int k = 0; k < 3; k++)
-        c1[k] =
-            (s.positions[3 * a[0] + k] + s.positions[3 * a[1] + k] + s.positions[3 * a[2] + k]) / 3;
+    tcu_face_centroid(&s, f1, c1);
     best = INFINITY;
     for (uint32_t f = 0; f < s.face_count; f++) {
         const uint32_t *t = s.triangles + 3 * (size_t)f;
@@ -123,19 +126,10 @@ static inline void tcu_tiny_tunnel(srm_mesh *m)
             for (int j = 0; j < 3; j++)
                 shares |= t[i] == a[j];
         if (shares) continue;
-        double d = 0;
-        for (int k = 0; k < 3; k++) {
-            double c = (s.positions[3 * t[0] + k] + s.positions[3 * t[1] + k] +
-                        s.positions[3 * t[2] + k]) /
-                           3 -
-                       c1[k];
-            d += c * c;
-        }
-        if (d > 0.25 * 0.25 &&
-            d < best) { /* a few edges away (edges are ~0.08): no edge between the two */
-            best = d;
-            f2 = f;
-        }
+        tcu_face_centroid(&s, f, c);
+        double d = (c[0] - c1[0]) * (c[0] - c1[0]) + (c[1] - c1[1]) * (c[1] - c1[1]) +
+                   (c[2] - c1[2]) * (c[2] - c1[2]);
+        if (d > 0.25 * 0.25 && d < best) best = d, f2 = f;
     }
     SRM_ASSERT_OK(srm_mesh_init(m, s.vertex_count, s.face_count - 2 + 6));
     memcpy(m->positions, s.positions, 3 * s.vertex_count * sizeof(double));
@@ -143,8 +137,8 @@ static inline void tcu_tiny_tunnel(srm_mesh *m)
     for (uint32_t f = 0; f < s.face_count; f++)
         if (f != f1 && f != f2)
             memcpy(m->triangles + 3 * nf++, s.triangles + 3 * (size_t)f, 3 * sizeof(uint32_t));
-    /* tube: (a0 a1 a2) against (d e f) with a0-e, a1-d, a2-f, quads (a0 a1 d e) (a1 a2 f d) (a2 a0
-     * e f) */
+    /* tube: (a0 a1 a2) against (d e f) with a0-e, a1-d, a2-f, quads (a0 a1 d e) (a1 a2 f d)
+     * (a2 a0 e f) */
     const uint32_t *b = s.triangles + 3 * (size_t)f2;
     uint32_t A0 = a[0], A1 = a[1], A2 = a[2], D = b[0], E = b[1], F = b[2];
     uint32_t quads[3][4] = {{A0, A1, D, E}, {A1, A2, F, D}, {A2, A0, E, F}};

@@ -142,7 +142,7 @@ static void planar_build(planar_case *c, uint32_t level)
 
 static void planar_snap_edges(planar_case *c, double radius, double edge_radius)
 {
-    SRM_ASSERT_OK(srm_snap_samples(&c->ref, &c->in_topo, c->uv, c->in.positions,
+    SRM_ASSERT_OK(srm_snap_samples(&c->ref, &c->in, &c->in_topo, c->uv,
                                    (uint32_t)c->in.vertex_count, radius, edge_radius, &c->out,
                                    c->source, &c->stats, NULL));
 }
@@ -655,7 +655,7 @@ static void test_allocation_failures(void **state)
         srm_error_clear(&err);
         memcpy(c.out.positions, c.grid, 3 * c.out.vertex_count * sizeof(double));
         srm_status st =
-            srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions, (uint32_t)c.in.vertex_count,
+            srm_snap_samples(&c.ref, &c.in, &c.in_topo, c.uv, (uint32_t)c.in.vertex_count,
                              SRM_SNAP_ALL, SRM_SNAP_ALL, &c.out, c.source, &c.stats, &err);
         srm_set_allocator(NULL);
         if (f.live != 0) fail_msg("allocation %zu failing leaks %ld blocks", n, f.live);
@@ -678,9 +678,8 @@ static void test_idempotent(void **state)
     double *once = malloc(3 * c.out.vertex_count * sizeof *once);
     memcpy(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     srm_snap_stats again;
-    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in_topo, c.uv, c.in.positions,
-                                   (uint32_t)c.in.vertex_count, SRM_SNAP_ALL, 0, &c.out, NULL,
-                                   &again, NULL));
+    SRM_ASSERT_OK(srm_snap_samples(&c.ref, &c.in, &c.in_topo, c.uv, (uint32_t)c.in.vertex_count,
+                                   SRM_SNAP_ALL, 0, &c.out, c.source, &again, NULL));
     assert_memory_equal(once, c.out.positions, 3 * c.out.vertex_count * sizeof *once);
     free(once);
     planar_free(&c);

@@ -222,10 +222,11 @@ void srm_chart_seed_name(char *buf, size_t size, uint32_t seed, uint32_t origina
  * or the iteration cap), the same is done around the tiles that still fail and the tiling
  * starts afresh. At most SRM_CHART_REFINE_ROUNDS refinements, then the error of the last
  * attempt (srm_chart_check_tile_sizes's, or the chartification's; a seed that is a midpoint
- * is called so, srm_chart_seed_name). The surface itself does not change, only how finely it is sampled;
- * a triangle halved in one round is split 1-to-4, not halved again, in later ones. When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned
- * array, or mesh->positions itself, which it then follows) are replaced; the original vertices
- * keep their indices, so a seed or a label of one of them still means the same vertex.
+ * is called so, srm_chart_seed_name). The surface itself does not change, only how finely it
+ * is sampled; a triangle halved in one round is split 1-to-4, not halved again, in later ones.
+ * When it refines, *mesh (which owns its arrays), *topo (rebuilt) and *shape (an owned array,
+ * or mesh->positions itself, which it then follows) are replaced; the original vertices keep
+ * their indices, so a seed or a label of one of them still means the same vertex.
  * stats->refine_rounds and refined_vertices say what was done; iterations, seeds_added,
  * lloyd_moves and small_tiles_removed are summed over the rounds, converged and reason are the
  * last round's. */

@@ -3,6 +3,8 @@
  * deletion (stale entries are skipped when popped), reused from one flood to the next. */
 #include "chart.h"
 
+#include "core/validate.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -15,13 +17,6 @@ void srm_edge_graph_free(srm_edge_graph *g)
     memset(g, 0, sizeof *g);
 }
 
-static double distance3(const double *p, uint32_t a, uint32_t b)
-{
-    double dx = p[3 * (size_t)a] - p[3 * (size_t)b];
-    double dy = p[3 * (size_t)a + 1] - p[3 * (size_t)b + 1];
-    double dz = p[3 * (size_t)a + 2] - p[3 * (size_t)b + 2];
-    return sqrt(dx * dx + dy * dy + dz * dz);
-}
 
 srm_status srm_edge_graph_build(const srm_topo *topo, const double *positions, srm_edge_graph *g)
 {
@@ -46,7 +41,7 @@ srm_status srm_edge_graph_build(const srm_topo *topo, const double *positions, s
     for (uint32_t e = 0; e < ne; e++) {
         uint32_t h = topo->edge_he[e];
         uint32_t a = srm_he_src(topo, h), b = srm_he_dst(topo, h);
-        double len = distance3(positions, a, b);
+        double len = srm_distance3(positions + 3 * (size_t)a, positions + 3 * (size_t)b);
         uint32_t ia = g->start[a]++, ib = g->start[b]++;
         g->nbr[ia] = b;
         g->length[ia] = len;

@@ -11,22 +11,30 @@ static void edge_faces(const srm_topo *t, uint32_t e, uint32_t face[2])
     face[1] = o == SRM_NONE ? SRM_NONE : o / 3;
 }
 
+/* How many of face f's edges are split. */
+static unsigned split_edges_of(const srm_topo *t, const uint8_t *split, uint32_t f)
+{
+    const uint32_t *e = t->edge_of + 3 * (size_t)f;
+    return split[e[0]] + split[e[1]] + split[e[2]];
+}
+
 /* Marks the edges of the marked faces, then closes the set: a face with exactly two marked
  * edges, or a halved face with any, gets all three. A worklist (`stack`, 2E + F entries)
  * revisits only the faces next to a newly marked edge, so the closure costs O(F + E) however
  * far it spreads. */
-static void mark_edges(const srm_topo *t, const uint8_t *marked, const uint8_t *halved, uint8_t *split,
-                       uint32_t *stack)
+static void mark_edges(const srm_topo *t, const uint8_t *marked, const uint8_t *halved,
+                       uint8_t *split, uint32_t *stack)
 {
     size_t top = 0;
     for (uint32_t f = 0; f < t->face_count; f++) {
         if (marked[f])
-            for (unsigned k = 0; k < 3; k++) split[t->edge_of[3 * f + k]] = 1;
+            for (unsigned k = 0; k < 3; k++)
+                split[t->edge_of[3 * f + k]] = 1;
         stack[top++] = f;
     }
     while (top) {
         const uint32_t f = stack[--top], *e = t->edge_of + 3 * (size_t)f;
-        const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+        const unsigned n = split_edges_of(t, split, f);
         if (n == 3 || n == 0 || (n == 1 && !(halved && halved[f]))) continue;
         for (unsigned k = 0; k < 3; k++) {
             if (split[e[k]]) continue;
@@ -41,7 +49,8 @@ static void mark_edges(const srm_topo *t, const uint8_t *marked, const uint8_t *
 
 static void midpoint(const double *x, uint32_t a, uint32_t b, double *m)
 {
-    for (unsigned d = 0; d < 3; d++) m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
+    for (unsigned d = 0; d < 3; d++)
+        m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
 }
 
 /* Writes the pieces of face f: the first over f's own slot, the others at *next; flags the
@@ -51,7 +60,7 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
 {
     const uint32_t *c = t->tri + 3 * (size_t)f, *e = t->edge_of + 3 * (size_t)f;
     uint32_t *own = tri + 3 * (size_t)f;
-    const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+    const unsigned n = split_edges_of(t, split, f);
     /* the pieces of a halving, and every piece of a face that came out of one (similar to it),
      * are never halved again */
     const uint8_t was = halved ? halved[f] : 0;
@@ -62,7 +71,8 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
     }
     if (n == 3) { /* edge k runs from corner k to corner k + 1 */
         const uint32_t m0 = mid[e[0]], m1 = mid[e[1]], m2 = mid[e[2]];
-        const uint32_t pieces[4][3] = {{m0, m1, m2}, {c[0], m0, m2}, {m0, c[1], m1}, {m2, m1, c[2]}};
+        const uint32_t pieces[4][3] = {
+            {m0, m1, m2}, {c[0], m0, m2}, {m0, c[1], m1}, {m2, m1, c[2]}};
         memcpy(own, pieces[0], sizeof pieces[0]);
         memcpy(tri + 3 * *next, pieces[1], 3 * sizeof pieces[1]);
         if (halved_out) memset(halved_out + *next, was, 3);
@@ -78,9 +88,10 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
     *next += 1;
 }
 
-srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions, const double *shape,
-                                  const uint8_t *marked, const uint8_t *halved, srm_mesh *out,
-                                  double **shape_out, uint8_t **halved_out, srm_error *err)
+srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
+                                  const double *shape, const uint8_t *marked, const uint8_t *halved,
+                                  srm_mesh *out, double **shape_out, uint8_t **halved_out,
+                                  srm_error *err)
 {
     memset(out, 0, sizeof *out);
     if (shape_out) *shape_out = NULL;
@@ -94,19 +105,22 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
     srm_free(stack);
     stack = NULL;
     size_t mids = 0, faces = nf;
-    for (uint32_t e = 0; e < ne; e++) mid[e] = split[e] ? nv + (uint32_t)mids++ : SRM_NONE;
+    for (uint32_t e = 0; e < ne; e++)
+        mid[e] = split[e] ? nv + (uint32_t)mids++ : SRM_NONE;
     for (uint32_t f = 0; f < nf; f++) {
-        const uint32_t *e = topo->edge_of + 3 * (size_t)f;
-        const unsigned n = split[e[0]] + split[e[1]] + split[e[2]];
+        const unsigned n = split_edges_of(topo, split, f);
         faces += n == 3 ? 3 : n;
     }
     if ((size_t)nv + mids >= SRM_NONE || faces >= SRM_NONE / 3) {
         srm_free(split);
         srm_free(mid);
-        return srm_fail(err, SRM_ERR_INVALID, "refining the mesh would exceed 2^32 vertices or faces");
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "refining the mesh would exceed 2^32 vertices or faces");
     }
     if (srm_mesh_init(out, (size_t)nv + mids, faces) != SRM_OK) goto nomem;
-    if (shape && shape_out && !(*shape_out = srm_alloc_array((size_t)nv + mids, 3 * sizeof(double)))) goto nomem;
+    if (shape && shape_out &&
+        !(*shape_out = srm_alloc_array((size_t)nv + mids, 3 * sizeof(double))))
+        goto nomem;
     if (halved_out && !(*halved_out = srm_alloc_array(faces + 1, 1))) goto nomem;
     memcpy(out->positions, positions, 3 * sizeof(double) * nv);
     if (shape && shape_out) memcpy(*shape_out, shape, 3 * sizeof(double) * nv);
@@ -118,7 +132,8 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
     }
     size_t next = nf;
     for (uint32_t f = 0; f < nf; f++)
-        split_face(topo, f, split, mid, halved, out->triangles, halved_out ? *halved_out : NULL, &next);
+        split_face(topo, f, split, mid, halved, out->triangles, halved_out ? *halved_out : NULL,
+                   &next);
     srm_free(split);
     srm_free(mid);
     return SRM_OK;

@@ -1,14 +1,24 @@
-/* Defect predicates shared by validation (validate.c) and cleaning (clean.c), and the face
- * normals of the flip tests (metric, unfolding). Not installed. */
+/* Defect predicates shared by validation (validate.c) and cleaning (clean.c), and the small
+ * geometry of the flip tests (metric, unfolding, snapping): face normals, point distances. Not
+ * installed. */
 #ifndef SRM_VALIDATE_H
 #define SRM_VALIDATE_H
 
 #include "core.h"
 
+#include <math.h>
+
 /* True when the face repeats a vertex index. Indices must be in range. */
 static inline bool srm_face_repeats_index(const uint32_t *t)
 {
     return t[0] == t[1] || t[1] == t[2] || t[2] == t[0];
+}
+
+/* Distance between two points of R^3. */
+static inline double srm_distance3(const double *a, const double *b)
+{
+    const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
 /* The face's normal, not normalized (its length is twice the area; CCW is positive). */

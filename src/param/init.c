@@ -27,6 +27,7 @@
 #include "param.h"
 
 #include "base/base.h"
+#include "core/validate.h"
 
 #include <klu.h>
 #include <math.h>
@@ -55,11 +56,6 @@ typedef struct init_work {
     uint32_t *slot;    /* V: scratch of the walks */
 } init_work;
 
-static double dist3(const double *a, const double *b)
-{
-    double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-    return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-}
 
 static void midpoint3(const double *x, uint32_t a, uint32_t b, double m[3])
 {
@@ -174,10 +170,10 @@ static double curve_arclengths(const init_work *w, uint32_t e, double *s)
     }
     for (uint32_t i = 0; i < n; i++) {
         midpoint3(w->x, base->curve_in[first + i], base->curve_out[first + i], mid);
-        len += dist3(prev, mid);
+        len += srm_distance3(prev, mid);
         s[i] = len;
         centroid3(w->x, tri, base->curve_face[first + i], cen);
-        len += dist3(mid, cen);
+        len += srm_distance3(mid, cen);
         memcpy(prev, cen, sizeof prev);
     }
     return len;
@@ -201,7 +197,7 @@ static srm_status map_curves(init_work *w, srm_error *err)
         for (uint32_t i = 0; i < n; i++) {
             uint32_t a = base->curve_in[first + i], b = base->curve_out[first + i];
             double tau = len > 0.0 ? s[i] / len : (i + 0.5) / n;
-            double edge3 = dist3(w->x + 3 * (size_t)a, w->x + 3 * (size_t)b);
+            double edge3 = srm_distance3(w->x + 3 * (size_t)a, w->x + 3 * (size_t)b);
             double inset = len > 0.0 ? SRM_INIT_INSET_FACTOR * edge3 * gamma_len / len : 0.0;
             srm_uv p = gamma_point(base, e, tau);
             add_curve_point(w, a, &p, inset);
@@ -252,12 +248,12 @@ static void place_run(init_work *w, const uint32_t *lv, uint32_t n, uint32_t i0,
     for (uint32_t j = 0; j < k; j++) {
         uint32_t v = lv[(i0 + j) % n];
         memcpy(cur, w->x + 3 * (size_t)v, sizeof cur);
-        len += dist3(prev, cur);
+        len += srm_distance3(prev, cur);
         w->rho[2 * (size_t)v] = len;
         memcpy(prev, cur, sizeof prev);
     }
     midpoint3(w->x, lv[(i0 + k - 1) % n], q, cur);
-    len += dist3(prev, cur);
+    len += srm_distance3(prev, cur);
     for (uint32_t j = 0; j < k; j++) {
         uint32_t v = lv[(i0 + j) % n];
         double sigma = len > 0.0 ? w->rho[2 * (size_t)v] / len : (j + 0.5) / k;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include "core/bvh.h"
+#include "core/validate.h"
 
 void srm_polylines_free(srm_polylines *p)
 {
@@ -41,11 +42,6 @@ static size_t unique_edges(const srm_mesh *m, uint64_t *keys)
     return u;
 }
 
-static double distance3(const double *a, const double *b)
-{
-    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-}
 
 static void snap_points(const srm_bvh3 *bvh, double *points, size_t first, size_t count)
 {
@@ -67,7 +63,7 @@ static srm_status build(const srm_mesh *ov, const uint64_t *keys, size_t edges, 
     for (size_t e = 0; e < edges; e++) {
         const double *a = ov->positions + 3 * (keys[e] >> 32);
         const double *b = ov->positions + 3 * (keys[e] & 0xffffffffu);
-        double k = piece > 0 ? ceil(distance3(a, b) / piece) : 1;
+        double k = piece > 0 ? ceil(srm_distance3(a, b) / piece) : 1;
         size_t pieces = k < 1 ? 1 : k > 4096 ? 4096 : (size_t)k;
         interior += pieces - 1;
         segments += pieces;
@@ -85,7 +81,7 @@ static srm_status build(const srm_mesh *ov, const uint64_t *keys, size_t edges, 
     for (size_t e = 0; e < edges; e++) {
         uint32_t ia = (uint32_t)(keys[e] >> 32), ib = (uint32_t)(keys[e] & 0xffffffffu);
         const double *a = ov->positions + 3 * (size_t)ia, *b = ov->positions + 3 * (size_t)ib;
-        double k = piece > 0 ? ceil(distance3(a, b) / piece) : 1;
+        double k = piece > 0 ? ceil(srm_distance3(a, b) / piece) : 1;
         size_t pieces = k < 1 ? 1 : k > 4096 ? 4096 : (size_t)k;
         uint32_t prev = ia;
         for (size_t i = 1; i < pieces; i++, p++) {

@@ -23,17 +23,20 @@ typedef struct snap_candidate {
     uint32_t id; /* input vertex (output vertex) */
 } snap_candidate;
 
+/* Faces around an output vertex: 6 (4 on the boundary) off the base vertices, which never move;
+ * a larger star is not moved either. */
+#define SNAP_MAX_STAR 16
+
 typedef struct snap_state {
     const srm_refinement *ref;
+    const srm_mesh *input;
     const srm_topo *input_topo;
     const srm_uv *uv;
-    const double *input_positions;
     double radius;
     uint32_t *owner;     /* per output vertex: the input vertex it was moved onto, or SRM_NONE */
     const srm_mesh *out; /* the output, positions as moved so far */
     double *resampled;   /* its positions before snapping */
-    uint32_t *source;    /* nullable: the input face under each output vertex */
-    const uint32_t *input_triangles;
+    uint32_t *source;    /* the input face under each output vertex, kept up to date */
     uint32_t *start, *faces; /* the output faces around each output vertex (CSR) */
     double *on_edge;         /* nullable: per output vertex, the grid coordinates (i, j) it was
                               * moved to on an input edge, NAN while it was not */
@@ -102,40 +105,16 @@ static bool neighbour_moved(const snap_state *s, uint32_t w)
     return false;
 }
 
-/* How well an output triangle with normal n agrees with the input under its corners: the sum
- * of the cosines between n and the normals of their source faces (w's being `face`). Negative:
- * it is turned over (as srm_face_agreement judges the unfolding). */
-static double agreement(const snap_state *s, const uint32_t *t, uint32_t w, uint32_t face,
-                        const double n[3])
-{
-    double sum = 0;
-    for (int c = 0; c < 3; c++) {
-        uint32_t f = t[c] == w ? face : s->source ? s->source[t[c]] : SRM_NONE;
-        if (f == SRM_NONE) continue;
-        double m[3];
-        srm_face_normal(s->input_positions, s->input_triangles + 3 * (size_t)f, m);
-        sum += srm_normal_cosine(n, m);
-    }
-    return sum;
-}
-
-static double distance3(const double *a, const double *b)
-{
-    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-}
-
-/* Whether moving output vertex w to p removes more than it adds. It removes the tip the grid
- * samples cut off: p's distance to w's resampled star. It adds sagitta: a chord of length L on
- * a surface of curvature k stands off it by k L^2 / 8, and the move lengthens the star's edges
- * from l0 to l1. The curvature is the largest angle between the normals of the resampled star's
- * faces over their mean edge length (opposite faces of a star have centroids about one edge
- * length apart). On a smooth surface that an input vertex barely leaves this keeps the grid;
- * on a scan's noise it snaps. */
+/* Whether moving output vertex w (at most SNAP_MAX_STAR faces around it) to p removes more than it
+ * adds. It removes the tip the grid samples cut off: p's distance to w's resampled star. It adds
+ * sagitta: a chord of length L on a surface of curvature k stands off it by k L^2 / 8, and the move
+ * lengthens the star's edges from l0 to l1. The curvature is the largest angle between the normals
+ * of the resampled star's faces over their mean edge length (opposite faces of a star have
+ * centroids about one edge length apart). On a smooth surface that an input vertex barely leaves
+ * this keeps the grid; on a scan's noise it snaps. */
 static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
 {
-    enum { MAX_STAR = 16 }; /* faces around an output vertex: 6 (4 on the boundary) off the base */
-    double cut2 = INFINITY, growth = 0, length = 0, min_cos = 1, normal[MAX_STAR][3];
+    double cut2 = INFINITY, growth = 0, length = 0, min_cos = 1, normal[SNAP_MAX_STAR][3];
     uint32_t spokes = 0, faces = 0;
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
@@ -145,13 +124,12 @@ static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
                                                       r + 3 * (size_t)t[2], q, bary));
         for (int c = 0; c < 3; c++) {
             if (t[c] == w) continue;
-            double l0 = distance3(r + 3 * (size_t)w, r + 3 * (size_t)t[c]);
-            double l1 = distance3(p, s->out->positions + 3 * (size_t)t[c]);
+            double l0 = srm_distance3(r + 3 * (size_t)w, r + 3 * (size_t)t[c]);
+            double l1 = srm_distance3(p, s->out->positions + 3 * (size_t)t[c]);
             growth = fmax(growth, l1 * l1 - l0 * l0);
             length += l0, spokes++;
         }
         srm_face_normal(r, t, n);
-        if (faces == MAX_STAR) return false; /* a base vertex's star: never moved */
         for (uint32_t m = 0; m < faces; m++)
             min_cos = fmin(min_cos, srm_normal_cosine(n, normal[m]));
         memcpy(normal[faces++], n, sizeof n);
@@ -161,34 +139,44 @@ static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
     return sqrt(cut2) >= curvature * growth / 8;
 }
 
-/* Whether moving output vertex w to p (on input face `face`) pays, keeps every output triangle
- * around it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves none
- * turned over against the input unless it already was, and then no worse. */
-static bool surface_star_keeps_shape(const snap_state *s, uint32_t w, const double p[3],
-                                     uint32_t face)
+/* Moves output vertex w to p (on input face `face`) when the move pays, keeps every output
+ * triangle around it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves
+ * none turned over against the input (srm_face_agreement, as the unfolding judges it) unless it
+ * already was, and then no worse; otherwise leaves it where it was. */
+static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint32_t face)
 {
-    if (!move_pays_off(s, w, p)) return false;
-    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
-        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
-        double before[3], corner[3][3], after[3];
+    const uint32_t first = s->start[w], count = s->start[w + 1] - first;
+    if (count > SNAP_MAX_STAR || !move_pays_off(s, w, p)) return false;
+    double agreement_before[SNAP_MAX_STAR];
+    for (uint32_t k = 0; k < count; k++)
+        agreement_before[k] = srm_face_agreement(
+            s->out->positions, s->out->triangles + 3 * (size_t)s->faces[first + k], s->input,
+            s->source);
+    double *x = s->out->positions + 3 * (size_t)w, old[3];
+    const uint32_t old_face = s->source[w];
+    memcpy(old, x, sizeof old);
+    memcpy(x, p, sizeof old);
+    s->source[w] = face;
+    bool keeps = true;
+    for (uint32_t k = 0; k < count && keeps; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[first + k];
+        double before[3], after[3];
         srm_face_normal(s->resampled, t, before);
-        for (int c = 0; c < 3; c++)
-            memcpy(corner[c], t[c] == w ? p : s->out->positions + 3 * (size_t)t[c],
-                   sizeof corner[c]);
-        static const uint32_t local[3] = {0, 1, 2};
-        srm_face_normal(&corner[0][0], local, after);
-        double area_before =
+        srm_face_normal(s->out->positions, t, after);
+        const double area_before =
             sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
-        double area_after = sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
+        const double area_after =
+            sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
         /* degenerate as resampled: no area to keep, but the turn is still judged */
-        if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) return false;
-        double now[3];
-        srm_face_normal(s->out->positions, t, now);
-        uint32_t face_now = s->source ? s->source[w] : SRM_NONE;
-        double agree = agreement(s, t, w, face, after);
-        if (agree < 0 && agree < agreement(s, t, w, face_now, now)) return false;
+        if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) keeps = false;
+        const double agreement = srm_face_agreement(s->out->positions, t, s->input, s->source);
+        if (agreement < 0 && agreement < agreement_before[k]) keeps = false;
     }
-    return true;
+    if (!keeps) {
+        memcpy(x, old, sizeof old);
+        s->source[w] = old_face;
+    }
+    return keeps;
 }
 
 /* Where grid point (i, j) of face f is now, in f's equilateral layout; false when it was moved
@@ -229,12 +217,12 @@ static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_
     return true;
 }
 
-/* Whether input vertex v may move grid point g of its face (nearest: g is v's nearest one). A
- * point on a base edge moves only for an input vertex whose nearest grid point it is, and only
- * while its neighbours (in two faces) stay: then it stays inside its Voronoi cell. An interior
- * point moves when the area rule holds around it. */
-static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool nearest,
-                     uint32_t *w)
+/* Moves grid point g of v's face onto v when it may (nearest: g is v's nearest one); returns
+ * whether it did. A point on a base edge moves only for an input vertex whose nearest grid
+ * point it is, and only while its neighbours (in two faces) stay: then it stays inside its
+ * Voronoi cell. An interior point moves when the area rule holds around it. */
+static bool try_vertex_move(snap_state *s, uint32_t v, const grid_point *g, bool nearest,
+                            uint32_t *w)
 {
     uint32_t f = s->uv[v].face, n = s->ref->n;
     unsigned edges = grid_edges(n, g->i, g->j);
@@ -246,8 +234,8 @@ static bool may_move(const snap_state *s, uint32_t v, const grid_point *g, bool 
     bool domain_ok =
         edges ? nearest && !neighbour_moved(s, *w)
               : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
-    return domain_ok && surface_star_keeps_shape(s, *w, s->input_positions + 3 * (size_t)v,
-                                                 srm_he_face(s->input_topo->out[v]));
+    return domain_ok && try_surface_move(s, *w, s->input->positions + 3 * (size_t)v,
+                                         srm_he_face(s->input_topo->out[v]));
 }
 
 /* Moves the grid point nearest to u(v) that may move, within the radius; returns it or
@@ -258,7 +246,7 @@ static uint32_t snap_one(snap_state *s, uint32_t v)
     unsigned count = grid_points_around(s->ref->n, &s->uv[v], around);
     for (unsigned k = 0; k < count && around[k].dist <= s->radius; k++) {
         uint32_t w;
-        if (may_move(s, v, &around[k], k == 0, &w)) {
+        if (try_vertex_move(s, v, &around[k], k == 0, &w)) {
             s->owner[w] = v;
             return w;
         }
@@ -287,7 +275,7 @@ static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, do
                                  uint32_t *a, uint32_t *b, double *along)
 {
     const srm_sample_site *g = &s->ref->site[w];
-    const uint32_t *tri = s->input_triangles + 3 * (size_t)t;
+    const uint32_t *tri = s->input->triangles + 3 * (size_t)t;
     double n = s->ref->n, corner[3][2], best = INFINITY;
     for (int k = 0; k < 3; k++) {
         const srm_uv *u = &s->uv[tri[k]];
@@ -340,11 +328,10 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
         nearest_edge_point(s, w, t, target, &a, &b, &along);
         if (!star_keeps_area(s, g->face, g->i, g->j, target[0], target[1])) continue;
         for (int c = 0; c < 3; c++)
-            p[c] = (1 - along) * s->input_positions[3 * (size_t)a + c] +
-                   along * s->input_positions[3 * (size_t)b + c];
-        if (!surface_star_keeps_shape(s, w, p, t)) continue;
+            p[c] = (1 - along) * s->input->positions[3 * (size_t)a + c] +
+                   along * s->input->positions[3 * (size_t)b + c];
+        if (!try_surface_move(s, w, p, t)) continue;
         s->on_edge[2 * (size_t)w] = target[0], s->on_edge[2 * (size_t)w + 1] = target[1];
-        memcpy(s->out->positions + 3 * (size_t)w, p, sizeof p);
         moved++;
     }
     return moved;
@@ -372,15 +359,14 @@ static srm_status build_vertex_faces(const srm_mesh *out, uint32_t **start, uint
     return st;
 }
 
-srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
-                            const double *positions, uint32_t vertex_count, double radius,
-                            double edge_radius, srm_mesh *out, uint32_t *source,
+srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
+                            const srm_topo *input_topo, const srm_uv *uv, uint32_t vertex_count,
+                            double radius, double edge_radius, srm_mesh *out, uint32_t *source,
                             srm_snap_stats *stats, srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
-    snap_state s = {ref,    input_topo,      uv,   positions, radius, NULL, out, NULL,
-                    source, input_topo->tri, NULL, NULL,      NULL};
-    bool edges = edge_radius > 0 && source;
+    snap_state s = {ref, input, input_topo, uv, radius, NULL, out, NULL, source, NULL, NULL, NULL};
+    const bool edges = edge_radius > 0;
     size_t slots = edges && out->vertex_count > vertex_count ? out->vertex_count : vertex_count;
     snap_candidate *cand = srm_alloc_array(slots ? slots : 1, sizeof *cand);
     s.owner = srm_alloc_array(out->vertex_count, sizeof *s.owner);
@@ -399,11 +385,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_top
         uint32_t count = collect(&s, vertex_count, cand);
         qsort(cand, count, sizeof *cand, by_distance);
         for (uint32_t k = 0; k < count; k++) {
-            uint32_t v = cand[k].id, w = snap_one(&s, v);
-            if (w == SRM_NONE) continue;
-            memcpy(out->positions + 3 * (size_t)w, positions + 3 * (size_t)v, 3 * sizeof(double));
-            if (source) source[w] = srm_he_face(input_topo->out[v]);
-            stats->snapped++;
+            if (snap_one(&s, cand[k].id) != SRM_NONE) stats->snapped++;
         }
         stats->candidates = count;
         if (edges) stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand);

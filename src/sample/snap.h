@@ -26,7 +26,7 @@
  * vertices are not moved; a grid point on the surface boundary takes only boundary input vertices,
  * an interior one only interior ones.
  *
- * Then, optionally (edge_radius > 0), output vertices at interior grid points still in place
+ * Then, when edge_radius > 0, output vertices at interior grid points still in place
  * move onto the nearest edge of the input face under them when it is within edge_radius grid
  * steps in the domain (nearest first, under the same rules), to the point of the edge whose u
  * is that nearest point: output edges then follow the input's creases instead of cutting them
@@ -44,13 +44,13 @@ typedef struct srm_snap_stats {
 } srm_snap_stats;
 
 /* Moves output vertices of ref (out: the resampled mesh, positions changed in place) onto the
- * input vertices 0..vertex_count-1 whose nearest grid point is at most radius grid steps away
- * (uv: their parameter values, positions: theirs, input_topo: the input's half-edges), then,
- * when edge_radius > 0 and source is given, onto input edges. source (nullable): the input face
- * each output vertex was sampled from, set to a face around v for those moved onto v. */
-srm_status srm_snap_samples(const srm_refinement *ref, const srm_topo *input_topo, const srm_uv *uv,
-                            const double *positions, uint32_t vertex_count, double radius,
-                            double edge_radius, srm_mesh *out, uint32_t *source,
+ * vertices 0..vertex_count-1 of input whose nearest grid point is at most radius grid steps away
+ * (uv: the input's parameter values, input_topo: its half-edges), then, when edge_radius > 0,
+ * onto input edges. source: the input face each output vertex was sampled from (SRM_NONE:
+ * unknown), kept up to date for the moved ones (a face around v, the face of the edge). */
+srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
+                            const srm_topo *input_topo, const srm_uv *uv, uint32_t vertex_count,
+                            double radius, double edge_radius, srm_mesh *out, uint32_t *source,
                             srm_snap_stats *stats, srm_error *err);
 
 #endif
