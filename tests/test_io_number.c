@@ -1,6 +1,6 @@
 /* The readers' decimal parser must be correctly rounded: it is compared bit for bit with the C
  * library's strtod (correctly rounded in glibc) on random and on known-hard inputs. The writers'
- * shortest formatting must read back exactly for random bit patterns. */
+ * shortest formatting must read back exactly for random bit patterns and give printf's text. */
 #include "testutil.h"
 
 #include <math.h>
@@ -73,6 +73,22 @@ static void random_decimals(void **state)
     }
 }
 
+/* Sixteen and seventeen digits with small exponents: the fast path takes mantissas up to 2^53
+ * (9007199254740992), strtod the rest; both must agree with strtod on either side. */
+static void sixteen_digit_mantissas(void **state)
+{
+    (void)state;
+    char s[64];
+    for (int i = 0; i < 200000; i++) {
+        uint64_t r = next_random();
+        uint64_t mantissa = (i % 2 ? UINT64_C(9007199254740992) - 50000 + r % 100000
+                                   : UINT64_C(1000000000000000) + r % UINT64_C(9000000000000000));
+        int exponent = (int)((r >> 54) % 49) - 24;
+        snprintf(s, sizeof s, "%llue%d", (unsigned long long)mantissa, exponent);
+        check_same_as_strtod(s);
+    }
+}
+
 static void rejects_non_numbers(void **state)
 {
     (void)state;
@@ -110,10 +126,52 @@ static void shortest_formatting_round_trips(void **state)
     }
     srm_format_double(buf, 0.1);
     assert_string_equal(buf, "0.1");
+    srm_format_double(buf, 1e-5);
+    assert_string_equal(buf, "1e-05");
+    srm_format_double(buf, 1e16);
+    assert_string_equal(buf, "1e+16");
+    srm_format_double(buf, 0.0001);
+    assert_string_equal(buf, "0.0001");
+    srm_format_double(buf, 123456.5);
+    assert_string_equal(buf, "123456.5");
     srm_format_double(buf, 1.0 / 3.0);
     assert_string_equal(buf, "0.3333333333333333");
     srm_format_double(buf, -0.0);
     assert_string_equal(buf, "-0");
+}
+
+/* The reference: printf at 15, 16, then 17 digits, the first that reads back. */
+static int printf_shortest(char *buf, double v)
+{
+    int n = 0;
+    for (int precision = 15; precision <= 17; precision++) {
+        n = snprintf(buf, 32, "%.*g", precision, v);
+        if (strtod(buf, NULL) == v) break;
+    }
+    return n;
+}
+
+/* The writer rounds one printf's 17 digits to 15 and 16 itself: it must give printf's own text
+ * at every precision, also at decimal ties and carries (…9995 → …000), for bit patterns, short
+ * decimals, quarters and values across the exponent range. */
+static void shortest_formatting_matches_printf(void **state)
+{
+    (void)state;
+    char mine[32], ref[32];
+    for (int i = 0; i < 400000; i++) {
+        uint64_t r = next_random();
+        double v, unit = (double)(r >> 11) / 9007199254740992.0;
+        switch (i % 5) {
+        case 0: memcpy(&v, &r, sizeof v); break;
+        case 1: v = (unit - 0.5) * pow(10, (int)(r % 17) - 8); break;
+        case 2: v = round(unit * 1e6) / 1e6; break;                  /* short decimals */
+        case 3: v = (double)(r % 2000001) - 1e6 + (double)(r >> 61) * 0.125; break;
+        default: v = (1 - pow(10, -(double)(r % 18))) * pow(10, (int)((r >> 8) % 40) - 20);
+        }
+        if (!isfinite(v)) continue;
+        int n = srm_format_double(mine, v), m = printf_shortest(ref, v);
+        if (n != m || strcmp(mine, ref) != 0) fail_msg("%.17g written as %s, printf %s", v, mine, ref);
+    }
 }
 
 int main(void)
@@ -121,8 +179,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(hard_cases),
         cmocka_unit_test(random_decimals),
+        cmocka_unit_test(sixteen_digit_mantissas),
         cmocka_unit_test(rejects_non_numbers),
         cmocka_unit_test(shortest_formatting_round_trips),
+        cmocka_unit_test(shortest_formatting_matches_printf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,7 @@
 /* Text cursor for the ASCII readers: whitespace and comment skipping with line counting, and
  * correctly rounded decimal number parsing. The fast path is Clinger's: a mantissa of at most
- * 15 significant digits and a power of ten of magnitude at most 22 are both exact doubles, so
- * one multiplication or division rounds correctly. Everything else goes to strtod (the buffer is
+ * 2^53 (every 15-digit one, most 16-digit ones) and a power of ten of magnitude at most 22 are
+ * both exact doubles, so one multiplication or division rounds correctly. Everything else goes to strtod (the buffer is
  * NUL-terminated and the token was validated first, so strtod parses exactly that token). */
 #include "io.h"
 
@@ -124,7 +124,9 @@ int srm_parse_decimal(const char *p, const char *end, const char **stop, double 
         *out = negative ? -0.0 : 0.0;
         return 0;
     }
-    if (dropped == 0 && significant <= 15 && exponent >= -22 && exponent <= 22) {
+    /* Clinger's fast path: an exact mantissa (at most 2^53) times or over an exact power of ten
+     * (at most 10^22) is one correctly rounded operation */
+    if (dropped == 0 && mantissa <= (UINT64_C(1) << 53) && exponent >= -22 && exponent <= 22) {
         double v = (double)mantissa;
         v = exponent >= 0 ? v * exact_pow10[exponent] : v / exact_pow10[-exponent];
         *out = negative ? -v : v;

@@ -18,14 +18,89 @@ void srm_write_options_default(srm_write_options *opt)
     opt->ascii = 0;
 }
 
-int srm_format_double(char *buf, double v)
+/* Writes the significant digits d[0..count) (count >= 1, no trailing zeros), value
+ * 0.d × 10^(exponent + 1), as printf's %.{precision}g would; returns the length. */
+static int put_g(char *buf, bool negative, const char *d, int count, int exponent, int precision)
 {
     int n = 0;
-    for (int precision = 15; precision <= 17; precision++) {
-        n = snprintf(buf, 32, "%.*g", precision, v);
-        if (strtod(buf, NULL) == v) break;
+    if (negative) buf[n++] = '-';
+    if (exponent < -4 || exponent >= precision) { /* d.ddd e±XX */
+        buf[n++] = d[0];
+        if (count > 1) buf[n++] = '.';
+        for (int k = 1; k < count; k++) buf[n++] = d[k];
+        return n + snprintf(buf + n, 8, "e%c%02d", exponent < 0 ? '-' : '+', abs(exponent));
     }
+    if (exponent < 0) { /* 0.000ddd */
+        buf[n++] = '0', buf[n++] = '.';
+        for (int k = -1; k > exponent; k--) buf[n++] = '0';
+        for (int k = 0; k < count; k++) buf[n++] = d[k];
+        buf[n] = '\0';
+        return n;
+    }
+    for (int k = 0; k <= exponent; k++) buf[n++] = k < count ? d[k] : '0';
+    if (count > exponent + 1) buf[n++] = '.';
+    for (int k = exponent + 1; k < count; k++) buf[n++] = d[k];
+    buf[n] = '\0';
     return n;
+}
+
+/* The first `keep` of the 17 digits d, rounded up when up (a carry past the first digit
+ * raises *exponent), into out without trailing zeros; returns how many are left. */
+static int round_digits(const char *d, int keep, bool up, char *out, int *exponent)
+{
+    memcpy(out, d, (size_t)keep);
+    for (int k = keep - 1; up && k >= 0; k--) {
+        up = out[k] == '9';
+        out[k] = up ? '0' : (char)(out[k] + 1);
+    }
+    if (up) { /* 99…9 became 00…0: the value is 10^(exponent + 1) */
+        out[0] = '1';
+        ++*exponent;
+        return 1;
+    }
+    while (keep > 1 && out[keep - 1] == '0') keep--;
+    return keep;
+}
+
+/* The digits of "%.{keep-1}e" text (keep of them) and its exponent. */
+static int exact_digits(double v, int keep, char *out, int *exponent)
+{
+    char text[40];
+    snprintf(text, sizeof text, "%.*e", keep - 1, v);
+    const char *t = text + (text[0] == '-');
+    out[0] = t[0];
+    memcpy(out + 1, t + 2, (size_t)keep - 1);
+    *exponent = atoi(t + keep + 2);
+    while (keep > 1 && out[keep - 1] == '0') keep--;
+    return keep;
+}
+
+/* The shortest of 15, 16 or 17 significant digits that reads back to v (17 always do). The 17
+ * digits come from one correctly rounded printf and 15 and 16 by rounding those, except at a
+ * decimal tie (the dropped digits exactly 5 or 50: the 17 were rounded already), where printf
+ * rounds again. One printf instead of three: formatting is the bulk of writing a large mesh. */
+int srm_format_double(char *buf, double v)
+{
+    if (!isfinite(v) || v == 0) return snprintf(buf, 32, "%.17g", v);
+    char digits[17], shorter[17];
+    int exponent;
+    exact_digits(v, 17, digits, &exponent);
+    const bool negative = v < 0;
+    for (int keep = 15; keep <= 16; keep++) {
+        const char *rest = digits + keep;
+        int e = exponent, count;
+        if (rest[0] == '5' && (keep == 16 || rest[1] == '0'))
+            count = exact_digits(v, keep, shorter, &e);
+        else
+            count = round_digits(digits, keep, rest[0] >= '5', shorter, &e);
+        int n = put_g(buf, negative, shorter, count, e, keep);
+        const char *stop;
+        double back;
+        if (srm_parse_decimal(buf, buf + n, &stop, &back) == 0 && back == v) return n;
+    }
+    int count = 17;
+    while (count > 1 && digits[count - 1] == '0') count--;
+    return put_g(buf, negative, digits, count, exponent, 17);
 }
 
 /* Appends `count` doubles to out, each preceded by a space except the first when !lead;
