@@ -643,9 +643,10 @@ typedef struct srm_options {
                                 default) reaches any nearest grid point, 0 turns snapping off */
     double snap_edges;       /* edge snapping radius in grid steps (beyond the paper): after the
                                 vertices, an output vertex within this distance of an edge of the
-                                input face under it moves onto that edge, so output edges follow
-                                the input's creases (closer to the input, less round triangles);
-                                0 (the default) turns it off */
+                                input face under it moves onto that edge (of several, the one
+                                where the move pays most), so output edges follow the input's
+                                creases: closer to the input, less round triangles. SRM_SNAP_ALL
+                                (the default) reaches every grid point's cell, 0 turns it off */
 } srm_options;
 void srm_options_default(srm_options *opt);
 

@@ -40,6 +40,7 @@ void srm_options_default(srm_options *opt)
     opt->aniso = 0.0;
     opt->threads = 0;
     opt->snap = SRM_SNAP_ALL;
+    opt->snap_edges = SRM_SNAP_ALL;
 }
 
 void srm_result_free(srm_result *r)

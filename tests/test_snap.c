@@ -484,7 +484,7 @@ static void check_planar_edges(double edge_radius)
     planar_prepare(&c, 9, 0.3, 5);
     locate_sources(&c);
     planar_snap_edges(&c, SRM_SNAP_ALL, edge_radius);
-    uint32_t on_edges = 0;
+    uint32_t on_edges = 0, across = 0;
     for (size_t f = 0; f < c.out.face_count; f++)
         assert_true(signed_area(c.out.positions, c.out.triangles + 3 * f) >=
                     (1.0 / 3.0 - 1e-9) * signed_area(c.grid, c.out.triangles + 3 * f));
@@ -496,9 +496,13 @@ static void check_planar_edges(double edge_radius)
         assert_true(edge_distance(&c.in, c.source[w], p) < 1e-12);
         assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <=
                     edge_radius + 1e-9);
+        assert_true(in_face(c.ref.site[w].face, p)); /* not across the base edge */
+        const uint32_t *t = c.in.triangles + 3 * (size_t)c.source[w];
+        across += c.uv[t[0]].face != c.uv[t[1]].face || c.uv[t[0]].face != c.uv[t[2]].face;
     }
     assert_int_equal(on_edges, c.stats.snapped_to_edges);
     assert_true(on_edges > 0);
+    assert_true(across > 0); /* input faces over the base edge (the diagonal) count too */
     planar_free(&c);
 }
 
@@ -601,6 +605,78 @@ static void test_planar_edges(void **state)
     (void)state;
     check_planar_edges(0.25);
     check_planar_edges(SRM_SNAP_ALL);
+}
+
+/* A roof over the square: z = 0.3 |x - 4/9|, creased along x = 4/9, where the 10 x 10 input
+ * grid has a line of edges and the level-5 grid (steps of 1/32) none; the input is planar on
+ * either side, so every point of it is lifted exactly. */
+#define CREASE (4.0 / 9.0)
+static double roof(double x)
+{
+    return 0.3 * fabs(x - CREASE);
+}
+
+/* Grid steps (in the metric of grid point w's face) from w to the edges of input face f on the
+ * crease (crease) or off it (!crease); INFINITY when f has none. */
+static double edge_reach(const planar_case *c, uint32_t w, uint32_t f, bool crease)
+{
+    const uint32_t *t = c->in.triangles + 3 * (size_t)f;
+    double best = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        const double *a = c->in.positions + 3 * (size_t)t[k],
+                     *b = c->in.positions + 3 * (size_t)t[(k + 1) % 3];
+        if ((fabs(a[0] - CREASE) < 1e-12 && fabs(b[0] - CREASE) < 1e-12) != crease) continue;
+        for (int s = 0; s <= 1000; s++) {
+            double q[2] = {a[0] + (b[0] - a[0]) * s / 1000.0, a[1] + (b[1] - a[1]) * s / 1000.0};
+            best = fmin(best,
+                        grid_distance(c->ref.site[w].face, c->ref.n, c->grid + 3 * (size_t)w, q));
+        }
+    }
+    return best;
+}
+
+/* Near a face's corner an output vertex may be within reach of several of its edges; it takes
+ * the one whose move gains most, the crease, not the nearest. Every output vertex moved onto an
+ * edge whose resampled star spans the crease, and whose input face has the crease within reach,
+ * sits on it, and some do (also some that were nearer another edge). */
+static void test_edges_prefer_the_crease(void **state)
+{
+    (void)state;
+    planar_case c;
+    memset(&c, 0, sizeof c);
+    jittered_grid(10, 0, &c.in);
+    for (size_t v = 0; v < c.in.vertex_count; v++) { /* thin strips on either side of the crease */
+        double *p = c.in.positions + 3 * v;
+        if (fabs(p[0] - 3.0 / 9) < 1e-9) p[0] = CREASE - 0.01;
+        if (fabs(p[0] - 5.0 / 9) < 1e-9) p[0] = CREASE + 0.01;
+        p[2] = roof(p[0]);
+    }
+    planar_build(&c, 5);
+    for (size_t w = 0; w < c.out.vertex_count; w++)
+        c.grid[3 * w + 2] = c.out.positions[3 * w + 2] = roof(c.grid[3 * w]);
+    locate_sources(&c);
+    planar_snap_edges(&c, SRM_SNAP_ALL, SRM_SNAP_ALL);
+    uint32_t on_crease = 0, nearer_other = 0;
+    for (uint32_t w = 0; w < c.out.vertex_count; w++) {
+        if (!moved(&c, w) || snapped_input(&c, w) != SRM_NONE) continue;
+        bool left = false, right = false;
+        for (size_t f = 0; f < c.out.face_count; f++) {
+            const uint32_t *t = c.out.triangles + 3 * f;
+            if (t[0] != w && t[1] != w && t[2] != w) continue;
+            for (int k = 0; k < 3; k++) {
+                left = left || c.grid[3 * (size_t)t[k]] < CREASE;
+                right = right || c.grid[3 * (size_t)t[k]] > CREASE;
+            }
+        }
+        const double reach = edge_reach(&c, w, c.source[w], true);
+        if (!left || !right || !(reach <= SRM_SNAP_ALL - 1e-6)) continue;
+        assert_true(fabs(c.out.positions[3 * (size_t)w] - CREASE) < 1e-12);
+        on_crease++;
+        nearer_other += edge_reach(&c, w, c.source[w], false) < reach - 1e-3;
+    }
+    assert_true(on_crease > 0);
+    assert_true(nearer_other > 0);
+    planar_free(&c);
 }
 
 /* The square rolled isometrically onto a cylinder of radius 0.3 (about the x axis). */
@@ -719,6 +795,8 @@ static void test_remesh_passes_through_input(void **state)
     srm_options_default(&opt);
     opt.chart.base_vertices = 60;
     opt.level = 4; /* ~4x the input's vertices */
+    assert_true(opt.snap == SRM_SNAP_ALL && opt.snap_edges == SRM_SNAP_ALL); /* the defaults */
+    opt.snap_edges = 0; /* first onto vertices only */
     srm_result *with = NULL, *without = NULL;
     SRM_ASSERT_OK(srm_remesh(&in, &opt, &with, NULL));
     opt.snap = 0;
@@ -741,10 +819,11 @@ static void test_remesh_passes_through_input(void **state)
                 with->stats.output.snapped_vertices);
     assert_true(exact_with > exact_without + with->stats.output.snapped_vertices / 2);
     assert_true(rms_with < 0.5 * rms_without);
-    /* onto edges as well: closer to the input again, on both sides */
+    /* onto edges as well (the default): closer to the input again, on both sides */
     srm_result *edges = NULL;
-    opt.snap = SRM_SNAP_ALL;
-    opt.snap_edges = SRM_SNAP_ALL;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = 60;
+    opt.level = 4;
     SRM_ASSERT_OK(srm_remesh(&in, &opt, &edges, NULL));
     check_remesh_invariants(&in, edges);
     assert_true(edges->stats.output.snapped_to_edges > 0);
@@ -776,6 +855,7 @@ int main(void)
         cmocka_unit_test(test_surface_sliver_refused),
         cmocka_unit_test(test_surface_turn_refused),
         cmocka_unit_test(test_planar_edges),
+        cmocka_unit_test(test_edges_prefer_the_crease),
         cmocka_unit_test(test_warped_rules),
         cmocka_unit_test(test_curved_moves_pay_off),
         cmocka_unit_test(test_allocation_failures),

@@ -40,6 +40,8 @@ typedef struct snap_state {
     uint32_t *start, *faces; /* the output faces around each output vertex (CSR) */
     double *on_edge;         /* nullable: per output vertex, the grid coordinates (i, j) it was
                               * moved to on an input edge, NAN while it was not */
+    double *curvature;       /* per output vertex: its resampled star's (move_gain), NAN until
+                              * first needed */
 } snap_state;
 
 /* A grid point of base face f: barycentric (n − i − j, i, j) / n. */
@@ -95,6 +97,12 @@ static unsigned grid_points_around(uint32_t n, const srm_uv *u, grid_point out[4
     return count;
 }
 
+static double distance2(const double a[3], const double b[3])
+{
+    const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
 static bool neighbour_moved(const snap_state *s, uint32_t w)
 {
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
@@ -105,54 +113,84 @@ static bool neighbour_moved(const snap_state *s, uint32_t w)
     return false;
 }
 
-/* Whether moving output vertex w (at most SNAP_MAX_STAR faces around it) to p removes more than it
- * adds. It removes the tip the grid samples cut off: p's distance to w's resampled star. It adds
- * sagitta: a chord of length L on a surface of curvature k stands off it by k L^2 / 8, and the move
- * lengthens the star's edges from l0 to l1. The curvature is the largest angle between the normals
- * of the resampled star's faces over their mean edge length (opposite faces of a star have
- * centroids about one edge length apart). On a smooth surface that an input vertex barely leaves
- * this keeps the grid; on a scan's noise it snaps. */
-static bool move_pays_off(const snap_state *s, uint32_t w, const double p[3])
+/* The curvature of output vertex w's resampled star, for move_gain: the largest angle between
+ * the normals of its faces over their mean edge length (opposite faces of a star have centroids
+ * about one edge length apart); INFINITY when it has no edge to measure or more than
+ * SNAP_MAX_STAR faces (then it is not moved). Computed once per vertex: the resampled positions
+ * do not change. */
+static double star_curvature(snap_state *s, uint32_t w)
 {
-    double cut2 = INFINITY, growth = 0, length = 0, min_cos = 1, normal[SNAP_MAX_STAR][3];
-    uint32_t spokes = 0, faces = 0;
+    if (!isnan(s->curvature[w])) return s->curvature[w];
+    if (s->start[w + 1] - s->start[w] > SNAP_MAX_STAR) return s->curvature[w] = INFINITY;
+    const double *r = s->resampled;
+    double length = 0, min_cos = 1, normal[SNAP_MAX_STAR][3];
+    uint32_t spokes = 0, faces = 0, degenerate = 0;
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
-        const double *r = s->resampled;
-        double q[3], bary[3], n[3];
-        cut2 = fmin(cut2, srm_closest_point_triangle3(p, r + 3 * (size_t)t[0], r + 3 * (size_t)t[1],
-                                                      r + 3 * (size_t)t[2], q, bary));
-        for (int c = 0; c < 3; c++) {
-            if (t[c] == w) continue;
-            double l0 = srm_distance3(r + 3 * (size_t)w, r + 3 * (size_t)t[c]);
-            double l1 = srm_distance3(p, s->out->positions + 3 * (size_t)t[c]);
-            growth = fmax(growth, l1 * l1 - l0 * l0);
-            length += l0, spokes++;
-        }
+        for (int c = 0; c < 3; c++)
+            if (t[c] != w)
+                length += srm_distance3(r + 3 * (size_t)w, r + 3 * (size_t)t[c]), spokes++;
+        double *n = normal[faces];
         srm_face_normal(r, t, n);
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(l > 0)) { /* no normal: as if at right angles to every other face */
+            degenerate++;
+            continue;
+        }
+        n[0] /= l, n[1] /= l, n[2] /= l;
         for (uint32_t m = 0; m < faces; m++)
-            min_cos = fmin(min_cos, srm_normal_cosine(n, normal[m]));
-        memcpy(normal[faces++], n, sizeof n);
+            min_cos =
+                fmin(min_cos, n[0] * normal[m][0] + n[1] * normal[m][1] + n[2] * normal[m][2]);
+        faces++;
     }
-    if (spokes == 0 || !(length > 0)) return false;
-    double curvature = acos(fmax(-1.0, min_cos)) / (length / spokes);
-    return sqrt(cut2) >= curvature * growth / 8;
+    if (degenerate && faces + degenerate > 1) min_cos = fmin(min_cos, 0);
+    /* no star or no length: no move can be judged, so none pays */
+    s->curvature[w] =
+        spokes && length > 0 ? acos(fmax(-1.0, min_cos)) / (length / spokes) : INFINITY;
+    return s->curvature[w];
 }
 
-/* Moves output vertex w to p (on input face `face`) when the move pays, keeps every output
- * triangle around it, on the surface, at SNAP_MIN_AREA_SHARE of its resampled area, and leaves
- * none turned over against the input (srm_face_agreement, as the unfolding judges it) unless it
- * already was, and then no worse; otherwise leaves it where it was. */
+/* What moving output vertex w (at most SNAP_MAX_STAR faces around it) to p removes less what it
+ * adds; the move pays when this is >= 0. A gain below floor is returned as soon as that is
+ * known, as some value below floor. It removes the tip the grid samples cut off: p's
+ * distance to w's resampled star. It adds sagitta: a chord of length L on a surface of curvature
+ * k stands off it by k L^2 / 8, and the move lengthens the star's edges from l0 to l1. On a
+ * smooth surface that an input vertex barely leaves this keeps the grid; on a scan's noise it
+ * snaps. */
+static double move_gain(snap_state *s, uint32_t w, const double p[3], double floor)
+{
+    const double curvature = star_curvature(s, w), *r = s->resampled;
+    if (!(curvature < INFINITY)) return -INFINITY;
+    double growth = 0;
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        for (int c = 0; c < 3; c++)
+            if (t[c] != w)
+                growth = fmax(growth, distance2(p, s->out->positions + 3 * (size_t)t[c]) -
+                                          distance2(r + 3 * (size_t)w, r + 3 * (size_t)t[c]));
+    }
+    const double cost = curvature * growth / 8, enough = floor + cost;
+    double cut2 = INFINITY;
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        double q[3], bary[3];
+        cut2 = fmin(cut2, srm_closest_point_triangle3(p, r + 3 * (size_t)t[0], r + 3 * (size_t)t[1],
+                                                      r + 3 * (size_t)t[2], q, bary));
+        if (enough > 0 && cut2 < enough * enough) break; /* below floor already */
+    }
+    return sqrt(cut2) - cost;
+}
+
+/* Moves output vertex w to p (on input face `face`; the caller has found that the move pays)
+ * when it keeps every output triangle around it, on the surface, at SNAP_MIN_AREA_SHARE of its
+ * resampled area, and leaves none turned over against the input (srm_face_agreement, as the
+ * unfolding judges it) unless it already was, and then no worse; otherwise leaves it where it
+ * was. */
 static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint32_t face)
 {
     const uint32_t first = s->start[w], count = s->start[w + 1] - first;
-    if (count > SNAP_MAX_STAR || !move_pays_off(s, w, p)) return false;
-    double agreement_before[SNAP_MAX_STAR];
-    for (uint32_t k = 0; k < count; k++)
-        agreement_before[k] = srm_face_agreement(
-            s->out->positions, s->out->triangles + 3 * (size_t)s->faces[first + k], s->input,
-            s->source);
-    double *x = s->out->positions + 3 * (size_t)w, old[3];
+    if (count > SNAP_MAX_STAR) return false;
+    double *x = s->out->positions + 3 * (size_t)w, old[3], moved[3];
     const uint32_t old_face = s->source[w];
     memcpy(old, x, sizeof old);
     memcpy(x, p, sizeof old);
@@ -170,7 +208,14 @@ static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint3
         /* degenerate as resampled: no area to keep, but the turn is still judged */
         if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) keeps = false;
         const double agreement = srm_face_agreement(s->out->positions, t, s->input, s->source);
-        if (agreement < 0 && agreement < agreement_before[k]) keeps = false;
+        if (keeps && agreement < 0) { /* turned over: only as far as it already was */
+            memcpy(moved, x, sizeof moved);
+            memcpy(x, old, sizeof old);
+            s->source[w] = old_face;
+            keeps = !(agreement < srm_face_agreement(s->out->positions, t, s->input, s->source));
+            memcpy(x, moved, sizeof moved);
+            s->source[w] = face;
+        }
     }
     if (!keeps) {
         memcpy(x, old, sizeof old);
@@ -234,8 +279,9 @@ static bool try_vertex_move(snap_state *s, uint32_t v, const grid_point *g, bool
     bool domain_ok =
         edges ? nearest && !neighbour_moved(s, *w)
               : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
-    return domain_ok && try_surface_move(s, *w, s->input->positions + 3 * (size_t)v,
-                                         srm_he_face(s->input_topo->out[v]));
+    const double *p = s->input->positions + 3 * (size_t)v;
+    return domain_ok && move_gain(s, *w, p, 0) >= 0 &&
+           try_surface_move(s, *w, p, srm_he_face(s->input_topo->out[v]));
 }
 
 /* Moves the grid point nearest to u(v) that may move, within the radius; returns it or
@@ -268,20 +314,57 @@ static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candida
     return count;
 }
 
-/* The point of an edge of input face t nearest to interior grid point w of face f, in f's grid
- * coordinates (target) and as the edge's corners a, b and parameter along it; returns its
- * distance in grid steps, INFINITY when a corner of t is not parameterized in f. */
-static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, double target[2],
-                                 uint32_t *a, uint32_t *b, double *along)
+/* Base point u in the grid coordinates of base face f, when u lies in f or in a face across an
+ * edge of f: that face is unfolded into f's equilateral layout, where its corner opposite the
+ * shared edge sits at a + b - c (a, b the shared corners, c f's third one). False otherwise. */
+static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv *u, double out[2])
+{
+    double bary[3] = {u->bary[0], u->bary[1], u->bary[2]};
+    if (u->face != f) {
+        const uint32_t *tf = ref->base_tri + 3 * (size_t)f,
+                       *tu = ref->base_tri + 3 * (size_t)u->face;
+        int third = -1;
+        for (int k = 0; k < 3; k++) {
+            uint32_t twin = ref->base_topo->twin[3 * (size_t)f + k];
+            if (twin != SRM_NONE && twin / 3 == u->face) third = (k + 2) % 3;
+        }
+        if (third < 0) return false;
+        bary[0] = bary[1] = bary[2] = 0;
+        for (int c = 0; c < 3; c++) {
+            int at = -1;
+            for (int k = 0; k < 3; k++)
+                if (tf[k] == tu[c] && k != third) at = k;
+            for (int k = 0; k < 3; k++)
+                bary[k] += (at >= 0 ? (k == at) : (k == third ? -1.0 : 1.0)) * u->bary[c];
+        }
+    }
+    out[0] = bary[1] * ref->n, out[1] = bary[2] * ref->n;
+    return true;
+}
+
+/* A move of an interior grid point onto an input edge. */
+typedef struct edge_move {
+    double dist;      /* in grid steps, INFINITY when there is none */
+    double target[2]; /* grid coordinates in the point's face */
+    double p[3];      /* the point of the edge */
+    double gain;      /* move_gain of the move, NAN when not computed (a lone edge) */
+} edge_move;
+
+/* The move of interior grid point w onto an edge of input face t within radius grid steps (the
+ * nearest point of each edge, in the equilateral metric of w's face, with t unfolded into it
+ * when it reaches across a base edge; points beyond w's face are not taken). Of several, the one
+ * that gains most (move_gain): near a corner of the face the nearest edge need not be the
+ * crease. */
+static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double radius)
 {
     const srm_sample_site *g = &s->ref->site[w];
     const uint32_t *tri = s->input->triangles + 3 * (size_t)t;
-    double n = s->ref->n, corner[3][2], best = INFINITY;
-    for (int k = 0; k < 3; k++) {
-        const srm_uv *u = &s->uv[tri[k]];
-        if (u->face != g->face) return INFINITY;
-        corner[k][0] = u->bary[1] * n, corner[k][1] = u->bary[2] * n;
-    }
+    const double n = s->ref->n;
+    edge_move best = {INFINITY, {0, 0}, {0, 0, 0}, NAN};
+    double corner[3][2];
+    unsigned count = 0;
+    for (int k = 0; k < 3; k++)
+        if (!grid_position_in(s->ref, g->face, &s->uv[tri[k]], corner[k])) return best;
     for (int k = 0; k < 3; k++) {
         const double *p = corner[k], *q = corner[(k + 1) % 3];
         double di = q[0] - p[0], dj = q[1] - p[1], ei = g->i - p[0], ej = g->j - p[1];
@@ -290,27 +373,39 @@ static double nearest_edge_point(const snap_state *s, uint32_t w, uint32_t t, do
         /* projection in the equilateral metric: <e, d> = ei di + (ei dj + ej di) / 2 + ej dj */
         double x = (ei * di + 0.5 * (ei * dj + ej * di) + ej * dj) / len2;
         x = x < 0 ? 0 : x > 1 ? 1 : x;
-        double ti = p[0] + x * di, tj = p[1] + x * dj, d = grid_dist(ti - g->i, tj - g->j);
-        if (d < best)
-            best = d, target[0] = ti, target[1] = tj, *a = tri[k], *b = tri[(k + 1) % 3],
-            *along = x;
+        edge_move m = {grid_dist(p[0] + x * di - g->i, p[1] + x * dj - g->j),
+                       {p[0] + x * di, p[1] + x * dj},
+                       {0, 0, 0},
+                       NAN};
+        if (!(m.dist <= radius) || m.target[0] < 0 || m.target[1] < 0 ||
+            m.target[0] + m.target[1] > n)
+            continue;
+        for (int c = 0; c < 3; c++)
+            m.p[c] = (1 - x) * s->input->positions[3 * (size_t)tri[k] + c] +
+                     x * s->input->positions[3 * (size_t)tri[(k + 1) % 3] + c];
+        if (count++ == 0) { /* a lone edge needs no gain to be chosen */
+            best = m;
+            continue;
+        }
+        if (count == 2) best.gain = move_gain(s, w, best.p, -INFINITY);
+        m.gain = move_gain(s, w, m.p, best.gain);
+        if (m.gain > best.gain) best = m;
     }
     return best;
 }
 
 /* Output vertices at interior grid points that snapping onto a vertex left where they were,
  * within radius of an edge of their input face: candidates for moving onto that edge. */
-static uint32_t collect_edge_candidates(const snap_state *s, double radius, snap_candidate *cand)
+static uint32_t collect_edge_candidates(snap_state *s, double radius, snap_candidate *cand)
 {
     uint32_t count = 0, n = s->ref->n;
     for (uint32_t w = s->ref->base_vertex_count; w < s->out->vertex_count; w++) {
         const srm_sample_site *g = &s->ref->site[w];
-        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE)
+        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE ||
+            s->start[w + 1] - s->start[w] > SNAP_MAX_STAR)
             continue;
-        double target[2], along;
-        uint32_t a, b;
-        double d = nearest_edge_point(s, w, s->source[w], target, &a, &b, &along);
-        if (d <= radius) cand[count++] = (snap_candidate){d, w};
+        edge_move m = edge_move_onto(s, w, s->source[w], radius);
+        if (m.dist <= radius) cand[count++] = (snap_candidate){m.dist, w};
     }
     return count;
 }
@@ -322,16 +417,15 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
     uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
     qsort(cand, count, sizeof *cand, by_distance);
     for (uint32_t k = 0; k < count; k++) {
-        uint32_t w = cand[k].id, t = s->source[w], a, b;
+        uint32_t w = cand[k].id, t = s->source[w];
         const srm_sample_site *g = &s->ref->site[w];
-        double target[2], along, p[3];
-        nearest_edge_point(s, w, t, target, &a, &b, &along);
-        if (!star_keeps_area(s, g->face, g->i, g->j, target[0], target[1])) continue;
-        for (int c = 0; c < 3; c++)
-            p[c] = (1 - along) * s->input->positions[3 * (size_t)a + c] +
-                   along * s->input->positions[3 * (size_t)b + c];
-        if (!try_surface_move(s, w, p, t)) continue;
-        s->on_edge[2 * (size_t)w] = target[0], s->on_edge[2 * (size_t)w + 1] = target[1];
+        edge_move m = edge_move_onto(s, w, t, radius); /* neighbours may have moved */
+        if (!(m.dist <= radius) ||
+            !star_keeps_area(s, g->face, g->i, g->j, m.target[0], m.target[1]) ||
+            !((isnan(m.gain) ? move_gain(s, w, m.p, 0) : m.gain) >= 0) ||
+            !try_surface_move(s, w, m.p, t))
+            continue;
+        s->on_edge[2 * (size_t)w] = m.target[0], s->on_edge[2 * (size_t)w + 1] = m.target[1];
         moved++;
     }
     return moved;
@@ -365,19 +459,26 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
                             srm_snap_stats *stats, srm_error *err)
 {
     memset(stats, 0, sizeof *stats);
-    snap_state s = {ref, input, input_topo, uv, radius, NULL, out, NULL, source, NULL, NULL, NULL};
+    snap_state s = {.ref = ref,
+                    .input = input,
+                    .input_topo = input_topo,
+                    .uv = uv,
+                    .radius = radius,
+                    .out = out,
+                    .source = source};
     const bool edges = edge_radius > 0;
     size_t slots = edges && out->vertex_count > vertex_count ? out->vertex_count : vertex_count;
     snap_candidate *cand = srm_alloc_array(slots ? slots : 1, sizeof *cand);
     s.owner = srm_alloc_array(out->vertex_count, sizeof *s.owner);
     s.resampled = srm_alloc_array(out->vertex_count, 3 * sizeof *s.resampled);
+    s.curvature = srm_alloc_array(out->vertex_count, sizeof *s.curvature);
     if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
-    srm_status st = cand && s.owner && s.resampled && (!edges || s.on_edge)
+    srm_status st = cand && s.owner && s.resampled && s.curvature && (!edges || s.on_edge)
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
         for (size_t w = 0; w < out->vertex_count; w++)
-            s.owner[w] = SRM_NONE;
+            s.owner[w] = SRM_NONE, s.curvature[w] = NAN;
         if (edges)
             for (size_t k = 0; k < 2 * out->vertex_count; k++)
                 s.on_edge[k] = NAN;
@@ -396,6 +497,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     srm_free(s.start);
     srm_free(s.faces);
     srm_free(s.on_edge);
+    srm_free(s.curvature);
     if (st != SRM_OK) return srm_fail(err, st, "out of memory for snapping the samples");
     return SRM_OK;
 }

@@ -59,7 +59,7 @@ static void usage(FILE *f)
             "                         output passes through it; 0 = off (default %.3g: any)\n"
             "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
             "                         the input face under it moves onto that edge: closer to\n"
-            "                         the input, less round triangles; 0 = off (default %g)\n"
+            "                         the input, less round triangles; 0 = off (default %.3g)\n"
             "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
             "  --seed S               random seed of the chartification (default %llu)\n"
             "  --threads T            worker threads, 0 = all cores (default %d)\n"
