@@ -476,22 +476,25 @@ static void test_surface_turn_refused(void **state)
 }
 
 /* Snapping onto edges as well: each output vertex moved but not onto an input vertex lies on an
- * edge of the input face under it, at an interior grid point within the edge radius, as many as
- * the stats count (some); every output triangle still keeps a third of its area. */
+ * edge of the input face under it, within the edge radius of its grid point and in its grid
+ * point's base face, as many as the stats count (some, also from the base edge, the diagonal,
+ * and for input faces across it, never from the boundary); every output triangle still keeps a
+ * third of its area (the output is its own domain: across the diagonal too). */
 static void check_planar_edges(double edge_radius)
 {
     planar_case c;
     planar_prepare(&c, 9, 0.3, 5);
     locate_sources(&c);
     planar_snap_edges(&c, SRM_SNAP_ALL, edge_radius);
-    uint32_t on_edges = 0, across = 0;
+    uint32_t on_edges = 0, across = 0, on_base = 0;
     for (size_t f = 0; f < c.out.face_count; f++)
         assert_true(signed_area(c.out.positions, c.out.triangles + 3 * f) >=
                     (1.0 / 3.0 - 1e-9) * signed_area(c.grid, c.out.triangles + 3 * f));
     for (uint32_t w = 0; w < c.out.vertex_count; w++) {
         if (!moved(&c, w) || snapped_input(&c, w) != SRM_NONE) continue;
         on_edges++;
-        assert_false(on_base_edge(&c.ref, w));
+        on_base += on_base_edge(&c.ref, w); /* the diagonal, never the boundary */
+        assert_false(on_square_boundary(c.grid + 3 * (size_t)w));
         const double *p = c.out.positions + 3 * (size_t)w;
         assert_true(edge_distance(&c.in, c.source[w], p) < 1e-12);
         assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <=
@@ -503,6 +506,7 @@ static void check_planar_edges(double edge_radius)
     assert_int_equal(on_edges, c.stats.snapped_to_edges);
     assert_true(on_edges > 0);
     assert_true(across > 0); /* input faces over the base edge (the diagonal) count too */
+    assert_true(on_base > 0);
     planar_free(&c);
 }
 

@@ -224,38 +224,88 @@ static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint3
     return keeps;
 }
 
-/* Where grid point (i, j) of face f is now, in f's equilateral layout; false when it was moved
- * to a point of another face (then not compared, and the move is refused). */
-static bool current_position(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double xy[2])
+/* Base point u in the grid coordinates of base face f, when u lies in f or in a face across an
+ * edge of f: that face is unfolded into f's equilateral layout, where its corner opposite the
+ * shared edge sits at a + b - c (a, b the shared corners, c f's third one). False otherwise. */
+static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv *u, double out[2])
 {
-    double gi = i, gj = j;
-    uint32_t w = srm_refine_vertex(s->ref, f, i, j), v = s->owner[w];
-    if (s->on_edge && !isnan(s->on_edge[2 * (size_t)w])) { /* only interior points: f's own */
-        gi = s->on_edge[2 * (size_t)w], gj = s->on_edge[2 * (size_t)w + 1];
-    } else if (v != SRM_NONE) {
-        if (s->uv[v].face != f) return false;
-        gi = s->uv[v].bary[1] * s->ref->n, gj = s->uv[v].bary[2] * s->ref->n;
+    double bary[3] = {u->bary[0], u->bary[1], u->bary[2]};
+    if (u->face != f) {
+        const uint32_t *tf = ref->base_tri + 3 * (size_t)f,
+                       *tu = ref->base_tri + 3 * (size_t)u->face;
+        int third = -1;
+        for (int k = 0; k < 3; k++) {
+            uint32_t twin = ref->base_topo->twin[3 * (size_t)f + k];
+            if (twin != SRM_NONE && twin / 3 == u->face) third = (k + 2) % 3;
+        }
+        if (third < 0) return false;
+        bary[0] = bary[1] = bary[2] = 0;
+        for (int c = 0; c < 3; c++) {
+            int at = -1;
+            for (int k = 0; k < 3; k++)
+                if (tf[k] == tu[c] && k != third) at = k;
+            for (int k = 0; k < 3; k++)
+                bary[k] += (at >= 0 ? (k == at) : (k == third ? -1.0 : 1.0)) * u->bary[c];
+        }
     }
-    xy[0] = gi + 0.5 * gj, xy[1] = SQRT3_2 * gj;
+    out[0] = bary[1] * ref->n, out[1] = bary[2] * ref->n;
     return true;
 }
 
-/* Whether moving the interior grid point (i, j) of face f to grid coordinates (ti, tj) of f
- * keeps each of its six grid triangles, with its neighbours where they are now, at
- * SNAP_MIN_AREA_SHARE of its area. */
-static bool star_keeps_area(const snap_state *s, uint32_t f, uint32_t i, uint32_t j, double ti,
-                            double tj)
+/* Output vertex x's position now in the equilateral layout of base face f (grid units): its grid
+ * point, or u of the input vertex it was moved onto, or the point of the input edge it was moved
+ * onto (kept in its grid point's face); a face across an edge of f is unfolded into it
+ * (grid_position_in). False when the position lies in no such face (the move is then refused). */
+static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double xy[2])
 {
-    static const int ring[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}}; /* CCW */
-    double nb[6][2];
-    for (int k = 0; k < 6; k++)
-        if (!current_position(s, f, (uint32_t)((int)i + ring[k][0]),
-                              (uint32_t)((int)j + ring[k][1]), nb[k]))
-            return false;
-    double px = ti + 0.5 * tj, py = SQRT3_2 * tj;
+    const srm_sample_site *g = &s->ref->site[x];
+    const double n = s->ref->n;
+    const bool on_edge = s->on_edge && !isnan(s->on_edge[2 * (size_t)x]);
+    if (g->face == f && s->owner[x] == SRM_NONE && !on_edge) { /* most neighbours: in place */
+        xy[0] = g->i + 0.5 * g->j, xy[1] = SQRT3_2 * g->j;
+        return true;
+    }
+    srm_uv at;
+    if (s->owner[x] != SRM_NONE) {
+        at = s->uv[s->owner[x]];
+    } else {
+        double i = g->i, j = g->j; /* k / n is exact: n is a power of two */
+        if (on_edge) i = s->on_edge[2 * (size_t)x], j = s->on_edge[2 * (size_t)x + 1];
+        at = (srm_uv){g->face, {(n - i - j) / n, i / n, j / n}};
+    }
+    double ij[2];
+    if (!grid_position_in(s->ref, f, &at, ij)) return false;
+    xy[0] = ij[0] + 0.5 * ij[1], xy[1] = SQRT3_2 * ij[1];
+    return true;
+}
+
+/* Whether moving output vertex w to grid coordinates `target` of base face f (the face of its
+ * grid point) keeps every output triangle around it, with its neighbours where they are now, at
+ * SNAP_MIN_AREA_SHARE of a grid triangle's area in f's equilateral layout; for a point on a base
+ * edge the triangles in the face across are unfolded into that layout. */
+static bool star_keeps_area(const snap_state *s, uint32_t w, uint32_t f, const double target[2])
+{
     const double min_area = SNAP_MIN_AREA_SHARE * 0.5 * SQRT3_2; /* grid triangle: sqrt(3)/4 */
-    for (int k = 0; k < 6; k++) {
-        const double *a = nb[k], *b = nb[(k + 1) % 6];
+    const double px = target[0] + 0.5 * target[1], py = SQRT3_2 * target[1];
+    if (s->start[w + 1] - s->start[w] > SNAP_MAX_STAR) return false;
+    uint32_t id[2 * SNAP_MAX_STAR], known = 0; /* each neighbour is in two triangles: once */
+    double at[2 * SNAP_MAX_STAR][2];
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        const int c = t[0] == w ? 0 : t[1] == w ? 1 : 2;
+        const double *corner[2];
+        for (int e = 0; e < 2; e++) {
+            const uint32_t x = t[(c + 1 + e) % 3];
+            uint32_t m = 0;
+            while (m < known && id[m] != x)
+                m++;
+            if (m == known) {
+                if (!layout_position(s, f, x, at[m])) return false;
+                id[known++] = x;
+            }
+            corner[e] = at[m];
+        }
+        const double *a = corner[0], *b = corner[1];
         double area = 0.5 * ((a[0] - px) * (b[1] - py) - (a[1] - py) * (b[0] - px));
         if (!(area >= min_area)) return false;
     }
@@ -276,9 +326,8 @@ static bool try_vertex_move(snap_state *s, uint32_t v, const grid_point *g, bool
         return false;
     *w = srm_refine_vertex(s->ref, f, g->i, g->j);
     if (s->owner[*w] != SRM_NONE) return false;
-    bool domain_ok =
-        edges ? nearest && !neighbour_moved(s, *w)
-              : star_keeps_area(s, f, g->i, g->j, s->uv[v].bary[1] * n, s->uv[v].bary[2] * n);
+    const double target[2] = {s->uv[v].bary[1] * n, s->uv[v].bary[2] * n};
+    bool domain_ok = edges ? nearest && !neighbour_moved(s, *w) : star_keeps_area(s, *w, f, target);
     const double *p = s->input->positions + 3 * (size_t)v;
     return domain_ok && move_gain(s, *w, p, 0) >= 0 &&
            try_surface_move(s, *w, p, srm_he_face(s->input_topo->out[v]));
@@ -314,43 +363,15 @@ static uint32_t collect(const snap_state *s, uint32_t vertex_count, snap_candida
     return count;
 }
 
-/* Base point u in the grid coordinates of base face f, when u lies in f or in a face across an
- * edge of f: that face is unfolded into f's equilateral layout, where its corner opposite the
- * shared edge sits at a + b - c (a, b the shared corners, c f's third one). False otherwise. */
-static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv *u, double out[2])
-{
-    double bary[3] = {u->bary[0], u->bary[1], u->bary[2]};
-    if (u->face != f) {
-        const uint32_t *tf = ref->base_tri + 3 * (size_t)f,
-                       *tu = ref->base_tri + 3 * (size_t)u->face;
-        int third = -1;
-        for (int k = 0; k < 3; k++) {
-            uint32_t twin = ref->base_topo->twin[3 * (size_t)f + k];
-            if (twin != SRM_NONE && twin / 3 == u->face) third = (k + 2) % 3;
-        }
-        if (third < 0) return false;
-        bary[0] = bary[1] = bary[2] = 0;
-        for (int c = 0; c < 3; c++) {
-            int at = -1;
-            for (int k = 0; k < 3; k++)
-                if (tf[k] == tu[c] && k != third) at = k;
-            for (int k = 0; k < 3; k++)
-                bary[k] += (at >= 0 ? (k == at) : (k == third ? -1.0 : 1.0)) * u->bary[c];
-        }
-    }
-    out[0] = bary[1] * ref->n, out[1] = bary[2] * ref->n;
-    return true;
-}
-
-/* A move of an interior grid point onto an input edge. */
+/* A move of a grid point onto an input edge. */
 typedef struct edge_move {
     double dist;      /* in grid steps, INFINITY when there is none */
-    double target[2]; /* grid coordinates in the point's face */
+    double target[2]; /* grid coordinates in the point's face (its site's) */
     double p[3];      /* the point of the edge */
     double gain;      /* move_gain of the move, NAN when not computed (a lone edge) */
 } edge_move;
 
-/* The move of interior grid point w onto an edge of input face t within radius grid steps (the
+/* The move of grid point w onto an edge of input face t within radius grid steps (the
  * nearest point of each edge, in the equilateral metric of w's face, with t unfolded into it
  * when it reaches across a base edge; points beyond w's face are not taken). Of several, the one
  * that gains most (move_gain): near a corner of the face the nearest edge need not be the
@@ -394,15 +415,18 @@ static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double ra
     return best;
 }
 
-/* Output vertices at interior grid points that snapping onto a vertex left where they were,
- * within radius of an edge of their input face: candidates for moving onto that edge. */
+/* Output vertices that snapping onto a vertex left where they were, off the base vertices and
+ * the surface boundary, within radius of an edge of their input face: candidates for moving onto
+ * that edge. A point on a base edge moves within the face of its site, with the triangles
+ * across unfolded for the area rule. */
 static uint32_t collect_edge_candidates(snap_state *s, double radius, snap_candidate *cand)
 {
     uint32_t count = 0, n = s->ref->n;
     for (uint32_t w = s->ref->base_vertex_count; w < s->out->vertex_count; w++) {
         const srm_sample_site *g = &s->ref->site[w];
-        if (s->owner[w] != SRM_NONE || grid_edges(n, g->i, g->j) || s->source[w] == SRM_NONE ||
-            s->start[w + 1] - s->start[w] > SNAP_MAX_STAR)
+        const unsigned edges = grid_edges(n, g->i, g->j);
+        if (s->owner[w] != SRM_NONE || (edges && on_base_boundary(s->ref, g->face, edges)) ||
+            s->source[w] == SRM_NONE || s->start[w + 1] - s->start[w] > SNAP_MAX_STAR)
             continue;
         edge_move m = edge_move_onto(s, w, s->source[w], radius);
         if (m.dist <= radius) cand[count++] = (snap_candidate){m.dist, w};
@@ -410,8 +434,8 @@ static uint32_t collect_edge_candidates(snap_state *s, double radius, snap_candi
     return count;
 }
 
-/* Moves output vertices at interior grid points onto the nearest edge of their input face
- * (nearest first), under the same rules as the vertex moves; returns how many moved. */
+/* Moves those output vertices onto an edge of their input face (nearest first), under the same
+ * rules as the vertex moves; returns how many moved. */
 static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *cand)
 {
     uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
@@ -420,8 +444,7 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
         uint32_t w = cand[k].id, t = s->source[w];
         const srm_sample_site *g = &s->ref->site[w];
         edge_move m = edge_move_onto(s, w, t, radius); /* neighbours may have moved */
-        if (!(m.dist <= radius) ||
-            !star_keeps_area(s, g->face, g->i, g->j, m.target[0], m.target[1]) ||
+        if (!(m.dist <= radius) || !star_keeps_area(s, w, g->face, m.target) ||
             !((isnan(m.gain) ? move_gain(s, w, m.p, 0) : m.gain) >= 0) ||
             !try_surface_move(s, w, m.p, t))
             continue;

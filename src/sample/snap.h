@@ -26,10 +26,12 @@
  * vertices are not moved; a grid point on the surface boundary takes only boundary input vertices,
  * an interior one only interior ones.
  *
- * Then, when edge_radius > 0, output vertices at interior grid points still in place move onto
- * an edge of the input face under them within edge_radius grid steps in the domain (that face
- * unfolded across a base edge when it reaches over one), nearest first and under the same
- * rules, to the point of the edge whose u is nearest; of several edges within reach, onto the
+ * Then, when edge_radius > 0, output vertices still in place (off base vertices and the surface
+ * boundary; one on a base edge within the face of its grid point, the triangles across unfolded
+ * for the area rule) move onto an edge of the input face under them within edge_radius grid
+ * steps in the domain (that face unfolded across a base edge when it reaches over one), nearest
+ * first and under the same rules, to the point of the edge whose u is nearest; of several edges
+ * within reach, onto the
  * one whose move gains most (tip removed less sagitta added), which near a corner of the face
  * is the crease rather than the nearest edge. Output edges then follow the input's creases
  * instead of cutting them (closer to the input, less round triangles). */
