@@ -3,6 +3,8 @@
  * empty mesh, and allocation failures (no crash, no leak). */
 #include "testutil.h"
 
+#include "core/validate.h"
+
 #include <math.h>
 #include <stdlib.h>
 
@@ -448,9 +450,54 @@ static void test_allocation_failures(void **state)
     srm_mesh_free(&m);
 }
 
+/* The agreement of a face with an input, from precomputed unit normals, equals the one that
+ * computes the input normals itself, for random faces against the tetrahedron's faces (some
+ * corners without one); a face on its own input face agrees 3 (turned over: -3), a degenerate
+ * face 0. */
+static void test_agreement_from_unit_normals(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    make(&m, tet_pos, 4, tet_tri, 4);
+    double unit[12];
+    srm_face_unit_normals(&m, unit);
+    for (int f = 0; f < 4; f++) /* unit length */
+        assert_true(fabs(unit[3 * f] * unit[3 * f] + unit[3 * f + 1] * unit[3 * f + 1] +
+                         unit[3 * f + 2] * unit[3 * f + 2] - 1) < 1e-12);
+    uint32_t face[4] = {0, 0, 1, 3}; /* a face under each corner */
+    uint64_t r = 12345;
+    for (int trial = 0; trial < 2000; trial++) {
+        double pos[12];
+        for (int k = 0; k < 12; k++) {
+            r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+            pos[k] = (double)(r >> 11) / 9007199254740992.0 - 0.5;
+        }
+        uint32_t t[3] = {trial % 4, (trial + 1) % 4, (trial + 2) % 4};
+        if (trial % 7 == 0)
+            face[trial / 7 % 4] = SRM_NONE;
+        else
+            face[trial % 4] = (uint32_t)(trial % 4);
+        double n[3];
+        srm_face_normal(pos, t, n);
+        double a = srm_face_agreement(pos, t, &m, face), b = srm_normal_agreement(n, t, unit, face);
+        assert_true(fabs(a - b) < 1e-12);
+    }
+    const uint32_t own[4] = {0, 1, 2, 3};
+    double n[3];
+    srm_face_normal(m.positions, tet_tri, n);
+    const uint32_t under[4] = {0, 0, 0, 0}; /* every corner on face 0: its own face */
+    assert_true(fabs(srm_normal_agreement(n, tet_tri, unit, under) - 3) < 1e-12);
+    const double flipped[3] = {-n[0], -n[1], -n[2]};
+    assert_true(fabs(srm_normal_agreement(flipped, tet_tri, unit, under) + 3) < 1e-12);
+    const double zero[3] = {0, 0, 0};
+    assert_true(srm_normal_agreement(zero, tet_tri, unit, own) == 0);
+    srm_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_agreement_from_unit_normals),
         cmocka_unit_test(test_tetrahedron),
         cmocka_unit_test(test_inward_tetrahedron),
         cmocka_unit_test(test_non_manifold_edge),

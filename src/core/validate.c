@@ -43,7 +43,8 @@ static bool uf_union(uint32_t *parent, uint32_t a, uint32_t b)
 void srm_face_normal(const double *p, const uint32_t *t, double n[3])
 {
     const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+           v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     n[0] = u[1] * v[2] - u[2] * v[1];
     n[1] = u[2] * v[0] - u[0] * v[2];
     n[2] = u[0] * v[1] - u[1] * v[0];
@@ -52,7 +53,8 @@ void srm_face_normal(const double *p, const uint32_t *t, double n[3])
 double srm_normal_cosine(const double a[3], const double b[3])
 {
     double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    double l = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+    double l =
+        sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
     return l > 0.0 ? d / l : 0.0;
 }
 
@@ -66,6 +68,30 @@ double srm_face_agreement(const double *positions, const uint32_t *t, const srm_
         double m[3];
         srm_face_normal(input->positions, input->triangles + 3 * (size_t)face[t[k]], m);
         sum += srm_normal_cosine(n, m);
+    }
+    return sum;
+}
+
+void srm_face_unit_normals(const srm_mesh *m, double *unit_normals)
+{
+    for (size_t f = 0; f < m->face_count; f++) {
+        double *n = unit_normals + 3 * f;
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int k = 0; k < 3; k++)
+            n[k] = l > 0.0 ? n[k] / l : 0.0;
+    }
+}
+
+double srm_normal_agreement(const double n[3], const uint32_t *t, const double *unit_normals,
+                            const uint32_t *face)
+{
+    double sum = 0.0, l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 0.0)) return 0.0;
+    for (int k = 0; k < 3; k++) {
+        if (face[t[k]] == SRM_NONE) continue;
+        const double *m = unit_normals + 3 * (size_t)face[t[k]];
+        sum += (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]) / l;
     }
     return sum;
 }

@@ -30,6 +30,13 @@ double srm_normal_cosine(const double a[3], const double b[3]);
  * its vertices v (face[v] == SRM_NONE: not counted). Negative: the face is turned over. */
 double srm_face_agreement(const double *positions, const uint32_t *t, const srm_mesh *input,
                           const uint32_t *face);
+/* The unit normal of each face of m (3 per face; zero for a degenerate face), and the same
+ * agreement for a face with corners t and normal n (srm_face_normal) given those of the input's
+ * faces: for callers that judge many faces against one input. Equal to srm_face_agreement up
+ * to rounding. */
+void srm_face_unit_normals(const srm_mesh *m, double *unit_normals);
+double srm_normal_agreement(const double n[3], const uint32_t *t, const double *unit_normals,
+                            const uint32_t *face);
 
 /* True when the face's area is zero up to SRM_DEGENERATE_TOLERANCE (see srmesh.h); false
  * when a corner is not finite. Indices must be in range and distinct. */

@@ -42,6 +42,8 @@ typedef struct snap_state {
                               * moved to on an input edge, NAN while it was not */
     double *curvature;       /* per output vertex: its resampled star's (move_gain), NAN until
                               * first needed */
+    double *input_normals;   /* unit normal of each input face (srm_normal_agreement) */
+    double *area2;           /* per output face: twice its resampled area, NAN until needed */
 } snap_state;
 
 /* A grid point of base face f: barycentric (n − i − j, i, j) / n. */
@@ -181,10 +183,21 @@ static double move_gain(snap_state *s, uint32_t w, const double p[3], double flo
     return sqrt(cut2) - cost;
 }
 
+/* Twice the area of output face f as resampled (computed once: those positions do not change). */
+static double resampled_area2(snap_state *s, uint32_t f)
+{
+    if (isnan(s->area2[f])) {
+        double n[3];
+        srm_face_normal(s->resampled, s->out->triangles + 3 * (size_t)f, n);
+        s->area2[f] = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    return s->area2[f];
+}
+
 /* Moves output vertex w to p (on input face `face`; the caller has found that the move pays)
  * when it keeps every output triangle around it, on the surface, at SNAP_MIN_AREA_SHARE of its
- * resampled area, and leaves none turned over against the input (srm_face_agreement, as the
- * unfolding judges it) unless it already was, and then no worse; otherwise leaves it where it
+ * resampled area, and leaves none turned over against the input (srm_normal_agreement, the
+ * unfolding's test) unless it already was, and then no worse; otherwise leaves it where it
  * was. */
 static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint32_t face)
 {
@@ -198,21 +211,21 @@ static bool try_surface_move(snap_state *s, uint32_t w, const double p[3], uint3
     bool keeps = true;
     for (uint32_t k = 0; k < count && keeps; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[first + k];
-        double before[3], after[3];
-        srm_face_normal(s->resampled, t, before);
+        double after[3];
         srm_face_normal(s->out->positions, t, after);
-        const double area_before =
-            sqrt(before[0] * before[0] + before[1] * before[1] + before[2] * before[2]);
+        const double area_before = resampled_area2(s, s->faces[first + k]);
         const double area_after =
             sqrt(after[0] * after[0] + after[1] * after[1] + after[2] * after[2]);
         /* degenerate as resampled: no area to keep, but the turn is still judged */
         if (area_before > 0 && !(area_after >= SNAP_MIN_AREA_SHARE * area_before)) keeps = false;
-        const double agreement = srm_face_agreement(s->out->positions, t, s->input, s->source);
+        const double agreement = srm_normal_agreement(after, t, s->input_normals, s->source);
         if (keeps && agreement < 0) { /* turned over: only as far as it already was */
+            double before[3];
             memcpy(moved, x, sizeof moved);
             memcpy(x, old, sizeof old);
             s->source[w] = old_face;
-            keeps = !(agreement < srm_face_agreement(s->out->positions, t, s->input, s->source));
+            srm_face_normal(s->out->positions, t, before);
+            keeps = !(agreement < srm_normal_agreement(before, t, s->input_normals, s->source));
             memcpy(x, moved, sizeof moved);
             s->source[w] = face;
         }
@@ -255,7 +268,9 @@ static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv
 /* Output vertex x's position now in the equilateral layout of base face f (grid units): its grid
  * point, or u of the input vertex it was moved onto, or the point of the input edge it was moved
  * onto (kept in its grid point's face); a face across an edge of f is unfolded into it
- * (grid_position_in). False when the position lies in no such face (the move is then refused). */
+ * (grid_position_in). False when the position lies in no such face, then the move is refused
+ * (a few times per model: next to a base vertex, a neighbour of a point on a base edge can lie
+ * on an edge of the face across whose grid point belongs to a third face). */
 static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double xy[2])
 {
     const srm_sample_site *g = &s->ref->site[x];
@@ -265,6 +280,12 @@ static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double 
         xy[0] = g->i + 0.5 * g->j, xy[1] = SQRT3_2 * g->j;
         return true;
     }
+    if (x < s->ref->base_vertex_count) /* never moves; its site may be any face around it */
+        for (int k = 0; k < 3; k++)
+            if (s->ref->base_tri[3 * (size_t)f + k] == x) {
+                xy[0] = k == 1 ? n : k == 2 ? 0.5 * n : 0, xy[1] = k == 2 ? SQRT3_2 * n : 0;
+                return true;
+            }
     srm_uv at;
     if (s->owner[x] != SRM_NONE) {
         at = s->uv[s->owner[x]];
@@ -279,6 +300,23 @@ static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double 
     return true;
 }
 
+/* Whether no output vertex around w has moved (onto an input vertex or edge). Then a move of w
+ * by at most 1/sqrt(3) grid steps keeps every grid triangle around it at a third of its area:
+ * the move brings w at most that much closer to the opposite edge of each triangle, whose
+ * altitude is sqrt(3)/2 (the lattice is regular across a base edge too, in the unfolded
+ * layout), so the rule need not be checked. */
+static bool neighbours_in_place(const snap_state *s, uint32_t w)
+{
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        for (int c = 0; c < 3; c++)
+            if (t[c] != w && (s->owner[t[c]] != SRM_NONE ||
+                              (s->on_edge && !isnan(s->on_edge[2 * (size_t)t[c]]))))
+                return false;
+    }
+    return true;
+}
+
 /* Whether moving output vertex w to grid coordinates `target` of base face f (the face of its
  * grid point) keeps every output triangle around it, with its neighbours where they are now, at
  * SNAP_MIN_AREA_SHARE of a grid triangle's area in f's equilateral layout; for a point on a base
@@ -288,6 +326,9 @@ static bool star_keeps_area(const snap_state *s, uint32_t w, uint32_t f, const d
     const double min_area = SNAP_MIN_AREA_SHARE * 0.5 * SQRT3_2; /* grid triangle: sqrt(3)/4 */
     const double px = target[0] + 0.5 * target[1], py = SQRT3_2 * target[1];
     if (s->start[w + 1] - s->start[w] > SNAP_MAX_STAR) return false;
+    const srm_sample_site *g = &s->ref->site[w];
+    if (grid_dist(target[0] - g->i, target[1] - g->j) <= SRM_SNAP_ALL && neighbours_in_place(s, w))
+        return true;                           /* see neighbours_in_place */
     uint32_t id[2 * SNAP_MAX_STAR], known = 0; /* each neighbour is in two triangles: once */
     double at[2 * SNAP_MAX_STAR][2];
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
@@ -495,8 +536,12 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     s.owner = srm_alloc_array(out->vertex_count, sizeof *s.owner);
     s.resampled = srm_alloc_array(out->vertex_count, 3 * sizeof *s.resampled);
     s.curvature = srm_alloc_array(out->vertex_count, sizeof *s.curvature);
+    s.input_normals =
+        srm_alloc_array(input->face_count ? input->face_count : 1, 3 * sizeof(double));
+    s.area2 = srm_alloc_array(out->face_count ? out->face_count : 1, sizeof *s.area2);
     if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
-    srm_status st = cand && s.owner && s.resampled && s.curvature && (!edges || s.on_edge)
+    srm_status st = cand && s.owner && s.resampled && s.curvature && s.input_normals && s.area2 &&
+                            (!edges || s.on_edge)
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
@@ -506,6 +551,9 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
             for (size_t k = 0; k < 2 * out->vertex_count; k++)
                 s.on_edge[k] = NAN;
         memcpy(s.resampled, out->positions, 3 * out->vertex_count * sizeof *s.resampled);
+        srm_face_unit_normals(input, s.input_normals);
+        for (size_t f = 0; f < out->face_count; f++)
+            s.area2[f] = NAN;
         uint32_t count = collect(&s, vertex_count, cand);
         qsort(cand, count, sizeof *cand, by_distance);
         for (uint32_t k = 0; k < count; k++) {
@@ -521,6 +569,8 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     srm_free(s.faces);
     srm_free(s.on_edge);
     srm_free(s.curvature);
+    srm_free(s.input_normals);
+    srm_free(s.area2);
     if (st != SRM_OK) return srm_fail(err, st, "out of memory for snapping the samples");
     return SRM_OK;
 }
