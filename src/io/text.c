@@ -1,8 +1,9 @@
 /* Text cursor for the ASCII readers: whitespace and comment skipping with line counting, and
  * correctly rounded decimal number parsing. The fast path is Clinger's: a mantissa of at most
  * 2^53 (every 15-digit one, most 16-digit ones) and a power of ten of magnitude at most 22 are
- * both exact doubles, so one multiplication or division rounds correctly. Everything else goes to strtod (the buffer is
- * NUL-terminated and the token was validated first, so strtod parses exactly that token). */
+ * both exact doubles, so one multiplication or division rounds correctly. Everything else goes
+ * to strtod (the buffer is NUL-terminated and the token was validated first, so strtod parses
+ * exactly that token). */
 #include "io.h"
 
 #include <math.h>

@@ -265,12 +265,31 @@ static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv
     return true;
 }
 
+/* A grid point on a base edge of its site's face, as a point of the face across that edge (in
+ * *u, which holds it in the site's face); false for a point on no base edge or on the boundary. */
+static bool in_face_across(const srm_refinement *ref, const srm_sample_site *g, srm_uv *u)
+{
+    const unsigned edges = grid_edges(ref->n, g->i, g->j);
+    if (edges != 1u && edges != 2u && edges != 4u) return false; /* none, or a base vertex */
+    const unsigned k = edges == 1u ? 0 : edges == 2u ? 1 : 2;
+    const uint32_t twin = ref->base_topo->twin[3 * (size_t)g->face + k];
+    if (twin == SRM_NONE) return false;
+    const uint32_t *from = ref->base_tri + 3 * (size_t)g->face,
+                   *to = ref->base_tri + 3 * (size_t)(twin / 3);
+    srm_uv across = {twin / 3, {0, 0, 0}};
+    for (int c = 0; c < 3; c++)
+        for (int d = 0; d < 3; d++)
+            if (to[d] == from[c]) across.bary[d] = u->bary[c]; /* the shared corners carry it all */
+    *u = across;
+    return true;
+}
+
 /* Output vertex x's position now in the equilateral layout of base face f (grid units): its grid
  * point, or u of the input vertex it was moved onto, or the point of the input edge it was moved
  * onto (kept in its grid point's face); a face across an edge of f is unfolded into it
- * (grid_position_in). False when the position lies in no such face, then the move is refused
- * (a few times per model: next to a base vertex, a neighbour of a point on a base edge can lie
- * on an edge of the face across whose grid point belongs to a third face). */
+ * (grid_position_in); a point still in place on a base edge of a third face is taken as a point
+ * of the face across that edge. False when the position lies in no such face (a neighbour that
+ * moved into a third face, next to a base vertex); the move is then refused. */
 static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double xy[2])
 {
     const srm_sample_site *g = &s->ref->site[x];
@@ -295,7 +314,10 @@ static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double 
         at = (srm_uv){g->face, {(n - i - j) / n, i / n, j / n}};
     }
     double ij[2];
-    if (!grid_position_in(s->ref, f, &at, ij)) return false;
+    if (!grid_position_in(s->ref, f, &at, ij) &&
+        (s->owner[x] != SRM_NONE || on_edge || !in_face_across(s->ref, g, &at) ||
+         !grid_position_in(s->ref, f, &at, ij)))
+        return false;
     xy[0] = ij[0] + 0.5 * ij[1], xy[1] = SQRT3_2 * ij[1];
     return true;
 }
