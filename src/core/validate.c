@@ -50,37 +50,19 @@ void srm_face_normal(const double *p, const uint32_t *t, double n[3])
     n[2] = u[0] * v[1] - u[1] * v[0];
 }
 
-double srm_normal_cosine(const double a[3], const double b[3])
+/* Face t's normal over its length, or zero for a degenerate face. */
+static void unit_face_normal(const double *positions, const uint32_t *t, double n[3])
 {
-    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    double l =
-        sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
-    return l > 0.0 ? d / l : 0.0;
-}
-
-double srm_face_agreement(const double *positions, const uint32_t *t, const srm_mesh *input,
-                          const uint32_t *face)
-{
-    double n[3], sum = 0.0;
     srm_face_normal(positions, t, n);
-    for (int k = 0; k < 3; k++) {
-        if (face[t[k]] == SRM_NONE) continue;
-        double m[3];
-        srm_face_normal(input->positions, input->triangles + 3 * (size_t)face[t[k]], m);
-        sum += srm_normal_cosine(n, m);
-    }
-    return sum;
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; k++)
+        n[k] = l > 0.0 ? n[k] / l : 0.0;
 }
 
 void srm_face_unit_normals(const srm_mesh *m, double *unit_normals)
 {
-    for (size_t f = 0; f < m->face_count; f++) {
-        double *n = unit_normals + 3 * f;
-        srm_face_normal(m->positions, m->triangles + 3 * f, n);
-        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        for (int k = 0; k < 3; k++)
-            n[k] = l > 0.0 ? n[k] / l : 0.0;
-    }
+    for (size_t f = 0; f < m->face_count; f++)
+        unit_face_normal(m->positions, m->triangles + 3 * f, unit_normals + 3 * f);
 }
 
 double srm_normal_agreement(const double n[3], const uint32_t *t, const double *unit_normals,
@@ -94,6 +76,22 @@ double srm_normal_agreement(const double n[3], const uint32_t *t, const double *
         sum += (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]) / l;
     }
     return sum;
+}
+
+double srm_face_agreement(const double *positions, const uint32_t *t, const srm_mesh *input,
+                          const uint32_t *face)
+{
+    /* the three corners' input normals, found here, as the unit normals of "faces" 0, 1, 2 */
+    static const uint32_t corner[3] = {0, 1, 2};
+    uint32_t local[3];
+    double n[3], m[3][3];
+    srm_face_normal(positions, t, n);
+    for (int k = 0; k < 3; k++) {
+        local[k] = face[t[k]] == SRM_NONE ? SRM_NONE : (uint32_t)k;
+        if (local[k] != SRM_NONE)
+            unit_face_normal(input->positions, input->triangles + 3 * (size_t)face[t[k]], m[k]);
+    }
+    return srm_normal_agreement(n, corner, &m[0][0], local);
 }
 
 bool srm_face_has_zero_area(const double *p, const uint32_t *t)

@@ -23,8 +23,6 @@ static inline double srm_distance3(const double *a, const double *b)
 
 /* The face's normal, not normalized (its length is twice the area; CCW is positive). */
 void srm_face_normal(const double *positions, const uint32_t *t, double n[3]);
-/* The cosine of the angle between two normals; 0 when one of them is zero. */
-double srm_normal_cosine(const double a[3], const double b[3]);
 /* How well face t of (positions, ·) agrees with the surface of `input` under its vertices:
  * the sum of the cosines between its normal and the normals of input->triangles face[v] of
  * its vertices v (face[v] == SRM_NONE: not counted). Negative: the face is turned over. */
@@ -32,8 +30,8 @@ double srm_face_agreement(const double *positions, const uint32_t *t, const srm_
                           const uint32_t *face);
 /* The unit normal of each face of m (3 per face; zero for a degenerate face), and the same
  * agreement for a face with corners t and normal n (srm_face_normal) given those of the input's
- * faces: for callers that judge many faces against one input. Equal to srm_face_agreement up
- * to rounding. */
+ * faces: for callers that judge many faces against one input (srm_face_agreement is this with
+ * the normals found on the fly). */
 void srm_face_unit_normals(const srm_mesh *m, double *unit_normals);
 double srm_normal_agreement(const double n[3], const uint32_t *t, const double *unit_normals,
                             const uint32_t *face);

@@ -62,7 +62,8 @@ static int round_digits(const char *d, int keep, bool up, char *out, int *expone
     return keep;
 }
 
-/* The digits of "%.{keep-1}e" text (keep of them) and its exponent. */
+/* The keep digits of "%.{keep-1}e" text into out and its exponent; returns how many are left
+ * without trailing zeros. */
 static int exact_digits(double v, int keep, char *out, int *exponent)
 {
     char text[40];
@@ -83,8 +84,7 @@ int srm_format_double(char *buf, double v)
 {
     if (!isfinite(v) || v == 0) return snprintf(buf, 32, "%.17g", v);
     char digits[17], shorter[17];
-    int exponent;
-    exact_digits(v, 17, digits, &exponent);
+    int exponent, significant = exact_digits(v, 17, digits, &exponent);
     const bool negative = v < 0;
     for (int keep = 15; keep <= 16; keep++) {
         const char *rest = digits + keep;
@@ -98,9 +98,7 @@ int srm_format_double(char *buf, double v)
         double back;
         if (srm_parse_decimal(buf, buf + n, &stop, &back) == 0 && back == v) return n;
     }
-    int count = 17;
-    while (count > 1 && digits[count - 1] == '0') count--;
-    return put_g(buf, negative, digits, count, exponent, 17);
+    return put_g(buf, negative, digits, significant, exponent, 17);
 }
 
 /* Appends `count` doubles to out, each preceded by a space except the first when !lead;

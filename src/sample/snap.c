@@ -105,12 +105,15 @@ static double distance2(const double a[3], const double b[3])
     return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
+/* Whether an output vertex around w has moved, onto an input vertex or an input edge. */
 static bool neighbour_moved(const snap_state *s, uint32_t w)
 {
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
         for (int c = 0; c < 3; c++)
-            if (t[c] != w && s->owner[t[c]] != SRM_NONE) return true;
+            if (t[c] != w && (s->owner[t[c]] != SRM_NONE ||
+                              (s->on_edge && !isnan(s->on_edge[2 * (size_t)t[c]]))))
+                return true;
     }
     return false;
 }
@@ -322,23 +325,6 @@ static bool layout_position(const snap_state *s, uint32_t f, uint32_t x, double 
     return true;
 }
 
-/* Whether no output vertex around w has moved (onto an input vertex or edge). Then a move of w
- * by at most 1/sqrt(3) grid steps keeps every grid triangle around it at a third of its area:
- * the move brings w at most that much closer to the opposite edge of each triangle, whose
- * altitude is sqrt(3)/2 (the lattice is regular across a base edge too, in the unfolded
- * layout), so the rule need not be checked. */
-static bool neighbours_in_place(const snap_state *s, uint32_t w)
-{
-    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
-        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
-        for (int c = 0; c < 3; c++)
-            if (t[c] != w && (s->owner[t[c]] != SRM_NONE ||
-                              (s->on_edge && !isnan(s->on_edge[2 * (size_t)t[c]]))))
-                return false;
-    }
-    return true;
-}
-
 /* Whether moving output vertex w to grid coordinates `target` of base face f (the face of its
  * grid point) keeps every output triangle around it, with its neighbours where they are now, at
  * SNAP_MIN_AREA_SHARE of a grid triangle's area in f's equilateral layout; for a point on a base
@@ -349,8 +335,11 @@ static bool star_keeps_area(const snap_state *s, uint32_t w, uint32_t f, const d
     const double px = target[0] + 0.5 * target[1], py = SQRT3_2 * target[1];
     if (s->start[w + 1] - s->start[w] > SNAP_MAX_STAR) return false;
     const srm_sample_site *g = &s->ref->site[w];
-    if (grid_dist(target[0] - g->i, target[1] - g->j) <= SRM_SNAP_ALL && neighbours_in_place(s, w))
-        return true;                           /* see neighbours_in_place */
+    /* No neighbour moved: a move by at most 1/sqrt(3) brings w at most 2/3 of the altitude
+     * (sqrt(3)/2) closer to the opposite edge of each grid triangle, which keeps a third of it
+     * (the lattice is regular across a base edge too, in the unfolded layout). */
+    if (grid_dist(target[0] - g->i, target[1] - g->j) <= SRM_SNAP_ALL && !neighbour_moved(s, w))
+        return true;
     uint32_t id[2 * SNAP_MAX_STAR], known = 0; /* each neighbour is in two triangles: once */
     double at[2 * SNAP_MAX_STAR][2];
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
