@@ -671,7 +671,8 @@ typedef struct srm_remesh_stats {
     struct {
         double energy_initial, energy_final;
         uint32_t flipped_triangles, degenerate_triangles, uncovered_samples, rejected_regions;
-        uint32_t untangled_regions; /* local re-solves that removed chart flips */
+        uint32_t untangled_regions; /* local re-solves that removed chart flips or faces
+                                       degenerate in the domain (before and after optimizing) */
     } param;
     srm_chart_stats chart;
     struct {

@@ -300,7 +300,7 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     srm_untangle_stats us;
     st = srm_param_untangle(&p->topo, &p->mvp, &p->atlas, p->uv, &us, err);
     if (st != SRM_OK) return st;
-    s->param.untangled_regions = us.repaired_regions;
+    s->param.untangled_regions = os.untangled_regions + us.repaired_regions;
     srm_flip_count flips;
     srm_param_count_flips(&p->topo, &p->atlas, p->uv, NULL, &flips, NULL, NULL);
     s->param.flipped_triangles = (uint32_t)flips.flipped;

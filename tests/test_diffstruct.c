@@ -1,6 +1,7 @@
 /* Differential structure of the base mesh (DESIGN §5.1–5.2): base fans, R_b and R_b⁻¹ against
  * analytic truths (continuity across fan edges, inverse, h = 0 polar map via complex cpow,
- * |R_b| = |z| for h = 1, boundary charts in the upper half plane, the valence-6 hexagon),
+ * |R_b| = |z| for h = 1, boundary charts in the upper half plane, the valence-6 hexagon, the
+ * layout of the plane of R_b back in the domain an isometry on two fan faces),
  * the base metric, β and β', and the srm_uv helpers. */
 #include "testutil.h"
 
@@ -84,6 +85,64 @@ static void test_continuity_across_fan_edges(void **state)
                         edge_point(a, b, m, lam, 1, r1);
                         SRM_ASSERT_NEAR(r0[0], r1[0], 1e-12);
                         SRM_ASSERT_NEAR(r0[1], r1[1], 1e-12);
+                    }
+            }
+        }
+        free_all(bs, nb);
+    }
+}
+
+/* A random point of fan face τ_{m mod F} of b, as a base point and as its exact position in the
+ * domain laid out about b: gm e^{imπ/3} + gp e^{i(m+1)π/3} (gm, gp its coordinates at b_m and
+ * b_{m+1}; each face spans a sixth of a turn, whatever the valence). */
+static void fan_point(const srm_atlas *a, uint32_t b, uint32_t m, srm_uv *s, double z[2])
+{
+    uint32_t F = srm_atlas_fan_size(a, b), h = a->fan_he[a->fan_start[b] + m % F];
+    unsigned k = h % 3;
+    double gm = rnd(), gp = rnd() * (1.0 - gm);
+    s->face = h / 3;
+    s->bary[k] = 1.0 - gm - gp;
+    s->bary[(k + 1) % 3] = gm;
+    s->bary[(k + 2) % 3] = gp;
+    const double t0 = m * PI / 3.0, t1 = (m + 1) * PI / 3.0;
+    z[0] = gm * cos(t0) + gp * cos(t1);
+    z[1] = gm * sin(t0) + gp * sin(t1);
+}
+
+/* srm_chart_to_domain lays out two fan faces sharing an edge (τ_m, τ_{m+1}, across the seam
+ * of an interior fan too) isometrically: distances between their points are the domain's, for
+ * every valence, boundary fans and h = 0, 0.5, 1, whichever point gives the reference angle,
+ * as long as R_b keeps the two within a half turn of each other. */
+static void test_chart_to_domain_is_isometric(void **state)
+{
+    (void)state;
+    for (unsigned hi = 0; hi < 3; hi++) {
+        base bs[MAX_BASES];
+        uint32_t nb = make_all(bs, H_VALUES[hi]);
+        for (uint32_t i = 0; i < nb; i++) {
+            const srm_atlas *a = &bs[i].atlas;
+            for (uint32_t b = 0; b < a->vertex_count; b++) {
+                uint32_t F = srm_atlas_fan_size(a, b);
+                uint32_t pairs = a->boundary[b] ? F - 1 : F;
+                for (uint32_t m = 0; m < F; m++)
+                    for (int t = 0; t < 8; t++) {
+                        uint32_t m2 = m + (uint32_t)(t % 2); /* same face, or the next */
+                        if (m2 != m && m >= pairs) continue;
+                        srm_uv p, q;
+                        double zp[2], zq[2], rp[2], rq[2], dp[2], dq[2];
+                        fan_point(a, b, m, &p, zp);
+                        fan_point(a, b, m2, &q, zq);
+                        /* R_b turns their angle by α: beyond a half turn there is no layout */
+                        double turn = fabs(
+                            atan2(zp[0] * zq[1] - zp[1] * zq[0], zp[0] * zq[0] + zp[1] * zq[1]));
+                        if (srm_atlas_alpha(a, b) * turn >= PI - 1e-9) continue;
+                        assert_true(srm_chart_map(a, b, &p, rp) && srm_chart_map(a, b, &q, rq));
+                        double phi0 = t < 4 ? atan2(rp[1], rp[0]) : atan2(rq[1], rq[0]);
+                        srm_chart_to_domain(a, b, rp, phi0, dp);
+                        srm_chart_to_domain(a, b, rq, phi0, dq);
+                        SRM_ASSERT_NEAR(hypot(dp[0] - dq[0], dp[1] - dq[1]),
+                                        hypot(zp[0] - zq[0], zp[1] - zq[1]), 1e-12);
+                        SRM_ASSERT_NEAR(hypot(dp[0], dp[1]), hypot(zp[0], zp[1]), 1e-12);
                     }
             }
         }
@@ -460,6 +519,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fans),
         cmocka_unit_test(test_continuity_across_fan_edges),
+        cmocka_unit_test(test_chart_to_domain_is_isometric),
         cmocka_unit_test(test_inverse_roundtrip),
         cmocka_unit_test(test_h0_is_polar_map),
         cmocka_unit_test(test_h1_preserves_magnitude),

@@ -477,16 +477,17 @@ static void test_surface_turn_refused(void **state)
 
 /* Snapping onto edges as well: each output vertex moved but not onto an input vertex lies on an
  * edge of the input face under it, within the edge radius of its grid point and in its grid
- * point's base face, as many as the stats count (some, also from the base edge, the diagonal,
- * and for input faces across it, never from the boundary); every output triangle still keeps a
- * third of its area (the output is its own domain: across the diagonal too). */
+ * point's base face, or for a point on the base edge (the diagonal) in either face, as many as
+ * the stats count (some, also from the diagonal, some of those across it, and for input faces
+ * across it, never from the boundary); every output triangle still keeps a third of its area
+ * (the output is its own domain: across the diagonal too). */
 static void check_planar_edges(double edge_radius)
 {
     planar_case c;
     planar_prepare(&c, 9, 0.3, 5);
     locate_sources(&c);
     planar_snap_edges(&c, SRM_SNAP_ALL, edge_radius);
-    uint32_t on_edges = 0, across = 0, on_base = 0;
+    uint32_t on_edges = 0, across = 0, on_base = 0, over_base = 0;
     for (size_t f = 0; f < c.out.face_count; f++)
         assert_true(signed_area(c.out.positions, c.out.triangles + 3 * f) >=
                     (1.0 / 3.0 - 1e-9) * signed_area(c.grid, c.out.triangles + 3 * f));
@@ -499,7 +500,12 @@ static void check_planar_edges(double edge_radius)
         assert_true(edge_distance(&c.in, c.source[w], p) < 1e-12);
         assert_true(grid_distance(c.ref.site[w].face, c.ref.n, p, c.grid + 3 * (size_t)w) <=
                     edge_radius + 1e-9);
-        assert_true(in_face(c.ref.site[w].face, p)); /* not across the base edge */
+        const uint32_t f = c.ref.site[w].face;
+        if (!in_face(f, p)) { /* only a diagonal point goes into the face across */
+            assert_true(on_base_edge(&c.ref, w));
+            assert_true(in_face(1 - f, p));
+            over_base++;
+        }
         const uint32_t *t = c.in.triangles + 3 * (size_t)c.source[w];
         across += c.uv[t[0]].face != c.uv[t[1]].face || c.uv[t[0]].face != c.uv[t[2]].face;
     }
@@ -507,6 +513,7 @@ static void check_planar_edges(double edge_radius)
     assert_true(on_edges > 0);
     assert_true(across > 0); /* input faces over the base edge (the diagonal) count too */
     assert_true(on_base > 0);
+    if (edge_radius == SRM_SNAP_ALL) assert_true(over_base > 0);
     planar_free(&c);
 }
 

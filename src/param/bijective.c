@@ -52,6 +52,33 @@ static void tally(int c, uint32_t b, srm_flip_count *total, uint32_t *pf, uint32
     }
 }
 
+bool srm_domain_triangle(const srm_atlas *a, const srm_uv *uv, const uint32_t v[3], double *area2,
+                         double *longest2)
+{
+    const srm_uv *s = uv + v[0];
+    for (int k = 0; k < 3; k++) {
+        if (!(s->bary[k] > 0.0)) continue;
+        uint32_t b = a->tri[3 * (size_t)s->face + k];
+        double r[3][2], d[3][2];
+        bool ok = true;
+        for (int i = 0; i < 3 && ok; i++)
+            ok = srm_uv_in_chart(a->tri, uv + v[i], b) && srm_chart_map(a, b, uv + v[i], r[i]);
+        if (!ok) continue;
+        double cross[3]; /* b inside or on the triangle: no isometric layout around it */
+        for (int i = 0; i < 3; i++)
+            cross[i] = r[i][0] * r[(i + 1) % 3][1] - r[i][1] * r[(i + 1) % 3][0];
+        if ((cross[0] >= 0 && cross[1] >= 0 && cross[2] >= 0) ||
+            (cross[0] <= 0 && cross[1] <= 0 && cross[2] <= 0))
+            continue;
+        double phi0 = atan2(r[0][1], r[0][0]);
+        for (int i = 0; i < 3; i++)
+            srm_chart_to_domain(a, b, r[i], phi0, d[i]);
+        *area2 = signed_area2(d[0], d[1], d[2], longest2);
+        return true;
+    }
+    return false;
+}
+
 void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
                            const uint32_t *tile, srm_flip_count *total, uint32_t *per_chart_flipped,
                            uint32_t *per_chart_degenerate)

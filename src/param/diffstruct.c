@@ -261,6 +261,18 @@ unsigned srm_chart_unmap(const srm_atlas *a, uint32_t b, const double r[2], srm_
     return flags;
 }
 
+void srm_chart_to_domain(const srm_atlas *a, uint32_t b, const double r[2], double phi0,
+                         double d[2])
+{
+    double phi = atan2(r[1], r[0]) - phi0;
+    if (phi > PI) phi -= 2.0 * PI;
+    if (phi <= -PI) phi += 2.0 * PI;
+    double theta = phi / srm_atlas_alpha(a, b);
+    double dist = srm_pow_half(r[0] * r[0] + r[1] * r[1], 1.0 / srm_atlas_radial_exponent(a, b));
+    d[0] = dist * cos(theta);
+    d[1] = dist * sin(theta);
+}
+
 /* ---- base metric and blending ---- */
 
 double srm_corner_dist(unsigned k, const double bary[3])

@@ -418,8 +418,8 @@ static int lbfgs_progress(void *instance, const lbfgsfloatval_t *x, const lbfgsf
     return 0;
 }
 
-/* Minimizes F from y0 into y; returns liblbfgs' status. */
-static int minimize(srm_edge_region *r, double *y, int *iterations)
+int srm_opt_lbfgs(int n, double *x, lbfgs_evaluate_t evaluate, lbfgs_progress_t progress,
+                  void *instance)
 {
     lbfgs_parameter_t prm;
     lbfgs_parameter_init(&prm);
@@ -430,10 +430,16 @@ static int minimize(srm_edge_region *r, double *y, int *iterations)
     prm.max_iterations = SRM_OPT_LBFGS_MAX_ITERATIONS;
     prm.linesearch = LBFGS_LINESEARCH_BACKTRACKING_WOLFE;
     prm.max_linesearch = 40;
+    lbfgsfloatval_t fx;
+    return lbfgs(n, x, &fx, evaluate, progress, instance, &prm);
+}
+
+/* Minimizes F from y0 into y; returns liblbfgs' status. */
+static int minimize(srm_edge_region *r, double *y, int *iterations)
+{
     memcpy(y, r->y0, 2 * (size_t)r->free_count * sizeof *y);
     lbfgs_ctx ctx = {r, 0};
-    lbfgsfloatval_t fx;
-    int ret = lbfgs((int)(2 * r->free_count), y, &fx, lbfgs_evaluate, lbfgs_progress, &ctx, &prm);
+    int ret = srm_opt_lbfgs((int)(2 * r->free_count), y, lbfgs_evaluate, lbfgs_progress, &ctx);
     *iterations = ctx.iterations;
     return ret;
 }

@@ -89,6 +89,7 @@ static uint32_t bucket_capacity(const srm_opt_problem *p, uint32_t b)
 }
 
 typedef struct vsystem {
+    uint32_t b;       /* the region's base vertex */
     uint32_t n;       /* free vertices */
     uint32_t *vertex; /* member vertices, then var[] maps members to unknowns */
     uint8_t *near;    /* member in Λ'_b */
@@ -96,7 +97,8 @@ typedef struct vsystem {
     uint32_t *free_vertex;
     int *rp, *ci; /* CSR of I − A_ff = CSC of its transpose */
     double *val;
-    double *rhs; /* 2 columns of n */
+    double *rhs;   /* 2 columns of n: the fixed neighbours' part, then the solution */
+    double *fixed; /* a copy of the fixed part, kept for the stretch refinement */
 } vsystem;
 
 static void vsystem_free(vsystem *s)
@@ -109,6 +111,7 @@ static void vsystem_free(vsystem *s)
     srm_free(s->ci);
     srm_free(s->val);
     srm_free(s->rhs);
+    srm_free(s->fixed);
 }
 
 /* Free: an MVP row (not on the surface boundary) and the whole ring in Λ'_b (the paper), or
@@ -178,36 +181,136 @@ static bool solve(vsystem *s)
     return ok && common.status == KLU_OK;
 }
 
+/* ---- the stretch refinement (beyond the paper, opt_vertex_stretch.c) ---- */
+
+/* With stretch weights the region minimizes Q + S − floor from the solve's solution, where
+ * Q(ρ) = Σ_i σ_i |((I − A_ff) ρ)_i − fixed_i|² are the free vertices' mean-value residuals,
+ * whose minimum 0 is that solution, and S the stretch term measured in the domain: the edge
+ * regions' objective with w_b = 1. The unknowns stay in R_b's image of the star. */
+typedef struct vrefine {
+    const srm_opt_problem *p;
+    uint32_t b;
+    vsystem *s;
+    srm_vertex_stretch vs;
+    double scale; /* 1 / the objective at the start, so that L-BFGS's tests are relative */
+} vrefine;
+
+static double refine_energy(const vrefine *r, const double *x, double *grad)
+{
+    const vsystem *s = r->s;
+    if (grad) memset(grad, 0, 2 * (size_t)s->n * sizeof *grad);
+    for (uint32_t i = 0; i < s->n; i++) {
+        srm_uv in;
+        if (srm_chart_unmap(r->p->atlas, r->b, x + 2 * (size_t)i, &in)) return INFINITY;
+    }
+    double f = 0.0;
+    for (uint32_t i = 0; i < s->n; i++) {
+        double res[2] = {-s->fixed[i], -s->fixed[s->n + i]};
+        for (int k = s->rp[i]; k < s->rp[i + 1]; k++) {
+            res[0] += s->val[k] * x[2 * (size_t)s->ci[k]];
+            res[1] += s->val[k] * x[2 * (size_t)s->ci[k] + 1];
+        }
+        double sigma = r->p->mvp->area[s->free_vertex[i]];
+        f += sigma * (res[0] * res[0] + res[1] * res[1]);
+        if (grad)
+            for (int k = s->rp[i]; k < s->rp[i + 1]; k++) {
+                grad[2 * (size_t)s->ci[k]] += 2.0 * sigma * s->val[k] * res[0];
+                grad[2 * (size_t)s->ci[k] + 1] += 2.0 * sigma * s->val[k] * res[1];
+            }
+    }
+    return f + srm_vertex_stretch_energy(&r->vs, x, grad);
+}
+
+static lbfgsfloatval_t refine_evaluate(void *instance, const lbfgsfloatval_t *x, lbfgsfloatval_t *g,
+                                       const int n, const lbfgsfloatval_t step)
+{
+    (void)step;
+    const vrefine *r = instance;
+    double f = refine_energy(r, x, g);
+    if (!isfinite(f)) {
+        memset(g, 0, (size_t)n * sizeof *g);
+        return INFINITY;
+    }
+    for (int i = 0; i < n; i++)
+        g[i] *= r->scale;
+    return f * r->scale;
+}
+
+/* Minimizes Q + S − floor from the solution in s->rhs (from the old values old, 2 per unknown,
+ * when the solution leaves the star or turns a face over) and writes the result to s->rhs;
+ * false when out of memory. */
+static bool refine(vrefine *r, const double *old)
+{
+    vsystem *s = r->s;
+    uint32_t n = s->n;
+    double *x = srm_alloc_array(n, 2 * sizeof *x);
+    if (!x) return false;
+    for (uint32_t i = 0; i < n; i++) {
+        x[2 * (size_t)i] = s->rhs[i];
+        x[2 * (size_t)i + 1] = s->rhs[n + i];
+    }
+    double f0 = refine_energy(r, x, NULL);
+    if (!isfinite(f0)) {
+        memcpy(x, old, 2 * (size_t)n * sizeof *x);
+        f0 = refine_energy(r, x, NULL);
+    }
+    int ret = 0;
+    if (isfinite(f0)) {
+        r->scale = f0 > 0.0 ? 1.0 / f0 : 1.0;
+        ret = srm_opt_lbfgs((int)(2 * n), x, refine_evaluate, NULL, r);
+        if (ret != LBFGSERR_OUTOFMEMORY && refine_energy(r, x, NULL) < f0)
+            for (uint32_t i = 0; i < n; i++) {
+                s->rhs[i] = x[2 * (size_t)i];
+                s->rhs[n + i] = x[2 * (size_t)i + 1];
+            }
+    }
+    srm_free(x);
+    return ret != LBFGSERR_OUTOFMEMORY;
+}
+
 /* Tries the MVP solution, then points closer to the old values (the step shortened to
  * 1/2, 1/4, 1/8 in the plane of R_b): the solve ignores the other charts' terms of J, so the
  * full step can raise J where a shorter one lowers it. */
 enum { VERTEX_STEP_HALVINGS = 3 };
 
-static srm_status apply_solution(const srm_opt_problem *p, uint32_t b, const vsystem *s,
+static srm_status apply_solution(const srm_opt_problem *p, const vsystem *s, const double *old,
                                  srm_region_result *res, srm_error *err)
 {
     srm_uv *nu = srm_alloc_array(s->n, sizeof *nu);
-    double *old = srm_alloc_array(s->n, 2 * sizeof *old);
+    if (!nu) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in a vertex region");
     srm_status st = SRM_OK;
-    if (!nu || !old) {
-        st = srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
-        goto done;
-    }
-    for (uint32_t i = 0; i < s->n; i++)
-        srm_chart_map(p->atlas, b, &p->uv[s->free_vertex[i]], old + 2 * (size_t)i);
     double t = 1.0;
     for (int halving = 0; halving <= VERTEX_STEP_HALVINGS && st == SRM_OK; halving++, t *= 0.5) {
         for (uint32_t i = 0; i < s->n; i++) {
             const double *o = old + 2 * (size_t)i;
             double r[2] = {o[0] + t * (s->rhs[i] - o[0]), o[1] + t * (s->rhs[s->n + i] - o[1])};
-            srm_chart_unmap(p->atlas, b, r, &nu[i]);
+            srm_chart_unmap(p->atlas, s->b, r, &nu[i]);
             srm_uv_normalize(&nu[i]);
         }
         st = srm_opt_apply_step(p, s->free_vertex, nu, s->n, res, NULL, err);
         if (res->accepted) break;
     }
-done:
     srm_free(nu);
+    return st;
+}
+
+/* Solves the system, refines the solution with the stretch term and tries it. */
+static srm_status step(const srm_opt_problem *p, vsystem *s, vrefine *r, srm_region_result *res,
+                       srm_error *err)
+{
+    double *old = srm_alloc_array(s->n, 2 * sizeof *old);
+    if (!old) return srm_fail(err, SRM_ERR_NOMEM, "out of memory in a vertex region");
+    for (uint32_t i = 0; i < s->n; i++)
+        srm_chart_map(p->atlas, s->b, &p->uv[s->free_vertex[i]], old + 2 * (size_t)i);
+    srm_status st = SRM_OK;
+    res->improved = true; /* a step is due; when it cannot be made it counts as rejected */
+    res->accepted = false;
+    if (solve(s)) {
+        if (r && !refine(r, old))
+            st = srm_fail(err, SRM_ERR_NOMEM, "out of memory refining base vertex %u", s->b);
+        else
+            st = apply_solution(p, s, old, res, err);
+    }
     srm_free(old);
     return st;
 }
@@ -219,6 +322,8 @@ srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_w
     if (b >= p->atlas->vertex_count || srm_atlas_fan_size(p->atlas, b) == 0) return SRM_OK;
     vsystem s;
     memset(&s, 0, sizeof s);
+    s.b = b;
+    vrefine r = {.p = p, .b = b, .s = &s, .scale = 1.0};
     uint32_t cap = bucket_capacity(p, b), count = 0;
     s.vertex = srm_alloc_array(cap, sizeof *s.vertex);
     s.near = srm_alloc_array(cap, sizeof *s.near);
@@ -235,24 +340,25 @@ srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_w
         s.ci = srm_alloc_array(nnz, sizeof *s.ci);
         s.val = srm_alloc_array(nnz, sizeof *s.val);
         s.rhs = srm_alloc_array(s.n, 2 * sizeof *s.rhs);
-        if (!s.rp || !s.ci || !s.val || !s.rhs) goto nomem;
+        s.fixed = srm_alloc_array(s.n, 2 * sizeof *s.fixed);
+        if (!s.rp || !s.ci || !s.val || !s.rhs || !s.fixed) goto nomem;
         fill_system(p, b, ws, &s);
+        memcpy(s.fixed, s.rhs, 2 * (size_t)s.n * sizeof *s.fixed);
+        if (p->stretch_c &&
+            !srm_vertex_stretch_build(&r.vs, p, b, ws->local, s.var, s.free_vertex, s.n))
+            goto nomem;
     }
     for (uint32_t i = 0; i < count; i++)
         ws->local[s.vertex[i]] = SRM_NONE;
     count = 0;
-    if (s.n > 0 && solve(&s)) {
-        res->improved = true;
-        st = apply_solution(p, b, &s, res, err);
-    } else if (s.n > 0) {
-        res->improved = true; /* a step was due but could not be made: count it as rejected */
-        res->accepted = false;
-    }
+    if (s.n > 0) st = step(p, &s, p->stretch_c && r.vs.count ? &r : NULL, res, err);
+    srm_vertex_stretch_free(&r.vs);
     vsystem_free(&s);
     return st;
 nomem:
     for (uint32_t i = 0; i < count; i++)
         ws->local[s.vertex[i]] = SRM_NONE;
+    srm_vertex_stretch_free(&r.vs);
     vsystem_free(&s);
     return srm_fail(err, SRM_ERR_NOMEM, "out of memory in the region of base vertex %u", b);
 }

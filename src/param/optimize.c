@@ -396,6 +396,13 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
     stats->energy_initial = srm_energy(mvp, atlas, uv, nt);
     srm_status st = SRM_OK;
     if (opt->passes > 0) {
+        /* faces degenerate in the domain (srm_domain_triangle; the initialization leaves some on
+         * the tiles' boundary curves) have an infinite stretch term, so the regions would leave
+         * them out and never fatten them: they are re-solved first */
+        srm_untangle_stats us;
+        st = srm_param_untangle(mesh_topo, mvp, atlas, uv, &us, err);
+        if (st != SRM_OK) return st;
+        stats->untangled_regions = us.repaired_regions;
         srm_opt_problem p;
         double *weights = NULL;
         st = srm_stretch_weights(mesh_topo, positions, atlas->face_count, opt->stretch, &weights,

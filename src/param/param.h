@@ -24,6 +24,7 @@
 #include "core/core.h"
 #include "core/topo.h"
 
+#include <lbfgs.h>
 #include <math.h>
 
 /* ------------------------------------------------------------------------------------------ */
@@ -162,6 +163,14 @@ enum {
  * the SRM_CHART_* flags (0 when r is in the image of the closed star). Points on a fan edge
  * land in one of the two faces; both describe the same base point. */
 unsigned srm_chart_unmap(const srm_atlas *a, uint32_t b, const double r[2], srm_uv *s);
+/* The point r of the plane of R_b laid out in the domain (base faces unit equilateral), with b
+ * at the origin and the direction phi0 of the plane along the first axis: R_b scales the angle
+ * about b by α and raises the distance to the power p = α − (α − 1)h, so the point lies at
+ * |r|^{1/p} at angle (arg r − phi0) / α, the difference wrapped into (−π, π]. Points whose
+ * images lie within a half turn of phi0 are laid out isometrically: the corners of an input face
+ * whose image does not hold b, with phi0 the direction of one of them. */
+void srm_chart_to_domain(const srm_atlas *a, uint32_t b, const double r[2], double phi0,
+                         double d[2]);
 
 /* Base-metric distance |z| from the corner k of face f to the point with barycentrics bary
  * (each base face a unit equilateral triangle). */
@@ -362,6 +371,13 @@ typedef struct srm_flip_count {
  * chart"); a tile triangle with a vertex outside Ω_b counts as flipped. per_chart_flipped and
  * per_chart_degenerate (nullable, atlas->vertex_count entries each) receive the counts per
  * chart. Every vertex of mesh_topo's triangles must have a valid uv. */
+/* Twice the signed area of input face v's image in the domain and its longest squared edge,
+ * laid out about a corner b of v[0]'s base face whose chart holds all three corners
+ * (srm_chart_to_domain); false when there is none, or each holds b. A face can be positive in
+ * every chart R_b and still degenerate here: three points on one straight piece of a tile's
+ * boundary curve (a straight line of the domain, curved by R_b). */
+bool srm_domain_triangle(const srm_atlas *atlas, const srm_uv *uv, const uint32_t v[3],
+                         double *area2, double *longest2);
 void srm_param_count_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
                            const uint32_t *tile, srm_flip_count *total,
                            uint32_t *per_chart_flipped, uint32_t *per_chart_degenerate);
@@ -518,10 +534,35 @@ void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *position
 double srm_stretch_area2(const srm_stretch_face *f, const double *y, double c[3][2]);
 /* The lower bound of Σ c_f / area_y at the faces' total area at y. */
 double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const double *y);
+/* One face's term N / d2² at the domain corners c, +∞ when their area is ≤ 0; its gradient with
+ * respect to each corner in g when non-NULL. */
+double srm_stretch_face_energy(const srm_stretch_face *sf, double c[3][2], double g[3][2]);
 /* Σ_f γ d̄ A_f (Γ_f² + γ_f²) / 2 − floor at the free variables y, its gradient added to grad (2 per
  * variable) when non-NULL; +∞ once a face has area ≤ 0. */
 double srm_stretch_energy(const srm_stretch_face *faces, uint32_t count, double floor,
                           const double *y, double *grad);
+
+/* The stretch term of a vertex region (opt_vertex_stretch.c): its unknowns are points ρ of the
+ * plane of R_b, laid out in the domain face by face (srm_chart_to_domain with the face's phi0);
+ * the fixed corners' y are laid out already. */
+typedef struct srm_vertex_stretch {
+    const srm_atlas *atlas;
+    uint32_t b;
+    double inv_alpha, q; /* 1/α and 1/p of R_b */
+    uint32_t count;
+    srm_stretch_face *face;
+    double *phi0;
+    double floor; /* as srm_stretch_floor, at the start */
+} srm_vertex_stretch;
+/* The faces around the n free vertices (unknown i at free_vertex[i]; a member's unknown is
+ * var_of_member[local[v]]); false when out of memory. */
+bool srm_vertex_stretch_build(srm_vertex_stretch *vs, const srm_opt_problem *p, uint32_t b,
+                              const uint32_t *local, const uint32_t *var_of_member,
+                              const uint32_t *free_vertex, uint32_t n);
+/* S − floor at the unknowns x (2 per unknown, in the plane of R_b), its gradient added to grad
+ * when non-NULL; +∞ once a face turns over. */
+double srm_vertex_stretch_energy(const srm_vertex_stretch *vs, const double *x, double *grad);
+void srm_vertex_stretch_free(srm_vertex_stretch *vs);
 
 typedef struct srm_edge_region {
     srm_diamond d;
@@ -554,11 +595,16 @@ void srm_edge_region_free(srm_edge_region *r);
  * over. */
 double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad);
 
-/* L-BFGS settings of the edge regions. */
+/* L-BFGS settings of the edge and vertex regions. */
 #define SRM_OPT_LBFGS_MAX_ITERATIONS 100
 #define SRM_OPT_LBFGS_EPSILON 1e-5 /* |g| ≤ ε max(1, |y|), g of the scaled F */
 #define SRM_OPT_LBFGS_PAST 3       /* stop when the scaled F fell by less than */
 #define SRM_OPT_LBFGS_DELTA 1e-4   /*   δ (relative) over the last 3 iterations */
+
+/* Runs liblbfgs with those settings on the n variables x (in place), objective and gradient from
+ * evaluate(instance, …), progress (nullable) after each iteration; returns liblbfgs' status. */
+int srm_opt_lbfgs(int n, double *x, lbfgs_evaluate_t evaluate, lbfgs_progress_t progress,
+                  void *instance);
 
 /* One edge-region step: build, minimize the objective (F, or F + S) with L-BFGS keeping the free vertices in the closed
  * diamond, map back to u (a vertex may change face), then keep the result only when the exact
@@ -581,6 +627,7 @@ typedef struct srm_optimize_stats {
     uint64_t lbfgs_iterations; /* over all edge regions */
     double seconds_edge;       /* wall time of the edge regions */
     double seconds_vertex;     /* and of the vertex regions */
+    uint32_t untangled_regions; /* srm_param_untangle's repairs before the first pass */
 } srm_optimize_stats;
 
 /* The default γ: measured on horse, bunny and 3holes (DESIGN §5.5, bench/results/optimize.md). */
@@ -593,9 +640,11 @@ typedef struct srm_optimize_options {
 } srm_optimize_options;
 
 /* Optimizes the parameterization uv (one srm_uv per input vertex of mesh_topo) for J:
- * `passes` times all edge regions, then all vertex regions (paper §4.3). The edge regions
- * minimize F + S (S the stretch term, measured on `positions`, which may be NULL when
- * opt->stretch is 0); a step is kept only when J itself does not rise. Regions are processed
+ * `passes` times all edge regions, then all vertex regions (paper §4.3), after untangling uv
+ * (srm_param_untangle: faces degenerate in the domain would be out of the stretch term's
+ * reach). The edge regions minimize F + S (S the stretch term, measured on `positions`, which
+ * may be NULL when opt->stretch is 0), the vertex regions the mean-value residuals plus S from
+ * the paper's solve; a step is kept only when J itself does not rise. Regions are processed
  * in a fixed colour order; regions of one colour touch disjoint data and run in parallel with
  * results bit-identical for any thread count. stats is optional. On failure (SRM_ERR_NOMEM)
  * uv is a valid, partly optimized parameterization. */

@@ -96,9 +96,11 @@ double srm_stretch_floor(const srm_stretch_face *faces, uint32_t count, const do
     return area > 0.0 ? root * root / area : 0.0;
 }
 
-/* One face's N / d2² (see the top), its gradient added to grad. */
-static double face_energy(const srm_stretch_face *sf, double c[3][2], double d2, double *grad)
+double srm_stretch_face_energy(const srm_stretch_face *sf, double c[3][2], double g[3][2])
 {
+    double d2 =
+        (c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[2][0] - c[0][0]) * (c[1][1] - c[0][1]);
+    if (!(d2 > 0.0)) return INFINITY;
     double al[3], be[3], ga[3], gb[3], n = 0.0;
     for (int i = 0; i < 3; i++) {
         al[i] = c[(i + 1) % 3][1] - c[(i + 2) % 3][1];
@@ -113,14 +115,13 @@ static double face_energy(const srm_stretch_face *sf, double c[3][2], double d2,
     gb[2] = 2.0 * g12 * be[1] + 2.0 * g22 * be[2];
     for (int i = 1; i < 3; i++) n += 0.5 * (al[i] * ga[i] + be[i] * gb[i]);
     double inv = 1.0 / (d2 * d2), e = n * inv;
-    if (grad)
+    if (g)
         for (int k = 0; k < 3; k++) {
-            if (sf->var[k] == SRM_NONE) continue;
             /* s_k enters β_{k+1} (+) and β_{k+2} (−), t_k enters α_{k+1} (−) and α_{k+2} (+);
              * ∂d2/∂p_k = (α_k, β_k) */
             double dn_s = gb[(k + 1) % 3] - gb[(k + 2) % 3], dn_t = ga[(k + 2) % 3] - ga[(k + 1) % 3];
-            grad[2 * (size_t)sf->var[k]] += inv * dn_s - 2.0 * e / d2 * al[k];
-            grad[2 * (size_t)sf->var[k] + 1] += inv * dn_t - 2.0 * e / d2 * be[k];
+            g[k][0] = inv * dn_s - 2.0 * e / d2 * al[k];
+            g[k][1] = inv * dn_t - 2.0 * e / d2 * be[k];
         }
     return e;
 }
@@ -130,10 +131,18 @@ double srm_stretch_energy(const srm_stretch_face *faces, uint32_t count, double 
 {
     double f = -floor;
     for (uint32_t i = 0; i < count; i++) {
-        double c[3][2];
-        double d2 = srm_stretch_area2(&faces[i], y, c);
-        if (!(d2 > 0.0)) return INFINITY;
-        f += face_energy(&faces[i], c, d2, grad);
+        const srm_stretch_face *sf = &faces[i];
+        double c[3][2], g[3][2];
+        srm_stretch_area2(sf, y, c);
+        double e = srm_stretch_face_energy(sf, c, grad ? g : NULL);
+        if (!isfinite(e)) return INFINITY;
+        f += e;
+        if (grad)
+            for (int k = 0; k < 3; k++)
+                if (sf->var[k] != SRM_NONE) {
+                    grad[2 * (size_t)sf->var[k]] += g[k][0];
+                    grad[2 * (size_t)sf->var[k] + 1] += g[k][1];
+                }
     }
     return f;
 }

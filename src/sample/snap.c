@@ -423,22 +423,41 @@ typedef struct edge_move {
     double gain;      /* move_gain of the move, NAN when not computed (a lone edge) */
 } edge_move;
 
+/* Whether grid coordinates t of the site's face lie in that face or, for a site on one base edge
+ * of it (not a base vertex, not the boundary), in the face across that edge, unfolded: such a
+ * point's star spans both faces, and a crease just across the edge is its to take. */
+static bool target_in_reach(const srm_refinement *ref, const srm_sample_site *g, const double t[2])
+{
+    const double n = ref->n, b[3] = {n - t[0] - t[1], t[0], t[1]};
+    if (b[0] >= 0 && b[1] >= 0 && b[2] >= 0) return true;
+    const unsigned edges = grid_edges(ref->n, g->i, g->j);
+    if (edges != 1u && edges != 2u && edges != 4u) return false;
+    const unsigned k = edges == 1u ? 0 : edges == 2u ? 1 : 2, zero = (k + 2) % 3;
+    if (ref->base_topo->twin[3 * (size_t)g->face + k] == SRM_NONE) return false;
+    /* in the unfolded face, the coordinates are b[zero + 1] + b[zero], b[zero + 2] + b[zero]
+     * and −b[zero] (its far corner sits at a + b − c) */
+    return b[(zero + 1) % 3] + b[zero] >= 0 && b[(zero + 2) % 3] + b[zero] >= 0;
+}
+
 /* The move of grid point w onto an edge of input face t within radius grid steps (the
  * nearest point of each edge, in the equilateral metric of w's face, with t unfolded into it
- * when it reaches across a base edge; points beyond w's face are not taken). Of several, the one
- * that gains most (move_gain): near a corner of the face the nearest edge need not be the
- * crease. */
+ * when it reaches across a base edge; only points target_in_reach are taken). An edge counts
+ * when both its ends can be laid out, even if t's third corner lies in a third base face: on
+ * 3holes a crease edge 4.7 grid steps long had no output vertex on it for that reason. Of
+ * several, the one that gains most (move_gain): near a corner of the face the nearest edge need
+ * not be the crease. */
 static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double radius)
 {
     const srm_sample_site *g = &s->ref->site[w];
     const uint32_t *tri = s->input->triangles + 3 * (size_t)t;
-    const double n = s->ref->n;
     edge_move best = {INFINITY, {0, 0}, {0, 0, 0}, NAN};
     double corner[3][2];
+    bool placed[3];
     unsigned count = 0;
     for (int k = 0; k < 3; k++)
-        if (!grid_position_in(s->ref, g->face, &s->uv[tri[k]], corner[k])) return best;
+        placed[k] = grid_position_in(s->ref, g->face, &s->uv[tri[k]], corner[k]);
     for (int k = 0; k < 3; k++) {
+        if (!placed[k] || !placed[(k + 1) % 3]) continue; /* a corner in a third base face */
         const double *p = corner[k], *q = corner[(k + 1) % 3];
         double di = q[0] - p[0], dj = q[1] - p[1], ei = g->i - p[0], ej = g->j - p[1];
         double len2 = grid_dist(di, dj) * grid_dist(di, dj);
@@ -450,9 +469,7 @@ static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double ra
                        {p[0] + x * di, p[1] + x * dj},
                        {0, 0, 0},
                        NAN};
-        if (!(m.dist <= radius) || m.target[0] < 0 || m.target[1] < 0 ||
-            m.target[0] + m.target[1] > n)
-            continue;
+        if (!(m.dist <= radius) || !target_in_reach(s->ref, g, m.target)) continue;
         for (int c = 0; c < 3; c++)
             m.p[c] = (1 - x) * s->input->positions[3 * (size_t)tri[k] + c] +
                      x * s->input->positions[3 * (size_t)tri[(k + 1) % 3] + c];
@@ -469,8 +486,8 @@ static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double ra
 
 /* Output vertices that snapping onto a vertex left where they were, off the base vertices and
  * the surface boundary, within radius of an edge of their input face: candidates for moving onto
- * that edge. A point on a base edge moves within the face of its site, with the triangles
- * across unfolded for the area rule. */
+ * that edge. A point on a base edge moves within the face of its site or the face across, laid
+ * out in the site's face with the triangles across unfolded for the area rule. */
 static uint32_t collect_edge_candidates(snap_state *s, double radius, snap_candidate *cand)
 {
     uint32_t count = 0, n = s->ref->n;

@@ -267,7 +267,8 @@ static void print_json(const param_args *a, const param_run *r)
     printf("  \"passes\": %ld,\n  \"stretch\": %g,\n  \"energy_initial\": %.9g,\n"
            "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n  \"untangled_regions\": %u,\n",
            a->passes, a->stretch, r->optimize.energy_initial, r->optimize.energy_final,
-           r->optimize.rejected_regions, r->untangle.repaired_regions);
+           r->optimize.rejected_regions,
+           r->optimize.untangled_regions + r->untangle.repaired_regions);
     printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds_optimize\": %.6f,\n"
            "  \"seconds\": %.6f\n}\n",
            r->seconds_chartify, s->seconds, r->optimize.seconds_edge + r->optimize.seconds_vertex,
