@@ -52,6 +52,33 @@ static void tally(int c, uint32_t b, srm_flip_count *total, uint32_t *pf, uint32
     }
 }
 
+/* Point s of b's star in the domain laid out about b: with gm, gp its coordinates at b_m and
+ * b_{m+1} in fan face τ_m, it sits at (gm + gp e^{iπ/3}) e^{imπ/3}; m is taken modulo the fan
+ * of an interior b as the representative nearest m0 (the corner 0's), so that a face across the
+ * fan's seam is laid out in one piece. False when s is not in b's star. */
+static bool fan_layout(const srm_atlas *a, uint32_t b, const srm_uv *s, const int *m0, double d[2],
+                       int *m)
+{
+    static const double C[6] = {1.0, 0.5, -0.5, -1.0, -0.5, 0.5};
+    static const double S[6] = {0.0, 0.86602540378443865, 0.86602540378443865,
+                                0.0, -0.86602540378443865, -0.86602540378443865};
+    srm_uv in;
+    if (!srm_atlas_uv_in_star(a, b, s, SRM_UV_TOL, &in)) return false;
+    unsigned k = srm_face_corner(a->tri, in.face, b);
+    const int F = (int)srm_atlas_fan_size(a, b);
+    *m = (int)a->fan_index[3 * (size_t)in.face + k];
+    if (m0 && !a->boundary[b]) {
+        while (*m - *m0 > F / 2) *m -= F;
+        while (*m0 - *m > F / 2) *m += F;
+    }
+    const double gm = in.bary[(k + 1) % 3], gp = in.bary[(k + 2) % 3];
+    const double z[2] = {gm + 0.5 * gp, 0.86602540378443865 * gp};
+    const int t = ((*m % 6) + 6) % 6;
+    d[0] = C[t] * z[0] - S[t] * z[1];
+    d[1] = S[t] * z[0] + C[t] * z[1];
+    return true;
+}
+
 bool srm_domain_triangle(const srm_atlas *a, const srm_uv *uv, const uint32_t v[3], double *area2,
                          double *longest2)
 {
@@ -59,20 +86,19 @@ bool srm_domain_triangle(const srm_atlas *a, const srm_uv *uv, const uint32_t v[
     for (int k = 0; k < 3; k++) {
         if (!(s->bary[k] > 0.0)) continue;
         uint32_t b = a->tri[3 * (size_t)s->face + k];
-        double r[3][2], d[3][2];
+        double d[3][2];
+        int m[3];
         bool ok = true;
         for (int i = 0; i < 3 && ok; i++)
-            ok = srm_uv_in_chart(a->tri, uv + v[i], b) && srm_chart_map(a, b, uv + v[i], r[i]);
+            ok = srm_uv_in_chart(a->tri, uv + v[i], b) &&
+                 fan_layout(a, b, uv + v[i], i ? &m[0] : NULL, d[i], &m[i]);
         if (!ok) continue;
         double cross[3]; /* b inside or on the triangle: no isometric layout around it */
         for (int i = 0; i < 3; i++)
-            cross[i] = r[i][0] * r[(i + 1) % 3][1] - r[i][1] * r[(i + 1) % 3][0];
+            cross[i] = d[i][0] * d[(i + 1) % 3][1] - d[i][1] * d[(i + 1) % 3][0];
         if ((cross[0] >= 0 && cross[1] >= 0 && cross[2] >= 0) ||
             (cross[0] <= 0 && cross[1] <= 0 && cross[2] <= 0))
             continue;
-        double phi0 = atan2(r[0][1], r[0][0]);
-        for (int i = 0; i < 3; i++)
-            srm_chart_to_domain(a, b, r[i], phi0, d[i]);
         *area2 = signed_area2(d[0], d[1], d[2], longest2);
         return true;
     }

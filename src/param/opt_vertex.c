@@ -195,7 +195,7 @@ typedef struct vrefine {
     double scale; /* 1 / the objective at the start, so that L-BFGS's tests are relative */
 } vrefine;
 
-static double refine_energy(const vrefine *r, const double *x, double *grad)
+static double refine_energy(vrefine *r, const double *x, double *grad)
 {
     const vsystem *s = r->s;
     if (grad) memset(grad, 0, 2 * (size_t)s->n * sizeof *grad);
@@ -225,7 +225,7 @@ static lbfgsfloatval_t refine_evaluate(void *instance, const lbfgsfloatval_t *x,
                                        const int n, const lbfgsfloatval_t step)
 {
     (void)step;
-    const vrefine *r = instance;
+    vrefine *r = instance;
     double f = refine_energy(r, x, g);
     if (!isfinite(f)) {
         memset(g, 0, (size_t)n * sizeof *g);

@@ -15,18 +15,24 @@
 #include <math.h>
 #include <string.h>
 
-/* The domain position of ρ for a face of reference angle phi0 (srm_chart_to_domain) and its
- * Jacobian J (row-major); false at b, where the map is singular. With e_r, e_φ the polar frame
- * of ρ and e_θ, e_θ⊥ that of the domain point at distance R = |ρ|^q (q = 1/p), the derivative
- * is q R/|ρ| e_θ e_rᵀ + (R/|ρ|)/α e_θ⊥ e_φᵀ. */
-static bool to_domain(const srm_vertex_stretch *vs, const double rho[2], double phi0, double d[2],
-                      double J[4])
+static const double PI = 3.14159265358979323846;
+
+/* Point ρ of the plane of R_b in the domain with reference angle 0 (no wrap): u = R e^{iθ}, R =
+ * |ρ|^q (q = 1/p), θ = arg ρ / α, its Jacobian J (row-major) and arg ρ; false at b, where the
+ * map is singular. With e_r, e_φ the polar frame of ρ and e_θ, e_θ⊥ that of u, the derivative is
+ * q R/|ρ| e_θ e_rᵀ + (R/|ρ|)/α e_θ⊥ e_φᵀ. A face of reference angle φ0 turns this by
+ * −φ0/α, and by a further ±2π/α for a point across the fan's seam from it (the wrap of
+ * srm_chart_to_domain). */
+static bool polar(const srm_vertex_stretch *vs, const double rho[2], double u[2], double J[4],
+                  double *phi)
 {
     double r2 = rho[0] * rho[0] + rho[1] * rho[1];
     if (!(r2 > 0.0)) return false;
-    srm_chart_to_domain(vs->atlas, vs->b, rho, phi0, d);
-    double r = sqrt(r2), R = sqrt(d[0] * d[0] + d[1] * d[1]);
-    double ct = d[0] / R, st = d[1] / R, cp = rho[0] / r, sp = rho[1] / r;
+    *phi = atan2(rho[1], rho[0]);
+    double r = sqrt(r2), R = srm_pow_half(r2, vs->q), th = *phi * vs->inv_alpha;
+    double ct = cos(th), st = sin(th), cp = rho[0] / r, sp = rho[1] / r;
+    u[0] = R * ct;
+    u[1] = R * st;
     double radial = vs->q * R / r, angular = R / r * vs->inv_alpha;
     J[0] = radial * ct * cp + angular * st * sp;
     J[1] = radial * ct * sp - angular * st * cp;
@@ -35,10 +41,30 @@ static bool to_domain(const srm_vertex_stretch *vs, const double rho[2], double 
     return true;
 }
 
+/* The turn of face i for a point at angle phi: e^{−iφ0/α}, times e^{∓2πi/α} across the seam. */
+static void face_turn(const srm_vertex_stretch *vs, uint32_t i, double phi, double turn[2])
+{
+    const double *t = vs->turn + 2 * (size_t)i, d = phi - vs->phi0[i];
+    turn[0] = t[0], turn[1] = t[1];
+    if (d > PI || d <= -PI) {
+        const double s = d > PI ? -vs->seam[1] : vs->seam[1], c = vs->seam[0];
+        turn[0] = t[0] * c - t[1] * s;
+        turn[1] = t[0] * s + t[1] * c;
+    }
+}
+
+static void rotate(const double t[2], const double x[2], double out[2])
+{
+    out[0] = t[0] * x[0] - t[1] * x[1];
+    out[1] = t[1] * x[0] + t[0] * x[1];
+}
+
 void srm_vertex_stretch_free(srm_vertex_stretch *vs)
 {
     srm_free(vs->face);
     srm_free(vs->phi0);
+    srm_free(vs->turn);
+    srm_free(vs->cache);
     memset(vs, 0, sizeof *vs);
 }
 
@@ -61,14 +87,18 @@ static void add_face(srm_vertex_stretch *vs, const srm_opt_problem *p, uint32_t 
                      const uint32_t var[3], double *root, double *area)
 {
     const uint32_t *c = p->mesh_topo->tri + 3 * (size_t)f;
-    double rho[3][2], d[3][2], J[4];
+    double rho[3][2], d[3][2];
     for (int k = 0; k < 3; k++)
         if (!srm_chart_map(p->atlas, vs->b, &p->uv[c[k]], rho[k])) return;
     if (holds_origin(rho)) return;
     double phi0 = atan2(rho[0][1], rho[0][0]);
+    vs->phi0[vs->count] = phi0;
+    vs->turn[2 * (size_t)vs->count] = cos(-phi0 * vs->inv_alpha);
+    vs->turn[2 * (size_t)vs->count + 1] = sin(-phi0 * vs->inv_alpha);
     srm_stretch_face *sf = &vs->face[vs->count];
     for (int k = 0; k < 3; k++) {
-        if (!to_domain(vs, rho[k], phi0, d[k], J)) return;
+        if (!(rho[k][0] * rho[k][0] + rho[k][1] * rho[k][1] > 0.0)) return; /* at b */
+        srm_chart_to_domain(p->atlas, vs->b, rho[k], phi0, d[k]);
         sf->var[k] = var[k];
         sf->y[k][0] = d[k][0];
         sf->y[k][1] = d[k][1];
@@ -77,7 +107,7 @@ static void add_face(srm_vertex_stretch *vs, const srm_opt_problem *p, uint32_t 
         (d[1][0] - d[0][0]) * (d[2][1] - d[0][1]) - (d[2][0] - d[0][0]) * (d[1][1] - d[0][1]);
     if (!(d2 > 0.0)) return;
     srm_stretch_face_set(sf, p->stretch_c[f], p->stretch_x, c);
-    vs->phi0[vs->count++] = phi0;
+    vs->count++;
     *root += sqrt(sf->c);
     *area += 0.5 * d2;
 }
@@ -98,7 +128,12 @@ bool srm_vertex_stretch_build(srm_vertex_stretch *vs, const srm_opt_problem *p, 
         cap += srm_topo_face_degree(mt, free_vertex[i]);
     vs->face = srm_alloc_array(cap ? cap : 1, sizeof *vs->face);
     vs->phi0 = srm_alloc_array(cap ? cap : 1, sizeof *vs->phi0);
-    if (!vs->face || !vs->phi0) return false;
+    vs->turn = srm_alloc_array(cap ? cap : 1, 2 * sizeof *vs->turn);
+    vs->cache = srm_alloc_array(n ? n : 1, 7 * sizeof *vs->cache);
+    if (!vs->face || !vs->phi0 || !vs->turn || !vs->cache) return false;
+    vs->var_count = n;
+    vs->seam[0] = cos(2.0 * PI * vs->inv_alpha);
+    vs->seam[1] = sin(2.0 * PI * vs->inv_alpha);
     double root = 0.0, area = 0.0;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t h0 = mt->out[free_vertex[i]];
@@ -120,19 +155,25 @@ bool srm_vertex_stretch_build(srm_vertex_stretch *vs, const srm_opt_problem *p, 
     return true;
 }
 
-double srm_vertex_stretch_energy(const srm_vertex_stretch *vs, const double *x, double *grad)
+double srm_vertex_stretch_energy(srm_vertex_stretch *vs, const double *x, double *grad)
 {
+    for (uint32_t v = 0; v < vs->var_count; v++) { /* u, J, arg ρ of every unknown, once */
+        double *c = vs->cache + 7 * (size_t)v;
+        if (!polar(vs, x + 2 * (size_t)v, c, c + 2, c + 6)) return INFINITY;
+    }
     double f = -vs->floor;
     for (uint32_t i = 0; i < vs->count; i++) {
         const srm_stretch_face *sf = &vs->face[i];
-        double c[3][2], g[3][2], J[3][4];
+        double c[3][2], g[3][2], turn[3][2] = {{1, 0}, {1, 0}, {1, 0}};
         for (int k = 0; k < 3; k++) {
             if (sf->var[k] == SRM_NONE) {
                 c[k][0] = sf->y[k][0];
                 c[k][1] = sf->y[k][1];
-            } else if (!to_domain(vs, x + 2 * (size_t)sf->var[k], vs->phi0[i], c[k], J[k])) {
-                return INFINITY;
+                continue;
             }
+            const double *cv = vs->cache + 7 * (size_t)sf->var[k];
+            face_turn(vs, i, cv[6], turn[k]);
+            rotate(turn[k], cv, c[k]);
         }
         double e = srm_stretch_face_energy(sf, c, grad ? g : NULL);
         if (!isfinite(e)) return INFINITY;
@@ -140,9 +181,13 @@ double srm_vertex_stretch_energy(const srm_vertex_stretch *vs, const double *x, 
         if (!grad) continue;
         for (int k = 0; k < 3; k++) {
             if (sf->var[k] == SRM_NONE) continue;
-            double *gv = grad + 2 * (size_t)sf->var[k]; /* Jᵀ g */
-            gv[0] += J[k][0] * g[k][0] + J[k][2] * g[k][1];
-            gv[1] += J[k][1] * g[k][0] + J[k][3] * g[k][1];
+            const double *J = vs->cache + 7 * (size_t)sf->var[k] + 2;
+            double gb[2]; /* the turn's transpose, then the base Jacobian's */
+            gb[0] = turn[k][0] * g[k][0] + turn[k][1] * g[k][1];
+            gb[1] = -turn[k][1] * g[k][0] + turn[k][0] * g[k][1];
+            double *gv = grad + 2 * (size_t)sf->var[k];
+            gv[0] += J[0] * gb[0] + J[2] * gb[1];
+            gv[1] += J[1] * gb[0] + J[3] * gb[1];
         }
     }
     return f;

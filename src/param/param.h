@@ -552,7 +552,11 @@ typedef struct srm_vertex_stretch {
     uint32_t count;
     srm_stretch_face *face;
     double *phi0;
-    double floor; /* as srm_stretch_floor, at the start */
+    double *turn;       /* 2 per face: e^{−iφ0/α} */
+    double seam[2];     /* e^{2πi/α}: the turn across the fan's seam */
+    uint32_t var_count; /* unknowns */
+    double *cache;      /* 7 per unknown: its point at reference angle 0, Jacobian, arg ρ */
+    double floor;       /* as srm_stretch_floor, at the start */
 } srm_vertex_stretch;
 /* The faces around the n free vertices (unknown i at free_vertex[i]; a member's unknown is
  * var_of_member[local[v]]); false when out of memory. */
@@ -561,7 +565,7 @@ bool srm_vertex_stretch_build(srm_vertex_stretch *vs, const srm_opt_problem *p, 
                               const uint32_t *free_vertex, uint32_t n);
 /* S − floor at the unknowns x (2 per unknown, in the plane of R_b), its gradient added to grad
  * when non-NULL; +∞ once a face turns over. */
-double srm_vertex_stretch_energy(const srm_vertex_stretch *vs, const double *x, double *grad);
+double srm_vertex_stretch_energy(srm_vertex_stretch *vs, const double *x, double *grad);
 void srm_vertex_stretch_free(srm_vertex_stretch *vs);
 
 typedef struct srm_edge_region {
@@ -661,9 +665,10 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
 
 #define SRM_UNTANGLE_MAX_RINGS 12/* largest neighbourhood re-solved around a flipped triangle */
 #define SRM_UNTANGLE_SWEEPS 4    /* passes over the mesh while some repair succeeds */
+#define SRM_UNTANGLE_DOMAIN_RINGS 4 /* for a triangle only bad in the domain (flipped in no chart) */
 
 typedef struct srm_untangle_stats {
-    uint32_t flips_before;     /* (triangle, chart) pairs with area <= 0 (srm_count_chart_flips) */
+    uint32_t flips_before;     /* triangles with area <= 0 in a chart (srm_count_chart_flips) */
     uint32_t flips_after;
     uint32_t repaired_regions; /* local re-solves kept */
     uint32_t sweeps;

@@ -198,18 +198,69 @@ static bool repair(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp, con
     return false;
 }
 
-/* The first chart in which face f is flipped, or SRM_NONE. */
-static uint32_t flipped_chart(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f)
+/* The first chart in which face f is flipped (*chart_flip), else its first chart when it is bad
+ * in the domain, else SRM_NONE. */
+static uint32_t flipped_chart(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint32_t f,
+                              bool *chart_flip)
 {
     uint32_t chart[3];
     uint8_t positive[3];
     srm_face_charts(mt, a, uv, f, chart, positive);
+    *chart_flip = true;
     for (int k = 0; k < 3; k++)
         if (chart[k] != SRM_NONE && !positive[k]) return chart[k];
+    *chart_flip = false;
     if (!bad_in_domain(mt, a, uv, f)) return SRM_NONE;
     for (int k = 0; k < 3; k++)
         if (chart[k] != SRM_NONE) return chart[k];
     return SRM_NONE;
+}
+
+/* Marks the faces flipped in a chart or bad in the domain (bad[f] = 1), in parallel (each face
+ * on its own: the result does not depend on the threads); returns how many, and in *flipped
+ * those flipped in a chart (srm_count_chart_flips). */
+static uint32_t scan(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint8_t *bad,
+                     uint32_t *flipped)
+{
+    uint64_t flips = 0, count = 0;
+#pragma omp parallel for schedule(static, 256) reduction(+ : flips, count)
+    for (int64_t f = 0; f < (int64_t)mt->face_count; f++) {
+        uint32_t chart[3];
+        uint8_t positive[3];
+        srm_face_charts(mt, a, uv, (uint32_t)f, chart, positive);
+        bool flip = false;
+        for (int k = 0; k < 3; k++) flip = flip || (chart[k] != SRM_NONE && !positive[k]);
+        bad[f] = flip || bad_in_domain(mt, a, uv, (uint32_t)f);
+        flips += flip;
+        count += bad[f];
+    }
+    *flipped = (uint32_t)flips;
+    return (uint32_t)count;
+}
+
+/* Repairs face f if it is still flipped or bad (an earlier repair may have mended it); true
+ * when a re-solve was kept. A face flipped in no chart, only bad in the domain, is re-solved
+ * within SRM_UNTANGLE_DOMAIN_RINGS rings and not tried again once that failed: on bunny and horse
+ * 96 % of all repairs hold with one or two rings, and the hopeless faces cost most of the time. */
+static bool repair_face(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp,
+                        const srm_atlas *a, srm_uv *uv, uint32_t f, bool *chart_flip, bool *nomem)
+{
+    uint32_t b = flipped_chart(mt, a, uv, f, chart_flip);
+    if (b == SRM_NONE) return false;
+    const uint32_t rings = *chart_flip ? SRM_UNTANGLE_MAX_RINGS : SRM_UNTANGLE_DOMAIN_RINGS;
+    /* the flipped chart first, then the other charts of the triangle's first vertex: a long
+     * sliver may be positive in one chart and not in its neighbour, and is best re-solved where
+     * its neighbourhood is central */
+    uint32_t charts[4] = {b, SRM_NONE, SRM_NONE, SRM_NONE};
+    const srm_uv *q = &uv[mt->tri[3 * (size_t)f]];
+    for (unsigned k = 0; k < 3; k++)
+        if (q->bary[k] > 0.0 && a->tri[3 * (size_t)q->face + k] != b)
+            charts[1 + k] = a->tri[3 * (size_t)q->face + k];
+    for (uint32_t r = 1; r <= rings && !*nomem; r++)
+        for (int c = 0; c < 4 && !*nomem; c++)
+            if (charts[c] != SRM_NONE && repair(w, mt, mvp, a, uv, f, charts[c], r, nomem))
+                return true;
+    return false;
 }
 
 srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_atlas *a,
@@ -218,37 +269,31 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     srm_untangle_stats local_stats;
     srm_untangle_stats *st = stats ? stats : &local_stats;
     memset(st, 0, sizeof *st);
-    st->flips_before = srm_count_chart_flips(mt, a, uv);
     untangle_work w;
     memset(&w, 0, sizeof w);
     w.mark = srm_calloc(mt->vertex_count, sizeof *w.mark);
     w.local = srm_alloc_array(mt->vertex_count, sizeof *w.local);
     w.face_mark = srm_calloc(mt->face_count, sizeof *w.face_mark);
-    bool nomem = !w.mark || !w.local || !w.face_mark;
-    for (uint32_t sweep = 0; !nomem && sweep < SRM_UNTANGLE_SWEEPS; sweep++) {
+    uint8_t *bad = srm_alloc_array(mt->face_count + 1, 1);
+    uint8_t *given_up = srm_calloc(mt->face_count + 1, 1); /* only bad in the domain, failed */
+    bool nomem = !w.mark || !w.local || !w.face_mark || !bad || !given_up;
+    uint32_t nbad = nomem ? 0 : scan(mt, a, uv, bad, &st->flips_before);
+    st->flips_after = st->flips_before;
+    for (uint32_t sweep = 0; nbad && !nomem && sweep < SRM_UNTANGLE_SWEEPS; sweep++) {
         uint32_t repaired = 0;
         for (uint32_t f = 0; f < mt->face_count && !nomem; f++) {
-            uint32_t b = flipped_chart(mt, a, uv, f);
-            if (b == SRM_NONE) continue;
-            /* the flipped chart first, then the other charts of the triangle's first vertex:
-             * a long sliver may be positive in one chart and not in its neighbour, and is best
-             * re-solved where its neighbourhood is central */
-            uint32_t charts[4] = {b, SRM_NONE, SRM_NONE, SRM_NONE};
-            const srm_uv *q = &uv[mt->tri[3 * (size_t)f]];
-            for (unsigned k = 0; k < 3; k++)
-                if (q->bary[k] > 0.0 && a->tri[3 * (size_t)q->face + k] != b)
-                    charts[1 + k] = a->tri[3 * (size_t)q->face + k];
-            bool done = false;
-            for (uint32_t r = 1; r <= SRM_UNTANGLE_MAX_RINGS && !nomem && !done; r++)
-                for (int c = 0; c < 4 && !nomem && !done; c++)
-                    if (charts[c] != SRM_NONE && repair(&w, mt, mvp, a, uv, f, charts[c], r, &nomem))
-                        done = true;
+            if (!bad[f] || given_up[f]) continue;
+            bool chart_flip, done = repair_face(&w, mt, mvp, a, uv, f, &chart_flip, &nomem);
             repaired += done;
+            given_up[f] = !done && !chart_flip;
         }
         st->repaired_regions += repaired;
         st->sweeps = sweep + 1;
-        if (!repaired) break;
+        if (!repaired || nomem) break;
+        nbad = scan(mt, a, uv, bad, &st->flips_after);
     }
+    srm_free(bad);
+    srm_free(given_up);
     srm_free(w.mark);
     srm_free(w.face_mark);
     srm_free(w.local);
@@ -257,6 +302,6 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     srm_free(w.saved);
     srm_free(w.rho);
     srm_free(w.is_free);
-    st->flips_after = srm_count_chart_flips(mt, a, uv);
+    if (nomem) st->flips_after = srm_count_chart_flips(mt, a, uv);
     return nomem ? srm_fail(err, SRM_ERR_NOMEM, "out of memory untangling the parameterization") : SRM_OK;
 }
