@@ -21,7 +21,12 @@
  * fixed). Ω_b's image is not convex in general, so a solution point may fall outside it;
  * R_b⁻¹ clamps it to the star and the step check refuses what that would flip. Measured at
  * level 3 (one pass): J 1.06e-4 → 8.3e-5 on 3holes and 3.96e-5 → 2.78e-5 on horse; output faces
- * folded against the input 2 → 1 and 10 → 5. */
+ * folded against the input 2 → 1 and 10 → 5.
+ *
+ * Also beyond the paper: with stretch weights the solve's solution is refined by L-BFGS on the
+ * mean-value residuals plus the stretch term of the faces around the free vertices (see the
+ * refinement below and opt_vertex_stretch.c), which the J test then keeps or refuses like the
+ * solve's. */
 #include "param.h"
 
 #include <klu.h>
