@@ -302,7 +302,8 @@ typedef struct srm_distance_options {
 void srm_distance_options_default(srm_distance_options *opt);
 
 typedef struct srm_distance_stats {
-    double max;     /* largest sample distance (the one-sided Hausdorff distance) */
+    double max;     /* the one-sided Hausdorff distance: the largest sample distance, refined
+                     * by a dense search on the faces of the largest face samples */
     double mean;    /* mean sample distance */
     double rms;     /* root mean square sample distance */
     double max_rel, mean_rel, rms_rel; /* the same divided by the diagonal `diag` */

@@ -1,6 +1,7 @@
 /* Surface distance tests against analytic truths: sphere vs the sphere scaled by 1.01, a
  * planar grid vs the grid lifted by a constant and tilted by a known slope, identical meshes,
- * one vertex moved by d; determinism across thread counts; flipped-face counts. */
+ * one vertex moved by d; the max refined inside a face; determinism across thread counts;
+ * flipped-face counts. */
 #include "testutil.h"
 
 #include <math.h>
@@ -199,6 +200,65 @@ static void test_one_sided_and_vertex_distances(void **state)
     srm_mesh_free(&b);
 }
 
+/* Triangle (a, b, c) subdivided K times along each edge: its vertices are the barycentric grid
+ * (i, j) / K. */
+static void make_subdivided_triangle(srm_mesh *m, const double a[3], const double b[3],
+                                     const double c[3], int K)
+{
+    SRM_ASSERT_OK(srm_mesh_init(m, (size_t)(K + 1) * (K + 2) / 2, (size_t)K * K));
+    uint32_t *id = malloc((size_t)(K + 1) * (K + 1) * sizeof *id), v = 0;
+    for (int i = 0; i <= K; i++)
+        for (int j = 0; i + j <= K; j++) {
+            double u = (double)i / K, w = (double)j / K;
+            for (int d = 0; d < 3; d++)
+                m->positions[3 * (size_t)v + d] = a[d] + u * (b[d] - a[d]) + w * (c[d] - a[d]);
+            id[i * (K + 1) + j] = v++;
+        }
+    size_t f = 0;
+    for (int i = 0; i < K; i++)
+        for (int j = 0; i + j < K; j++) {
+            uint32_t *t = m->triangles + 3 * f++;
+            t[0] = id[i * (K + 1) + j], t[1] = id[(i + 1) * (K + 1) + j],
+            t[2] = id[i * (K + 1) + j + 1];
+            if (i + j + 1 < K) {
+                t = m->triangles + 3 * f++;
+                t[0] = id[(i + 1) * (K + 1) + j], t[1] = id[(i + 1) * (K + 1) + j + 1],
+                t[2] = id[i * (K + 1) + j + 1];
+            }
+        }
+    free(id);
+}
+
+/* A triangle inside a sphere of radius 2: its distance to the sphere, 2 − |p| up to the
+ * facets, is largest inside the face, near the foot of the centre. With only 30 samples the
+ * refined max still reaches what a 20 301-point grid on the triangle finds. */
+static void test_max_refined_inside_a_face(void **state)
+{
+    (void)state;
+    const double a[3] = {-0.5, -0.4, 0.3}, b[3] = {0.6, -0.3, 0.3}, c[3] = {-0.1, 0.7, 0.3};
+    srm_mesh tri, dense, sphere;
+    make_subdivided_triangle(&tri, a, b, c, 1);
+    make_subdivided_triangle(&dense, a, b, c, 200);
+    SRM_ASSERT_OK(srm_procedural("@icosphere:4", &sphere, NULL));
+    scale_mesh(&sphere, 2.0);
+    double *d = malloc(dense.vertex_count * sizeof *d), want = 0;
+    SRM_ASSERT_OK(srm_vertex_distances(&dense, &sphere, 0, d, NULL));
+    for (size_t v = 0; v < dense.vertex_count; v++)
+        want = fmax(want, d[v]);
+    assert_true(want > 1.6 && want < 1.8); /* about 2 − 0.3 */
+    srm_distance_stats st;
+    srm_distance_options opt;
+    srm_distance_options_default(&opt);
+    opt.samples = 30;
+    SRM_ASSERT_OK(srm_mesh_distance_one_sided(&tri, &sphere, &opt, 1.0, &st, NULL));
+    if (!(st.max >= want - 1e-12 && st.max <= want + 1e-4))
+        fail_msg("refined max %.12g, dense grid %.12g", st.max, want);
+    free(d);
+    srm_mesh_free(&tri);
+    srm_mesh_free(&dense);
+    srm_mesh_free(&sphere);
+}
+
 static void test_invalid_inputs(void **state)
 {
     (void)state;
@@ -259,6 +319,7 @@ int main(void)
         cmocka_unit_test(test_one_vertex_moved),
         cmocka_unit_test(test_deterministic_across_threads),
         cmocka_unit_test(test_one_sided_and_vertex_distances),
+        cmocka_unit_test(test_max_refined_inside_a_face),
         cmocka_unit_test(test_invalid_inputs),
         cmocka_unit_test(test_flipped_faces),
     };

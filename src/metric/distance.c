@@ -6,10 +6,13 @@
  * area (uniform inside each face). The exact distance of every sample to the other surface
  * comes from the 3D BVH. Sample k is a pure function of (seed, direction, k), and sums are
  * accumulated per fixed block of samples and then over blocks in order, so the numbers are
- * bit-identical for every thread count. */
+ * bit-identical for every thread count. The max is then refined around the largest samples
+ * (refined_max). */
 #include "srmesh.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/bvh.h"
@@ -141,13 +144,14 @@ static size_t find_interval(const double *cum, size_t n, double t)
     return lo;
 }
 
-static void sample_point(const sampler *s, size_t k, double p[3])
+/* Sample k at p; returns its face for a face sample, else SIZE_MAX. */
+static size_t sample_point(const sampler *s, size_t k, double p[3])
 {
     const srm_mesh *m = s->mesh;
     if (k < s->n_vert) {
         size_t j = s->n_vert == s->used_count ? k : (size_t)((double)k * s->used_count / s->n_vert);
         memcpy(p, m->positions + 3 * (size_t)s->used[j], 3 * sizeof(double));
-        return;
+        return SIZE_MAX;
     }
     k -= s->n_vert;
     if (k < s->n_edge) {
@@ -162,7 +166,7 @@ static void sample_point(const sampler *s, size_t k, double p[3])
                      *b = m->positions + 3 * (size_t)s->edges.v[2 * e + 1];
         for (int c = 0; c < 3; c++)
             p[c] = a[c] + u * (b[c] - a[c]);
-        return;
+        return SIZE_MAX;
     }
     k -= s->n_edge;
     double total = s->face_cum[m->face_count];
@@ -176,13 +180,86 @@ static void sample_point(const sampler *s, size_t k, double p[3])
                  *c = m->positions + 3 * (size_t)m->triangles[3 * f + 2];
     for (int d = 0; d < 3; d++)
         p[d] = w0 * a[d] + w1 * b[d] + w2 * c[d];
+    return f;
 }
 
 /* ---- one direction ---------------------------------------------------------------------- */
 
 typedef struct block_sum {
     double sum, sum2, max;
+    double face_max; /* the block's largest distance at a face sample, and that face */
+    size_t face;
 } block_sum;
+
+/* The max refined (beyond Metro, whose max is the largest sample): the faces of the largest
+ * face samples of REFINE_FACES blocks are sampled densely on a grid of REFINE_GRID steps per
+ * edge, then the best grid point is polished by a pattern search in barycentric coordinates
+ * (REFINE_ROUNDS halvings of the step). The sampled max moved by about ±10 % between sampling
+ * seeds at levels 3–4 of Table 1; the refined one is a maximum found, not a sample's luck. */
+enum { REFINE_FACES = 64, REFINE_GRID = 16, REFINE_ROUNDS = 12 };
+
+static double distance_at(const srm_bvh3 *target, const double *a, const double *b,
+                          const double *c, double w1, double w2)
+{
+    double p[3];
+    for (int d = 0; d < 3; d++) p[d] = a[d] + w1 * (b[d] - a[d]) + w2 * (c[d] - a[d]);
+    srm_bvh3_hit h;
+    srm_bvh3_closest(target, p, INFINITY, &h);
+    return sqrt(h.dist2);
+}
+
+/* The largest distance found on face f of mesh m: the grid, then the pattern search. */
+static double refine_face(const srm_mesh *m, size_t f, const srm_bvh3 *target)
+{
+    const double *a = m->positions + 3 * (size_t)m->triangles[3 * f],
+                 *b = m->positions + 3 * (size_t)m->triangles[3 * f + 1],
+                 *c = m->positions + 3 * (size_t)m->triangles[3 * f + 2];
+    double best = -1, w[2] = {0, 0};
+    for (int i = 0; i <= REFINE_GRID; i++)
+        for (int j = 0; i + j <= REFINE_GRID; j++) {
+            double d = distance_at(target, a, b, c, (double)i / REFINE_GRID, (double)j / REFINE_GRID);
+            if (d > best) best = d, w[0] = (double)i / REFINE_GRID, w[1] = (double)j / REFINE_GRID;
+        }
+    static const double dir[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
+    double step = 1.0 / REFINE_GRID;
+    for (int round = 0; round < REFINE_ROUNDS; round++, step *= 0.5)
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (int k = 0; k < 6; k++) {
+                double u = w[0] + step * dir[k][0], v = w[1] + step * dir[k][1];
+                if (u < 0 || v < 0 || u + v > 1) continue;
+                double d = distance_at(target, a, b, c, u, v);
+                if (d > best) best = d, w[0] = u, w[1] = v, moved = true;
+            }
+        }
+    return best;
+}
+
+static int by_face_max(const void *x, const void *y)
+{
+    const block_sum *p = x, *q = y;
+    if (p->face_max != q->face_max) return p->face_max < q->face_max ? 1 : -1;
+    return (p->face > q->face) - (p->face < q->face);
+}
+
+/* The max over the samples (max_in) and over the refined faces of the blocks' best face
+ * samples (bs is reordered). Deterministic: the faces are taken in a fixed order and each is
+ * refined on its own. */
+static double refined_max(const srm_mesh *m, block_sum *bs, size_t blocks, double max_in,
+                          const srm_bvh3 *target, int threads)
+{
+    qsort(bs, blocks, sizeof *bs, by_face_max);
+    size_t n = 0;
+    while (n < blocks && n < REFINE_FACES && bs[n].face_max >= 0) n++;
+    double found[REFINE_FACES];
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long i = 0; i < (long)n; i++)
+        found[i] = refine_face(m, bs[i].face, target);
+    double max = max_in;
+    for (size_t i = 0; i < n; i++)
+        if (found[i] > max) max = found[i];
+    return max;
+}
 
 static srm_status measure(const sampler *s, const srm_bvh3 *target, int threads,
                           srm_distance_stats *st, srm_error *err)
@@ -194,17 +271,18 @@ static srm_status measure(const sampler *s, const srm_bvh3 *target, int threads,
     long nb = (long)blocks;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long bi = 0; bi < nb; bi++) {
-        block_sum acc = {0, 0, 0};
+        block_sum acc = {0, 0, 0, -1, 0};
         size_t end = ((size_t)bi + 1) * BLOCK < n ? ((size_t)bi + 1) * BLOCK : n;
         for (size_t k = (size_t)bi * BLOCK; k < end; k++) {
             double p[3];
-            sample_point(s, k, p);
+            size_t face = sample_point(s, k, p);
             srm_bvh3_hit h;
             srm_bvh3_closest(target, p, INFINITY, &h);
             double d = sqrt(h.dist2);
             acc.sum += d;
             acc.sum2 += h.dist2;
             if (d > acc.max) acc.max = d;
+            if (face != SIZE_MAX && d > acc.face_max) acc.face_max = d, acc.face = face;
         }
         bs[bi] = acc;
     }
@@ -214,6 +292,7 @@ static srm_status measure(const sampler *s, const srm_bvh3 *target, int threads,
         sum2 += bs[i].sum2;
         if (bs[i].max > max) max = bs[i].max;
     }
+    max = refined_max(s->mesh, bs, blocks, max, target, threads);
     srm_free(bs);
     memset(st, 0, sizeof *st);
     st->samples = n;
