@@ -618,6 +618,120 @@ static void test_planar_edges(void **state)
     check_planar_edges(SRM_SNAP_ALL);
 }
 
+/* ---- a flat hexagon of six base faces around base vertex 0 ---- */
+
+static const double HEX_PI = 3.14159265358979323846;
+
+/* Base vertex 0 at the centre, 1..6 at angles (k − 1)·60° on the unit circle. */
+static void hexagon_point(uint32_t k, double p[2])
+{
+    const double a = (double)(k - 1) * HEX_PI / 3.0;
+    p[0] = k ? cos(a) : 0.0, p[1] = k ? sin(a) : 0.0;
+}
+
+/* u of plane point (x, y) of the hexagon: base face k = (0, k + 1, (k + 1) % 6 + 1) by its angle. */
+static srm_uv hexagon_uv(double x, double y)
+{
+    double t = atan2(y, x);
+    if (t < 0) t += 2 * HEX_PI;
+    uint32_t k = (uint32_t)(t / (HEX_PI / 3.0));
+    if (k > 5) k = 5;
+    double b[2], c[2];
+    hexagon_point(k + 1, b), hexagon_point((k + 1) % 6 + 1, c);
+    double det = b[0] * c[1] - b[1] * c[0], u = (x * c[1] - y * c[0]) / det,
+           v = (b[0] * y - b[1] * x) / det;
+    return (srm_uv){k, {1 - u - v, u, v}};
+}
+
+/* One input face reaches over three base faces around the centre: P0 in face 0, P1 in face 1
+ * and P3 in face 3, which shares no edge with faces 0 and 1. Grid points of faces 0 and 1 near
+ * its edge P0–P1 lay out both ends of that edge, though not P3: the edge counts, and some of
+ * them move onto it (in the plane every move pays). */
+static void test_edge_of_a_face_over_three_base_faces(void **state)
+{
+    (void)state;
+    uint32_t base_tri[18];
+    for (uint32_t k = 0; k < 6; k++)
+        base_tri[3 * k] = 0, base_tri[3 * k + 1] = k + 1, base_tri[3 * k + 2] = (k + 1) % 6 + 1;
+    srm_topo base_topo, in_topo;
+    SRM_ASSERT_OK(srm_topo_build(&base_topo, base_tri, 6, 7, NULL));
+    /* input: P0, P1, P3 (vertices 0-2), then the hexagon's corners (3-8) */
+    const double ang[3] = {30, 90, 220};
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_mesh_init(&in, 9, 10));
+    for (int i = 0; i < 3; i++) {
+        double *p = in.positions + 3 * i;
+        p[0] = 0.3 * cos(ang[i] * HEX_PI / 180);
+        p[1] = 0.3 * sin(ang[i] * HEX_PI / 180);
+        p[2] = 0;
+    }
+    for (uint32_t k = 1; k <= 6; k++) {
+        double *p = in.positions + 3 * (2 + k), q[2];
+        hexagon_point(k, q);
+        p[0] = q[0], p[1] = q[1], p[2] = 0;
+    }
+    static const uint32_t tri[30] = {0, 1, 2, 0, 3, 4, 0, 4, 1, 1, 4, 5, 1, 5, 6,
+                                     1, 6, 2, 2, 6, 7, 2, 7, 8, 2, 8, 3, 2, 3, 0};
+    memcpy(in.triangles, tri, sizeof tri);
+    double area = 0;
+    for (size_t f = 0; f < in.face_count; f++) {
+        assert_true(signed_area(in.positions, in.triangles + 3 * f) > 0);
+        area += signed_area(in.positions, in.triangles + 3 * f);
+    }
+    SRM_ASSERT_NEAR(area, 1.5 * sqrt(3.0), 1e-12); /* the input tiles the hexagon */
+    SRM_ASSERT_OK(srm_topo_build(&in_topo, in.triangles, 10, 9, NULL));
+    srm_uv uv[9];
+    for (int v = 0; v < 9; v++) uv[v] = hexagon_uv(in.positions[3 * v], in.positions[3 * v + 1]);
+    assert_true(uv[0].face == 0 && uv[1].face == 1 && uv[2].face == 3);
+    srm_refinement ref;
+    SRM_ASSERT_OK(srm_refine_build(&ref, &base_topo, 4, NULL));
+    srm_mesh out;
+    SRM_ASSERT_OK(srm_mesh_init(&out, ref.vertex_count, srm_refine_face_count(&ref, 4)));
+    srm_refine_faces(&ref, 4, out.triangles);
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    for (uint32_t w = 0; w < ref.vertex_count; w++) {
+        const srm_sample_site *s = &ref.site[w];
+        double b[3] = {(double)(ref.n - s->i - s->j) / ref.n, (double)s->i / ref.n,
+                       (double)s->j / ref.n}, *p = out.positions + 3 * (size_t)w;
+        p[0] = p[1] = p[2] = 0;
+        for (int k = 0; k < 3; k++) {
+            double q[2];
+            hexagon_point(base_tri[3 * s->face + k], q);
+            p[0] += b[k] * q[0], p[1] += b[k] * q[1];
+        }
+        source[w] = SRM_NONE;
+        for (uint32_t f = 0; f < 10 && source[w] == SRM_NONE; f++) {
+            const uint32_t *t = in.triangles + 3 * f;
+            bool inside = true;
+            for (int k = 0; k < 3; k++) {
+                const double *a = in.positions + 3 * t[k], *c = in.positions + 3 * t[(k + 1) % 3];
+                inside = inside && (c[0] - a[0]) * (p[1] - a[1]) - (c[1] - a[1]) * (p[0] - a[0]) >=
+                                       -1e-12;
+            }
+            if (inside) source[w] = f;
+        }
+        assert_true(source[w] != SRM_NONE);
+    }
+    srm_snap_stats stats;
+    SRM_ASSERT_OK(srm_snap_samples(&ref, &in, &in_topo, uv, 9, SRM_SNAP_ALL, SRM_SNAP_ALL, &out,
+                                   source, &stats, NULL));
+    uint32_t onto = 0; /* moved from face 0 or 1 onto the edge P0-P1 of the face over three */
+    for (uint32_t w = 0; w < ref.vertex_count; w++) {
+        if (source[w] != 0 || ref.site[w].face > 1) continue;
+        const double *p = out.positions + 3 * (size_t)w, *a = in.positions, *b = in.positions + 3;
+        double cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        onto += fabs(cross) < 1e-12 && (p[0] - a[0]) * (b[0] - p[0]) + (p[1] - a[1]) * (b[1] - p[1]) > 0;
+    }
+    assert_true(stats.snapped_to_edges > 0);
+    assert_true(onto > 0);
+    free(source);
+    srm_mesh_free(&out);
+    srm_refine_free(&ref);
+    srm_topo_free(&in_topo);
+    srm_topo_free(&base_topo);
+    srm_mesh_free(&in);
+}
+
 /* A roof over the square: z = 0.3 |x - 4/9|, creased along x = 4/9, where the 10 x 10 input
  * grid has a line of edges and the level-5 grid (steps of 1/32) none; the input is planar on
  * either side, so every point of it is lifted exactly. */
@@ -867,6 +981,7 @@ int main(void)
         cmocka_unit_test(test_surface_turn_refused),
         cmocka_unit_test(test_planar_edges),
         cmocka_unit_test(test_edges_prefer_the_crease),
+        cmocka_unit_test(test_edge_of_a_face_over_three_base_faces),
         cmocka_unit_test(test_warped_rules),
         cmocka_unit_test(test_curved_moves_pay_off),
         cmocka_unit_test(test_allocation_failures),

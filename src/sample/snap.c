@@ -44,6 +44,7 @@ typedef struct snap_state {
                               * first needed */
     double *input_normals;   /* unit normal of each input face (srm_normal_agreement) */
     double *area2;           /* per output face: twice its resampled area, NAN until needed */
+    uint8_t *moved_near;     /* per output vertex: moves in its star so far (saturating) */
 } snap_state;
 
 /* A grid point of base face f: barycentric (n − i − j, i, j) / n. */
@@ -108,14 +109,18 @@ static double distance2(const double a[3], const double b[3])
 /* Whether an output vertex around w has moved, onto an input vertex or an input edge. */
 static bool neighbour_moved(const snap_state *s, uint32_t w)
 {
+    return s->moved_near[w] != 0;
+}
+
+/* Records that w moved, for neighbour_moved of the vertices around it (each face of w's star
+ * counts its other two corners, so a neighbour is counted twice: only non-zero matters). */
+static void record_move(snap_state *s, uint32_t w)
+{
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
         for (int c = 0; c < 3; c++)
-            if (t[c] != w && (s->owner[t[c]] != SRM_NONE ||
-                              (s->on_edge && !isnan(s->on_edge[2 * (size_t)t[c]]))))
-                return true;
+            if (t[c] != w && s->moved_near[t[c]] < UINT8_MAX) s->moved_near[t[c]]++;
     }
-    return false;
 }
 
 /* The curvature of output vertex w's resampled star, for move_gain: the largest angle between
@@ -395,6 +400,7 @@ static uint32_t snap_one(snap_state *s, uint32_t v)
         uint32_t w;
         if (try_vertex_move(s, v, &around[k], k == 0, &w)) {
             s->owner[w] = v;
+            record_move(s, w);
             return w;
         }
     }
@@ -518,6 +524,7 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
             !try_surface_move(s, w, m.p, t))
             continue;
         s->on_edge[2 * (size_t)w] = m.target[0], s->on_edge[2 * (size_t)w + 1] = m.target[1];
+        record_move(s, w);
         moved++;
     }
     return moved;
@@ -567,9 +574,10 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     s.input_normals =
         srm_alloc_array(input->face_count ? input->face_count : 1, 3 * sizeof(double));
     s.area2 = srm_alloc_array(out->face_count ? out->face_count : 1, sizeof *s.area2);
+    s.moved_near = srm_calloc(out->vertex_count ? out->vertex_count : 1, 1);
     if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
     srm_status st = cand && s.owner && s.resampled && s.curvature && s.input_normals && s.area2 &&
-                            (!edges || s.on_edge)
+                            s.moved_near && (!edges || s.on_edge)
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
@@ -599,6 +607,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     srm_free(s.curvature);
     srm_free(s.input_normals);
     srm_free(s.area2);
+    srm_free(s.moved_near);
     if (st != SRM_OK) return srm_fail(err, st, "out of memory for snapping the samples");
     return SRM_OK;
 }
