@@ -186,7 +186,8 @@ static void vstretch_free(vstretch_case *c)
 
 /* The analytic gradient of S − floor against central differences, in the plane of R_b, near
  * the region's start on perturbed octahedra, icosahedra and pyramids (valences 4 and 5, and
- * boundary base vertices, whose R_b is a half plane), for h = 0, 0.5, 1. */
+ * boundary base vertices, whose R_b is a half plane), for h = 0, 0.5, 1; at the start itself
+ * the energy lays each face out as the build did. */
 static void test_stretch_gradient_matches_finite_differences(void **state)
 {
     (void)state;
@@ -203,6 +204,16 @@ static void test_stretch_gradient_matches_finite_differences(void **state)
                 vstretch_case c;
                 vstretch_build(&c, &fx, &env, b, fx.atlas.params.delta0);
                 assert_true(c.n > 0 && c.vs.count > 0);
+                /* at the start the per-unknown turns reproduce the build's layout of every face
+                 * (srm_chart_to_domain with the face's own reference angle, kept in y) */
+                double laid_out = -c.vs.floor;
+                for (uint32_t i = 0; i < c.vs.count; i++) {
+                    double y[3][2];
+                    memcpy(y, c.vs.face[i].y, sizeof y);
+                    laid_out += srm_stretch_face_energy(&c.vs.face[i], y, NULL);
+                }
+                SRM_ASSERT_NEAR(srm_vertex_stretch_energy(&c.vs, c.x, NULL), laid_out,
+                                1e-9 * (fabs(laid_out) + c.vs.floor));
                 uint32_t m = 2 * c.n;
                 for (uint32_t i = 0; i < m; i++)
                     c.x[i] += 0.05 / fx.ref.n * (2 * fx_rnd() - 1);

@@ -93,12 +93,7 @@ bool srm_domain_triangle(const srm_atlas *a, const srm_uv *uv, const uint32_t v[
             ok = srm_uv_in_chart(a->tri, uv + v[i], b) &&
                  fan_layout(a, b, uv + v[i], i ? &m[0] : NULL, d[i], &m[i]);
         if (!ok) continue;
-        double cross[3]; /* b inside or on the triangle: no isometric layout around it */
-        for (int i = 0; i < 3; i++)
-            cross[i] = d[i][0] * d[(i + 1) % 3][1] - d[i][1] * d[(i + 1) % 3][0];
-        if ((cross[0] >= 0 && cross[1] >= 0 && cross[2] >= 0) ||
-            (cross[0] <= 0 && cross[1] <= 0 && cross[2] <= 0))
-            continue;
+        if (srm_holds_origin((const double(*)[2])d)) continue; /* no layout about b */
         *area2 = signed_area2(d[0], d[1], d[2], longest2);
         return true;
     }

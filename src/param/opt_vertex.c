@@ -194,7 +194,6 @@ static bool solve(vsystem *s)
  * regions' objective with w_b = 1. The unknowns stay in R_b's image of the star. */
 typedef struct vrefine {
     const srm_opt_problem *p;
-    uint32_t b;
     vsystem *s;
     srm_vertex_stretch vs;
     double scale; /* 1 / the objective at the start, so that L-BFGS's tests are relative */
@@ -206,7 +205,7 @@ static double refine_energy(vrefine *r, const double *x, double *grad)
     if (grad) memset(grad, 0, 2 * (size_t)s->n * sizeof *grad);
     for (uint32_t i = 0; i < s->n; i++) {
         srm_uv in;
-        if (srm_chart_unmap(r->p->atlas, r->b, x + 2 * (size_t)i, &in)) return INFINITY;
+        if (srm_chart_unmap(r->p->atlas, s->b, x + 2 * (size_t)i, &in)) return INFINITY;
     }
     double f = 0.0;
     for (uint32_t i = 0; i < s->n; i++) {
@@ -328,7 +327,7 @@ srm_status srm_opt_vertex_region(const srm_opt_problem *p, uint32_t b, srm_opt_w
     vsystem s;
     memset(&s, 0, sizeof s);
     s.b = b;
-    vrefine r = {.p = p, .b = b, .s = &s, .scale = 1.0};
+    vrefine r = {.p = p, .s = &s, .scale = 1.0};
     uint32_t cap = bucket_capacity(p, b), count = 0;
     s.vertex = srm_alloc_array(cap, sizeof *s.vertex);
     s.near = srm_alloc_array(cap, sizeof *s.near);

@@ -17,22 +17,22 @@
 
 static const double PI = 3.14159265358979323846;
 
-/* Point ρ of the plane of R_b in the domain with reference angle 0 (no wrap): u = R e^{iθ}, R =
- * |ρ|^q (q = 1/p), θ = arg ρ / α, its Jacobian J (row-major) and arg ρ; false at b, where the
- * map is singular. With e_r, e_φ the polar frame of ρ and e_θ, e_θ⊥ that of u, the derivative is
- * q R/|ρ| e_θ e_rᵀ + (R/|ρ|)/α e_θ⊥ e_φᵀ. A face of reference angle φ0 turns this by
- * −φ0/α, and by a further ±2π/α for a point across the fan's seam from it (the wrap of
- * srm_chart_to_domain). */
+/* Point ρ of the plane of R_b in the domain with reference angle 0, u = R e^{iθ}
+ * (srm_chart_to_domain), its Jacobian J (row-major) and arg ρ; false at b, where the map is
+ * singular. With e_r, e_φ the polar frame of ρ and e_θ, e_θ⊥ that of u, the derivative is
+ * q R/|ρ| e_θ e_rᵀ + (R/|ρ|)/α e_θ⊥ e_φᵀ (q = 1/p). A face of reference angle φ0 turns this by
+ * −φ0/α, and by a further ±2π/α for a point across the fan's seam from it (face_turn: the wrap
+ * of srm_chart_to_domain). */
 static bool polar(const srm_vertex_stretch *vs, const double rho[2], double u[2], double J[4],
                   double *phi)
 {
     double r2 = rho[0] * rho[0] + rho[1] * rho[1];
     if (!(r2 > 0.0)) return false;
     *phi = atan2(rho[1], rho[0]);
-    double r = sqrt(r2), R = srm_pow_half(r2, vs->q), th = *phi * vs->inv_alpha;
-    double ct = cos(th), st = sin(th), cp = rho[0] / r, sp = rho[1] / r;
-    u[0] = R * ct;
-    u[1] = R * st;
+    if (*phi <= -PI) *phi += 2.0 * PI; /* (−π, π], as srm_chart_to_domain wraps it (ρ_y = −0) */
+    srm_chart_to_domain(vs->atlas, vs->b, rho, 0.0, u);
+    double r = sqrt(r2), R = sqrt(u[0] * u[0] + u[1] * u[1]);
+    double ct = u[0] / R, st = u[1] / R, cp = rho[0] / r, sp = rho[1] / r;
     double radial = vs->q * R / r, angular = R / r * vs->inv_alpha;
     J[0] = radial * ct * cp + angular * st * sp;
     J[1] = radial * ct * sp - angular * st * cp;
@@ -68,19 +68,6 @@ void srm_vertex_stretch_free(srm_vertex_stretch *vs)
     memset(vs, 0, sizeof *vs);
 }
 
-/* Whether the plane triangle (ρ_0, ρ_1, ρ_2) holds the origin, b, in its closure. */
-static bool holds_origin(double rho[3][2])
-{
-    int pos = 0, neg = 0;
-    for (int k = 0; k < 3; k++) {
-        const double *a = rho[k], *b = rho[(k + 1) % 3];
-        double c = a[0] * b[1] - a[1] * b[0];
-        pos += c >= 0.0;
-        neg += c <= 0.0;
-    }
-    return pos == 3 || neg == 3;
-}
-
 /* Adds input face f, whose corners are members with unknowns var[k] (SRM_NONE when fixed),
  * unless it holds b or is already turned over in the domain (the step check owns those). */
 static void add_face(srm_vertex_stretch *vs, const srm_opt_problem *p, uint32_t f,
@@ -90,7 +77,7 @@ static void add_face(srm_vertex_stretch *vs, const srm_opt_problem *p, uint32_t 
     double rho[3][2], d[3][2];
     for (int k = 0; k < 3; k++)
         if (!srm_chart_map(p->atlas, vs->b, &p->uv[c[k]], rho[k])) return;
-    if (holds_origin(rho)) return;
+    if (srm_holds_origin((const double(*)[2])rho)) return;
     double phi0 = atan2(rho[0][1], rho[0][0]);
     vs->phi0[vs->count] = phi0;
     vs->turn[2 * (size_t)vs->count] = cos(-phi0 * vs->inv_alpha);
@@ -159,7 +146,7 @@ double srm_vertex_stretch_energy(srm_vertex_stretch *vs, const double *x, double
 {
     for (uint32_t v = 0; v < vs->var_count; v++) { /* u, J, arg ρ of every unknown, once */
         double *c = vs->cache + 7 * (size_t)v;
-        if (!polar(vs, x + 2 * (size_t)v, c, c + 2, c + 6)) return INFINITY;
+        if (!polar(vs, x + 2 * (size_t)v, c, c + 2, c + 6)) c[6] = NAN; /* at b: in no face */
     }
     double f = -vs->floor;
     for (uint32_t i = 0; i < vs->count; i++) {
@@ -172,6 +159,7 @@ double srm_vertex_stretch_energy(srm_vertex_stretch *vs, const double *x, double
                 continue;
             }
             const double *cv = vs->cache + 7 * (size_t)sf->var[k];
+            if (isnan(cv[6])) return INFINITY; /* a face reaching b */
             face_turn(vs, i, cv[6], turn[k]);
             rotate(turn[k], cv, c[k]);
         }

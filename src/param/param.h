@@ -371,6 +371,19 @@ typedef struct srm_flip_count {
  * chart"); a tile triangle with a vertex outside Ω_b counts as flipped. per_chart_flipped and
  * per_chart_degenerate (nullable, atlas->vertex_count entries each) receive the counts per
  * chart. Every vertex of mesh_topo's triangles must have a valid uv. */
+/* Whether the plane triangle (p_0, p_1, p_2) holds the origin in its closure: about a base vertex
+ * b at the origin such a face has no isometric layout (srm_chart_to_domain, srm_domain_triangle). */
+static inline bool srm_holds_origin(const double p[3][2])
+{
+    int pos = 0, neg = 0;
+    for (int k = 0; k < 3; k++) {
+        const double c = p[k][0] * p[(k + 1) % 3][1] - p[k][1] * p[(k + 1) % 3][0];
+        pos += c >= 0.0;
+        neg += c <= 0.0;
+    }
+    return pos == 3 || neg == 3;
+}
+
 /* Twice the signed area of input face v's image in the domain and its longest squared edge,
  * laid out about a corner b of v[0]'s base face whose chart holds all three corners
  * (srm_chart_to_domain); false when there is none, or each holds b. A face can be positive in

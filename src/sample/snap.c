@@ -273,14 +273,22 @@ static bool grid_position_in(const srm_refinement *ref, uint32_t f, const srm_uv
     return true;
 }
 
+/* The twin of the one base edge (half-edge 3 face + *k) that grid point g lies on; SRM_NONE for a
+ * point on no base edge, a base vertex, or the surface boundary. */
+static uint32_t base_edge_twin(const srm_refinement *ref, const srm_sample_site *g, unsigned *k)
+{
+    const unsigned edges = grid_edges(ref->n, g->i, g->j);
+    if (edges != 1u && edges != 2u && edges != 4u) return SRM_NONE; /* none, or a base vertex */
+    *k = edges == 1u ? 0 : edges == 2u ? 1 : 2;
+    return ref->base_topo->twin[3 * (size_t)g->face + *k];
+}
+
 /* A grid point on a base edge of its site's face, as a point of the face across that edge (in
  * *u, which holds it in the site's face); false for a point on no base edge or on the boundary. */
 static bool in_face_across(const srm_refinement *ref, const srm_sample_site *g, srm_uv *u)
 {
-    const unsigned edges = grid_edges(ref->n, g->i, g->j);
-    if (edges != 1u && edges != 2u && edges != 4u) return false; /* none, or a base vertex */
-    const unsigned k = edges == 1u ? 0 : edges == 2u ? 1 : 2;
-    const uint32_t twin = ref->base_topo->twin[3 * (size_t)g->face + k];
+    unsigned k;
+    const uint32_t twin = base_edge_twin(ref, g, &k);
     if (twin == SRM_NONE) return false;
     const uint32_t *from = ref->base_tri + 3 * (size_t)g->face,
                    *to = ref->base_tri + 3 * (size_t)(twin / 3);
@@ -436,10 +444,9 @@ static bool target_in_reach(const srm_refinement *ref, const srm_sample_site *g,
 {
     const double n = ref->n, b[3] = {n - t[0] - t[1], t[0], t[1]};
     if (b[0] >= 0 && b[1] >= 0 && b[2] >= 0) return true;
-    const unsigned edges = grid_edges(ref->n, g->i, g->j);
-    if (edges != 1u && edges != 2u && edges != 4u) return false;
-    const unsigned k = edges == 1u ? 0 : edges == 2u ? 1 : 2, zero = (k + 2) % 3;
-    if (ref->base_topo->twin[3 * (size_t)g->face + k] == SRM_NONE) return false;
+    unsigned k;
+    if (base_edge_twin(ref, g, &k) == SRM_NONE) return false;
+    const unsigned zero = (k + 2) % 3; /* the coordinate that is 0 on that edge */
     /* in the unfolded face, the coordinates are b[zero + 1] + b[zero], b[zero + 2] + b[zero]
      * and −b[zero] (its far corner sits at a + b − c) */
     return b[(zero + 1) % 3] + b[zero] >= 0 && b[(zero + 2) % 3] + b[zero] >= 0;
