@@ -648,6 +648,11 @@ typedef struct srm_options {
                                 where the move pays most), so output edges follow the input's
                                 creases: closer to the input, less round triangles. SRM_SNAP_ALL
                                 (the default) reaches every grid point's cell, 0 turns it off */
+    double density;          /* beyond the paper: parts of the surface more curved than 90 % of
+                                its area get a sampling density up to this many times that of
+                                the rest, in proportion to their curvature, so that the error
+                                evens out (carried by the stretch term: none when stretch is
+                                0); 1 = uniform: 8 */
 } srm_options;
 void srm_options_default(srm_options *opt);
 

@@ -37,6 +37,7 @@ void srm_options_default(srm_options *opt)
     opt->delta1 = params.delta1;
     opt->passes = 1;
     opt->stretch = SRM_DEFAULT_STRETCH;
+    opt->density = SRM_DEFAULT_DENSITY;
     opt->aniso = 0.0;
     opt->threads = 0;
     opt->snap = SRM_SNAP_ALL;
@@ -165,6 +166,11 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
                         opt->snap_edges);
     if (!(opt->stretch >= 0.0) || opt->stretch > 1e6)
         return srm_fail(err, SRM_ERR_INVALID, "stretch weight %g is out of range: it must lie in [0, 1e6]", opt->stretch);
+    if (!(opt->density >= 0.0) || opt->density > 1e3)
+        return srm_fail(err, SRM_ERR_INVALID,
+                        "sampling density ratio %g is out of range: it must lie in [0, 1000] (at "
+                        "most 1: uniform)",
+                        opt->density);
     if (!(opt->aniso >= 0.0) || opt->aniso > 100.0)
         return srm_fail(err, SRM_ERR_INVALID, "anisotropy %g is out of range: it must lie in [0, 100]", opt->aniso);
     if (opt->threads < 0)
@@ -291,7 +297,7 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     t0 = srm_now();
     progress(p, "optimize", 0.0);
     srm_optimize_stats os;
-    srm_optimize_options oo = {p->opt->passes, p->opt->threads, p->opt->stretch};
+    srm_optimize_options oo = {p->opt->passes, p->opt->threads, p->opt->stretch, p->opt->density};
     st = srm_param_optimize(&p->topo, p->shape, &p->mvp, &p->atlas, p->uv, &oo, &os, err);
     if (st != SRM_OK) return st;
     s->param.energy_initial = os.energy_initial;

@@ -69,7 +69,7 @@ static void check_model(const char *spec, uint32_t n)
     srm_param_count_flips(&p.topo, &p.atlas, p.uv, NULL, &fc0, NULL, NULL);
     srm_optimize_stats st;
     srm_error err;
-    srm_optimize_options oo = {1, 0, SRM_DEFAULT_STRETCH};
+    srm_optimize_options oo = {1, 0, SRM_DEFAULT_STRETCH, SRM_DEFAULT_DENSITY};
     if (srm_param_optimize(&p.topo, p.mesh.positions, &p.mvp, &p.atlas, p.uv, &oo, &st, &err) !=
         SRM_OK)
         fail_msg("optimize %s: %s", spec, err.message);
@@ -130,7 +130,8 @@ static void test_threads_bit_identical(void **state)
     pipeline_build(&b, "@torus", 30);
     assert_same_uv(a.uv, b.uv, a.mesh.vertex_count);
     srm_optimize_stats sa, sb;
-    srm_optimize_options one = {1, 1, SRM_DEFAULT_STRETCH}, two = {1, 2, SRM_DEFAULT_STRETCH};
+    srm_optimize_options one = {1, 1, SRM_DEFAULT_STRETCH, SRM_DEFAULT_DENSITY},
+                         two = {1, 2, SRM_DEFAULT_STRETCH, SRM_DEFAULT_DENSITY};
     SRM_ASSERT_OK(srm_param_optimize(&a.topo, a.mesh.positions, &a.mvp, &a.atlas, a.uv, &one,
                                      &sa, NULL));
     SRM_ASSERT_OK(srm_param_optimize(&b.topo, b.mesh.positions, &b.mvp, &b.atlas, b.uv, &two,

@@ -299,7 +299,7 @@ static inline void env_init_stretch(region_env *e, opt_fixture *fx, double gamma
     SRM_ASSERT_OK(srm_opt_problem_init(&e->p, &fx->topo, &fx->mvp, &fx->atlas, fx->uv, NULL));
     SRM_ASSERT_OK(srm_opt_workspace_init(&e->ws, fx->topo.vertex_count, NULL));
     SRM_ASSERT_OK(srm_stretch_weights(&fx->topo, fx->input.positions, fx->atlas.face_count, gamma,
-                                      &e->stretch, NULL));
+                                      1.0, &e->stretch, NULL));
     e->p.stretch_c = e->stretch;
     e->p.stretch_x = fx->input.positions;
 }

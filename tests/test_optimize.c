@@ -8,7 +8,7 @@
 static void run_stretch(opt_fixture *fx, uint32_t passes, int threads, double stretch,
                         srm_optimize_stats *st)
 {
-    srm_optimize_options o = {passes, threads, stretch};
+    srm_optimize_options o = {passes, threads, stretch, SRM_DEFAULT_DENSITY};
     SRM_ASSERT_OK(
         srm_param_optimize(&fx->topo, fx->input.positions, &fx->mvp, &fx->atlas, fx->uv, &o, st, NULL));
 }
@@ -205,7 +205,7 @@ static void test_allocation_failures(void **state)
         fail_countdown = n;
         srm_error err;
         srm_error_clear(&err);
-        srm_optimize_options o = {1, 1, SRM_DEFAULT_STRETCH};
+        srm_optimize_options o = {1, 1, SRM_DEFAULT_STRETCH, SRM_DEFAULT_DENSITY};
         srm_status st = srm_param_optimize(&fx.topo, fx.input.positions, &fx.mvp, &fx.atlas, fx.uv,
                                            &o, NULL, &err);
         bool failed = fail_countdown < 0;

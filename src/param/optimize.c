@@ -405,8 +405,8 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
         stats->untangled_regions = us.repaired_regions;
         srm_opt_problem p;
         double *weights = NULL;
-        st = srm_stretch_weights(mesh_topo, positions, atlas->face_count, opt->stretch, &weights,
-                                 err);
+        st = srm_stretch_weights(mesh_topo, positions, atlas->face_count, opt->stretch,
+                                 opt->density, &weights, err);
         if (st == SRM_OK) st = srm_opt_problem_init(&p, mesh_topo, mvp, atlas, uv, err);
         if (st != SRM_OK) {
             srm_free(weights);

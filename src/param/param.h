@@ -536,9 +536,17 @@ typedef struct srm_stretch_face {
 } srm_stretch_face;
 
 /* The weights c_f = γ d̄ A_f a_f of every input face (stretch.c): the term of a conformal
- * face is c_f / d_f. *weights = NULL when gamma ≤ 0 (the paper's F alone). */
+ * face is c_f / d_f. Areas are those of the surface with its metric scaled by the sampling
+ * density of srm_density_weights(max_density). *weights = NULL when gamma ≤ 0 (the paper's F
+ * alone). */
 srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *positions,
-                               uint32_t base_face_count, double gamma, double **weights,
+                               uint32_t base_face_count, double gamma, double max_density,
+                               double **weights, srm_error *err);
+/* The relative sampling density w_f ≥ 1 of every face (density.c): 1 up to the curvature of
+ * the SRM_DENSITY_QUANTILE share of the area, then proportional to the face's curvature, at
+ * most max_ratio (≤ 1: all 1). face_area holds each face's area. */
+srm_status srm_density_weights(const srm_topo *mesh_topo, const double *positions,
+                               const double *face_area, double max_ratio, double *w,
                                srm_error *err);
 /* Sets the face's weight c and its surface metric from the corners' positions. */
 void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *positions,
@@ -649,11 +657,18 @@ typedef struct srm_optimize_stats {
 
 /* The default γ: measured on horse, bunny and 3holes (DESIGN §5.5, bench/results/optimize.md). */
 #define SRM_DEFAULT_STRETCH 3.0
+/* The default bound of the sampling density's ratio: measured at level 5 on the nine models
+ * of bench/table1 (1 → 8: RMS lower on all nine, max on eight, unchanged on the ninth; 16
+ * changes little, as few faces are that curved after the smoothing). */
+#define SRM_DEFAULT_DENSITY 8.0
 
 typedef struct srm_optimize_options {
     uint32_t passes; /* 0 = nothing, only J is reported */
     int threads;     /* ≤ 0: the OpenMP default */
     double stretch;  /* γ of the edge regions' stretch term (stretch.c); 0 = the paper's F */
+    double density;  /* the largest relative sampling density on curved parts (density.c),
+                        carried by the stretch term; ≤ 1 (and 0, the default of an
+                        initializer that leaves it out): uniform */
 } srm_optimize_options;
 
 /* Optimizes the parameterization uv (one srm_uv per input vertex of mesh_topo) for J:

@@ -35,23 +35,39 @@ static double face_area(const double *x, const uint32_t *c)
 }
 
 srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *positions,
-                               uint32_t base_face_count, double gamma, double **weights,
-                               srm_error *err)
+                               uint32_t base_face_count, double gamma, double max_density,
+                               double **weights, srm_error *err)
 {
     *weights = NULL;
     uint32_t nf = mesh_topo->face_count;
     if (!(gamma > 0.0) || nf == 0) return SRM_OK; /* srm_param_optimize refuses NaN */
     double *c = srm_alloc_array(nf, sizeof *c);
     if (!c) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the stretch weights");
-    double total = 0.0;
-    for (uint32_t f = 0; f < nf; f++) {
+    for (uint32_t f = 0; f < nf; f++)
         c[f] = face_area(positions, mesh_topo->tri + 3 * (size_t)f);
-        total += c[f];
+    double *w = srm_alloc_array(nf, sizeof *w);
+    if (!w) {
+        srm_free(c);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the stretch weights");
     }
+    srm_status st = srm_density_weights(mesh_topo, positions, c, max_density, w, err);
+    if (st != SRM_OK) {
+        srm_free(c);
+        srm_free(w);
+        return st;
+    }
+    /* the surface the term sees has the areas w_f A_f (density.c): its total makes the fair
+     * share */
+    double total = 0.0;
+    for (uint32_t f = 0; f < nf; f++)
+        total += w[f] * c[f];
     double domain = base_face_count * UNIT_TRIANGLE_AREA, dbar = domain / nf;
     double to_domain = total > 0.0 ? domain / total : 0.0;
-    for (uint32_t f = 0; f < nf; f++)
-        c[f] = gamma * dbar * c[f] * c[f] * to_domain;
+    for (uint32_t f = 0; f < nf; f++) {
+        double a = w[f] * c[f];
+        c[f] = gamma * dbar * a * a * to_domain;
+    }
+    srm_free(w);
     *weights = c;
     return SRM_OK;
 }

@@ -19,6 +19,7 @@ expect 2 parameterize @torus --base 30
 expect 2 parameterize --base 30 -o "$tmp/x.obj"
 expect 2 parameterize @torus --base 0 -o "$tmp/x.obj"
 expect 2 parameterize @torus --base 30 --h 2 -o "$tmp/x.obj"
+expect 2 parameterize @torus --base 30 --density -2 -o "$tmp/x.obj"
 expect 2 parameterize @torus --base 30 --bogus -o "$tmp/x.obj"
 expect 1 parameterize "$tmp/missing.obj" --base 30 -o "$tmp/x.obj"
 [ -e "$tmp/x.obj" ] && fail "a failed run left an output file"

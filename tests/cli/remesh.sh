@@ -69,6 +69,16 @@ python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["ou
     "$tmp/out" || fail "--snap-edges moved no output vertex onto an edge"
 expect 2 remesh @bumpy -o "$tmp/sne2.ply" --snap-edges -1
 
+# --density: reported in the statistics; a negative or huge ratio is refused; 1 (uniform)
+# gives another output than the default
+expect 0 remesh @bumpy -o "$tmp/d1.ply" --base 20 --level 2 --density 1 --json -q
+python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["options"]["density"] != 1)' \
+    "$tmp/out" || fail "--density 1 is not in the statistics"
+expect 0 remesh @bumpy -o "$tmp/d8.ply" --base 20 --level 2 -q
+cmp -s "$tmp/d1.ply" "$tmp/d8.ply" && fail "--density 1 changed nothing"
+expect 2 remesh @bumpy -o "$tmp/d2.ply" --density -1
+expect 2 remesh @bumpy -o "$tmp/d2.ply" --density 1e4
+
 # --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
 expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1
 expect 0 remesh @torus -o "$tmp/h.obj" --base 30 --level 1 --remove-handles 0.35 --stats "$tmp/h.json"

@@ -39,6 +39,8 @@ static void usage(FILE *f)
         "                    0 = the initial parameterization of paper 4.1 only)\n"
         "  --stretch W       weight of the optimizer's stretch term (area and shear of the\n"
         "                    map; default %g; 0 = the paper's smoothness energy alone)\n"
+        "  --density R       curved parts get up to R times the sampling density of the\n"
+        "                    rest, carried by the stretch term (default %g; 1 = uniform)\n"
         "  -o, --output FILE the OBJ to write (required)\n"
         "  --json            print the statistics as JSON\n"
         "  -q, --quiet       print nothing but errors\n"
@@ -48,13 +50,13 @@ static void usage(FILE *f)
         "uses them); tile_flipped_triangles / tile_degenerate_triangles count the triangles of\n"
         "each tile in its own chart (the invariant: no flip; boundary ears are degenerate).\n\n"
         "Exit codes: 0 success, 1 bad input or failure, 2 bad usage.\n",
-        TEX_SCALE, SRM_DEFAULT_STRETCH);
+        TEX_SCALE, SRM_DEFAULT_STRETCH, SRM_DEFAULT_DENSITY);
 }
 
 typedef struct param_args {
     const char *mesh, *out;
     long base, seed, passes;
-    double h, normal_eps, stretch;
+    double h, normal_eps, stretch, density;
     bool json, quiet;
 } param_args;
 
@@ -68,6 +70,7 @@ static int parse(int argc, char **argv, param_args *a)
     a->h = 1.0;
     a->normal_eps = 0.05;
     a->stretch = SRM_DEFAULT_STRETCH;
+    a->density = SRM_DEFAULT_DENSITY;
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         bool has_value = i + 1 < argc;
@@ -94,6 +97,10 @@ static int parse(int argc, char **argv, param_args *a)
             if (!has_value || !cli_parse_double(argv[++i], &a->stretch) || !(a->stretch >= 0) ||
                 a->stretch > 1e6)
                 return cli_usage_error(CMD, "--stretch needs a number from 0 to 1e6");
+        } else if (!strcmp(s, "--density")) {
+            if (!has_value || !cli_parse_double(argv[++i], &a->density) || !(a->density >= 0) ||
+                a->density > 1e3)
+                return cli_usage_error(CMD, "--density needs a number from 0 to 1000");
         } else if (!strcmp(s, "--normal-eps")) {
             if (!has_value || !cli_parse_double(argv[++i], &a->normal_eps) || a->normal_eps < 0)
                 return cli_usage_error(CMD, "--normal-eps needs a number >= 0");
@@ -167,7 +174,7 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     if (st == SRM_OK)
         st = srm_param_init(&r->topo, r->mesh.positions, &r->mvp, &r->tiling, &r->base, &r->atlas,
                             r->uv, &r->init, err);
-    srm_optimize_options oo = {(uint32_t)a->passes, 0, a->stretch};
+    srm_optimize_options oo = {(uint32_t)a->passes, 0, a->stretch, a->density};
     if (st == SRM_OK)
         st = srm_param_optimize(&r->topo, r->mesh.positions, &r->mvp, &r->atlas, r->uv, &oo,
                                 &r->optimize, err);
@@ -264,11 +271,11 @@ static void print_json(const param_args *a, const param_run *r)
            (unsigned long long)r->all.triangles, (unsigned long long)r->all.flipped,
            (unsigned long long)r->all.degenerate, (unsigned long long)r->tile.triangles,
            (unsigned long long)r->tile.flipped, (unsigned long long)r->tile.degenerate);
-    printf("  \"passes\": %ld,\n  \"stretch\": %g,\n  \"energy_initial\": %.9g,\n"
-           "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n  \"untangled_regions\": %u,\n",
-           a->passes, a->stretch, r->optimize.energy_initial, r->optimize.energy_final,
-           r->optimize.rejected_regions,
-           r->optimize.untangled_regions + r->untangle.repaired_regions);
+    printf(
+        "  \"passes\": %ld,\n  \"stretch\": %g,\n  \"density\": %g,\n  \"energy_initial\": %.9g,\n"
+        "  \"energy_final\": %.9g,\n  \"rejected_regions\": %u,\n  \"untangled_regions\": %u,\n",
+        a->passes, a->stretch, a->density, r->optimize.energy_initial, r->optimize.energy_final,
+        r->optimize.rejected_regions, r->optimize.untangled_regions + r->untangle.repaired_regions);
     printf("  \"seconds_chartify\": %.6f,\n  \"seconds_init\": %.6f,\n  \"seconds_optimize\": %.6f,\n"
            "  \"seconds\": %.6f\n}\n",
            r->seconds_chartify, s->seconds, r->optimize.seconds_edge + r->optimize.seconds_vertex,

@@ -35,54 +35,59 @@ static void usage(FILE *f)
 {
     srm_options d;
     srm_options_default(&d);
-    fprintf(f,
-            "usage: srmesh remesh IN -o OUT [options]\n\n"
-            "Turns the triangle mesh IN (a file or a built-in '@model') into a semi-regular mesh:\n"
-            "a base mesh of about --base vertices refined 1-to-4 --level times, every vertex but\n"
-            "the base vertices of valence 6. The mesh is cleaned first (unreferenced vertices and\n"
-            "duplicate faces dropped, a closed mesh wound inward flipped). OUT holds level L with\n"
-            "its vertices in hierarchical order: level l is the first V_l vertices (see README).\n\n"
-            "options:\n"
-            "  -o, --output FILE      the finest level (.obj .off .ply .stl) (required)\n"
-            "  --base N               initial number of base vertices (default %u)\n"
-            "  --level L              refinement level, 0..%d (default %u)\n"
-            "  --h H                  chart shape near base vertices, 0 (polar map) .. 1 (default %g)\n"
-            "  --delta0 D             blending weight is 1 up to this base distance (default %g)\n"
-            "  --delta1 D             blending weight is 0 beyond this base distance (default %g)\n"
-            "  --normal-eps E         normal-error threshold of a tile, 0 = off (default %g)\n"
-            "  --passes P             global optimization passes, 0 = none (default %u)\n"
-            "  --stretch W            weight of the optimizer's stretch term (area and shear of\n"
-            "                         the map), which keeps protrusions from being undersampled;\n"
-            "                         0 = the paper's smoothness energy alone (default %g)\n"
-            "  --snap R               an input vertex whose nearest grid point is at most R grid\n"
-            "                         steps away moves that output vertex onto itself, so the\n"
-            "                         output passes through it; 0 = off (default %.3g: any)\n"
-            "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
-            "                         the input face under it moves onto that edge: closer to\n"
-            "                         the input, less round triangles; 0 = off (default %.3g)\n"
-            "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
-            "  --seed S               random seed of the chartification (default %llu)\n"
-            "  --threads T            worker threads, 0 = all cores (default %d)\n"
-            "  --weld                 first merge vertices with exactly equal positions (triangle\n"
-            "                         soups, exports with split seams)\n"
-            "  --remove-handles D     first remove the handles (tunnels) that fit in a geodesic\n"
-            "                         ball of radius D times the bounding-box diagonal\n"
-            "                         (topological noise of scans, e.g. 0.02); they are cut and\n"
-            "                         capped, so the output's genus is the input's minus that\n"
-            "  --small-components M   connected components of fewer than %d vertices: 'error'\n"
-            "                         (default: remeshed with the rest, refused if too coarse),\n"
-            "                         'drop' (left out), 'keep' (copied unchanged into every output)\n"
-            "  --all-levels           also write level l as OUT-NAME.l.EXT for l = 0..L\n"
-            "  --save-base FILE       write the base mesh (vertices at the tile seeds)\n"
-            "  --save-tiles FILE.ply  write the input with one colour per tile\n"
-            "  --stats FILE.json      write the statistics as JSON\n"
-            "  --json                 print the statistics as JSON on stdout\n"
-            "  -q, --quiet            no progress display, no warnings\n"
-            "  -h, --help             this help\n\n"
-            "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
-            d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1,
-            d.chart.normal_eps, d.passes, d.stretch, d.snap, d.snap_edges, d.aniso, (unsigned long long)d.chart.seed, d.threads,
-            SMALL_COMPONENT_VERTICES);
+    fprintf(
+        f,
+        "usage: srmesh remesh IN -o OUT [options]\n\n"
+        "Turns the triangle mesh IN (a file or a built-in '@model') into a semi-regular mesh:\n"
+        "a base mesh of about --base vertices refined 1-to-4 --level times, every vertex but\n"
+        "the base vertices of valence 6. The mesh is cleaned first (unreferenced vertices and\n"
+        "duplicate faces dropped, a closed mesh wound inward flipped). OUT holds level L with\n"
+        "its vertices in hierarchical order: level l is the first V_l vertices (see README).\n\n"
+        "options:\n"
+        "  -o, --output FILE      the finest level (.obj .off .ply .stl) (required)\n"
+        "  --base N               initial number of base vertices (default %u)\n"
+        "  --level L              refinement level, 0..%d (default %u)\n"
+        "  --h H                  chart shape near base vertices, 0 (polar map) .. 1 (default %g)\n"
+        "  --delta0 D             blending weight is 1 up to this base distance (default %g)\n"
+        "  --delta1 D             blending weight is 0 beyond this base distance (default %g)\n"
+        "  --normal-eps E         normal-error threshold of a tile, 0 = off (default %g)\n"
+        "  --passes P             global optimization passes, 0 = none (default %u)\n"
+        "  --stretch W            weight of the optimizer's stretch term (area and shear of\n"
+        "                         the map), which keeps protrusions from being undersampled;\n"
+        "                         0 = the paper's smoothness energy alone (default %g)\n"
+        "  --density R            parts more curved than 90%% of the surface get up to R\n"
+        "                         times the sampling density of the rest, in proportion\n"
+        "                         to their curvature, so the error evens out (carried by\n"
+        "                         the stretch term); 1 = uniform (default %g)\n"
+        "  --snap R               an input vertex whose nearest grid point is at most R grid\n"
+        "                         steps away moves that output vertex onto itself, so the\n"
+        "                         output passes through it; 0 = off (default %.3g: any)\n"
+        "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
+        "                         the input face under it moves onto that edge: closer to\n"
+        "                         the input, less round triangles; 0 = off (default %.3g)\n"
+        "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
+        "  --seed S               random seed of the chartification (default %llu)\n"
+        "  --threads T            worker threads, 0 = all cores (default %d)\n"
+        "  --weld                 first merge vertices with exactly equal positions (triangle\n"
+        "                         soups, exports with split seams)\n"
+        "  --remove-handles D     first remove the handles (tunnels) that fit in a geodesic\n"
+        "                         ball of radius D times the bounding-box diagonal\n"
+        "                         (topological noise of scans, e.g. 0.02); they are cut and\n"
+        "                         capped, so the output's genus is the input's minus that\n"
+        "  --small-components M   connected components of fewer than %d vertices: 'error'\n"
+        "                         (default: remeshed with the rest, refused if too coarse),\n"
+        "                         'drop' (left out), 'keep' (copied unchanged into every output)\n"
+        "  --all-levels           also write level l as OUT-NAME.l.EXT for l = 0..L\n"
+        "  --save-base FILE       write the base mesh (vertices at the tile seeds)\n"
+        "  --save-tiles FILE.ply  write the input with one colour per tile\n"
+        "  --stats FILE.json      write the statistics as JSON\n"
+        "  --json                 print the statistics as JSON on stdout\n"
+        "  -q, --quiet            no progress display, no warnings\n"
+        "  -h, --help             this help\n\n"
+        "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
+        d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1, d.chart.normal_eps,
+        d.passes, d.stretch, d.density, d.snap, d.snap_edges, d.aniso,
+        (unsigned long long)d.chart.seed, d.threads, SMALL_COMPONENT_VERTICES);
 }
 
 /* Value of option argv[*i] (advancing *i); NULL and a usage error when it is missing. */
@@ -117,13 +122,17 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
                         : !strcmp(name, "--save-tiles")                   ? &a->save_tiles
                         : !strcmp(name, "--stats")                        ? &a->stats
                                                                           : NULL;
-    struct { const char *name; double min, max, *dst; } reals[] = {
+    struct {
+        const char *name;
+        double min, max, *dst;
+    } reals[] = {
         {"--h", 0, 1, &a->opt.h},
         {"--delta0", 0, 1, &a->opt.delta0},
         {"--delta1", 0, 1, &a->opt.delta1},
         {"--normal-eps", 0, 1e6, &a->opt.chart.normal_eps},
         {"--aniso", 0, 100, &a->opt.aniso},
         {"--stretch", 0, 1e6, &a->opt.stretch},
+        {"--density", 0, 1e3, &a->opt.density},
         {"--snap", 0, 1, &a->opt.snap},
         {"--snap-edges", 0, 1, &a->opt.snap_edges},
         {"--remove-handles", 0, 1, &a->handles},
@@ -231,12 +240,14 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
     fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"bbox_diagonal\": ", s->input.euler,
             s->input.boundary_loops);
     json_real(f, s->input.bbox_diagonal);
-    fprintf(f, "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
-               "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"aniso\": %g, "
-               "\"snap\": %g, \"snap_edges\": %g, \"seed\": %llu},\n",
+    fprintf(f,
+            "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
+            "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"density\": %g, "
+            "\"aniso\": %g, "
+            "\"snap\": %g, \"snap_edges\": %g, \"seed\": %llu},\n",
             a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
-            a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.aniso, a->opt.snap, a->opt.snap_edges,
-            (unsigned long long)a->opt.chart.seed);
+            a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.density, a->opt.aniso,
+            a->opt.snap, a->opt.snap_edges, (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
     fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, "

@@ -1,0 +1,134 @@
+/* Curvature-adaptive sampling density, beyond the paper (DESIGN §5.5): the resampling places
+ * equally many samples on equal domain areas, and the stretch term (stretch.c) hands every
+ * face a fair share of domain area, so the samples spread uniformly over the surface. But the
+ * error of a flat triangle of size h over a surface of curvature κ is about κ h² / 8: uniform
+ * sampling leaves the largest errors where the surface bends most (a fold, a crease, a
+ * crumpled patch), while flat parts are sampled finer than they need. Equal error asks for a
+ * density proportional to κ.
+ *
+ * The weight w_f of a face scales the surface metric the stretch term sees by √w_f (its area
+ * by w_f): at the term's balance a face's domain area goes like w_f A_f (with c_f ∝ (w A)²:
+ * Σ c_f / d_f at fixed Σ d_f is least at d_f ∝ √c_f), so it gets w_f times the density.
+ *
+ * The curvature of a face is the mean-curvature measure of its edges, κ_f = Σ_e θ_e |e| /
+ * (4 A_f) (θ_e the angle between the normals across e, each edge shared by two faces), averaged
+ * once with the faces across its edges (area-weighted) so that the density does not follow
+ * the triangulation's noise face by face. Faces at most as curved as the quantile
+ * SRM_DENSITY_QUANTILE of the surface area keep w = 1; above it w = κ_f / κ_q, at most
+ * max_ratio: a bound on how much denser a strongly curved part may get, and thus on how much
+ * it may thin out the rest. */
+#include "param.h"
+
+#include "core/validate.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* the share of the surface area (the least curved) that keeps the plain density */
+static const double SRM_DENSITY_QUANTILE = 0.9;
+static const double PI = 3.14159265358979323846;
+
+static double vec_length(const double v[3])
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+/* the angle between the faces' normals (0 for coplanar faces, π for a fold onto itself) */
+static double normal_angle(const double *x, const uint32_t *tri, uint32_t f, uint32_t g)
+{
+    double n[3], m[3];
+    srm_face_normal(x, tri + 3 * (size_t)f, n);
+    srm_face_normal(x, tri + 3 * (size_t)g, m);
+    double ln = vec_length(n), lm = vec_length(m);
+    if (!(ln > 0.0) || !(lm > 0.0)) return 0.0;
+    double c = (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]) / (ln * lm);
+    return acos(c > 1.0 ? 1.0 : c < -1.0 ? -1.0 : c);
+}
+
+static double face_curvature(const srm_topo *t, const double *x, const double *area, uint32_t f)
+{
+    if (!(area[f] > 0.0)) return 0.0;
+    double sum = 0.0;
+    for (int e = 0; e < 3; e++) {
+        uint32_t h = 3 * f + (uint32_t)e, o = t->twin[h];
+        if (o == SRM_NONE) continue; /* a boundary edge does not bend */
+        const double *a = x + 3 * (size_t)t->tri[h], *b = x + 3 * (size_t)t->tri[srm_he_next(h)];
+        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        sum += normal_angle(x, t->tri, f, srm_he_face(o)) * vec_length(d);
+    }
+    return sum / (4.0 * area[f]);
+}
+
+/* κ averaged with the faces across the edges, weighted by area */
+static void smooth_once(const srm_topo *t, const double *area, const double *k, double *out)
+{
+    for (uint32_t f = 0; f < t->face_count; f++) {
+        double sum = k[f] * area[f], total = area[f];
+        for (int e = 0; e < 3; e++) {
+            uint32_t o = t->twin[3 * f + (uint32_t)e];
+            if (o == SRM_NONE) continue;
+            sum += k[srm_he_face(o)] * area[srm_he_face(o)];
+            total += area[srm_he_face(o)];
+        }
+        out[f] = total > 0.0 ? sum / total : k[f];
+    }
+}
+
+typedef struct curvature_area {
+    double k, area;
+} curvature_area;
+
+static int by_curvature(const void *a, const void *b)
+{
+    double x = ((const curvature_area *)a)->k, y = ((const curvature_area *)b)->k;
+    return x < y ? -1 : x > y;
+}
+
+/* the curvature below which the SRM_DENSITY_QUANTILE share of the area lies */
+static double quantile_curvature(curvature_area *pairs, uint32_t n)
+{
+    qsort(pairs, n, sizeof *pairs, by_curvature);
+    double total = 0.0, acc = 0.0;
+    for (uint32_t i = 0; i < n; i++)
+        total += pairs[i].area;
+    for (uint32_t i = 0; i < n; i++) {
+        acc += pairs[i].area;
+        if (acc >= SRM_DENSITY_QUANTILE * total) return pairs[i].k;
+    }
+    return n > 0 ? pairs[n - 1].k : 0.0;
+}
+
+srm_status srm_density_weights(const srm_topo *mesh_topo, const double *positions,
+                               const double *face_area, double max_ratio, double *w, srm_error *err)
+{
+    uint32_t nf = mesh_topo->face_count;
+    for (uint32_t f = 0; f < nf; f++)
+        w[f] = 1.0;
+    if (!(max_ratio > 1.0) || nf == 0) return SRM_OK;
+    double *k = srm_alloc_array(nf, sizeof *k);
+    curvature_area *pairs = srm_alloc_array(nf, sizeof *pairs);
+    if (!k || !pairs) {
+        srm_free(k);
+        srm_free(pairs);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the sampling density");
+    }
+    for (uint32_t f = 0; f < nf; f++)
+        k[f] = face_curvature(mesh_topo, positions, face_area, f);
+    smooth_once(mesh_topo, face_area, k, w);
+    for (uint32_t f = 0; f < nf; f++)
+        pairs[f] = (curvature_area){w[f], face_area[f]};
+    double kq = quantile_curvature(pairs, nf), total = 0.0;
+    for (uint32_t f = 0; f < nf; f++)
+        total += face_area[f];
+    /* a mostly flat surface (a CAD part) has κ_q = 0: then the reference is the curvature of
+     * the sphere of the same area, the least any closed surface bends on average */
+    double sphere = total > 0.0 ? 1.0 / sqrt(total / (4.0 * PI)) : 0.0;
+    if (kq < sphere) kq = sphere;
+    for (uint32_t f = 0; f < nf; f++) {
+        double r = kq > 0.0 ? w[f] / kq : 1.0;
+        w[f] = r < 1.0 ? 1.0 : r > max_ratio ? max_ratio : r;
+    }
+    srm_free(k);
+    srm_free(pairs);
+    return SRM_OK;
+}
