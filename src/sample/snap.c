@@ -44,7 +44,9 @@ typedef struct snap_state {
                               * first needed */
     double *input_normals;   /* unit normal of each input face (srm_normal_agreement) */
     double *area2;           /* per output face: twice its resampled area, NAN until needed */
-    uint8_t *moved_near;     /* per output vertex: moves in its star so far (saturating) */
+    uint8_t *moved_near;     /* per output vertex: 1 once a vertex of its star has moved */
+    uint32_t *rank;          /* per output vertex: its place in the edge phase's order, or
+                              * SRM_NONE (not a candidate, or decided) */
 } snap_state;
 
 /* A grid point of base face f: barycentric (n − i − j, i, j) / n. */
@@ -112,14 +114,17 @@ static bool neighbour_moved(const snap_state *s, uint32_t w)
     return s->moved_near[w] != 0;
 }
 
-/* Records that w moved, for neighbour_moved of the vertices around it (each face of w's star
- * counts its other two corners, so a neighbour is counted twice: only non-zero matters). */
+/* Records that w moved, for neighbour_moved of the vertices around it. Two vertices of one
+ * round of the edge phase may share a neighbour: the flag is written atomically. */
 static void record_move(snap_state *s, uint32_t w)
 {
     for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
         const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
         for (int c = 0; c < 3; c++)
-            if (t[c] != w && s->moved_near[t[c]] < UINT8_MAX) s->moved_near[t[c]]++;
+            if (t[c] != w) {
+#pragma omp atomic write
+                s->moved_near[t[c]] = 1;
+            }
     }
 }
 
@@ -500,39 +505,87 @@ static edge_move edge_move_onto(snap_state *s, uint32_t w, uint32_t t, double ra
 /* Output vertices that snapping onto a vertex left where they were, off the base vertices and
  * the surface boundary, within radius of an edge of their input face: candidates for moving onto
  * that edge. A point on a base edge moves within the face of its site or the face across, laid
- * out in the site's face with the triangles across unfolded for the area rule. */
+ * out in the site's face with the triangles across unfolded for the area rule. Found in
+ * parallel (each vertex writes only its own slots: cand[w], its star curvature) and then listed
+ * in vertex order. */
 static uint32_t collect_edge_candidates(snap_state *s, double radius, snap_candidate *cand)
 {
-    uint32_t count = 0, n = s->ref->n;
-    for (uint32_t w = s->ref->base_vertex_count; w < s->out->vertex_count; w++) {
+    const uint32_t n = s->ref->n, first = s->ref->base_vertex_count;
+    const uint32_t nv = (uint32_t)s->out->vertex_count;
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (uint32_t w = first; w < nv; w++) {
         const srm_sample_site *g = &s->ref->site[w];
         const unsigned edges = grid_edges(n, g->i, g->j);
+        cand[w] = (snap_candidate){INFINITY, w};
         if (s->owner[w] != SRM_NONE || (edges && on_base_boundary(s->ref, g->face, edges)) ||
             s->source[w] == SRM_NONE || s->start[w + 1] - s->start[w] > SNAP_MAX_STAR)
             continue;
         edge_move m = edge_move_onto(s, w, s->source[w], radius);
-        if (m.dist <= radius) cand[count++] = (snap_candidate){m.dist, w};
+        if (m.dist <= radius) cand[w].dist = m.dist;
     }
+    uint32_t count = 0;
+    for (uint32_t w = first; w < nv; w++)
+        if (cand[w].dist <= radius) cand[count++] = cand[w];
     return count;
 }
 
-/* Moves those output vertices onto an edge of their input face (nearest first), under the same
- * rules as the vertex moves; returns how many moved. */
-static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *cand)
+/* Moves w onto an edge of its input face when that is in reach and passes the rules of the
+ * vertex moves; returns whether it moved. It reads and writes w's star only. */
+static bool snap_one_onto_edge(snap_state *s, uint32_t w, double radius)
+{
+    const uint32_t t = s->source[w];
+    const srm_sample_site *g = &s->ref->site[w];
+    edge_move m = edge_move_onto(s, w, t, radius); /* neighbours may have moved */
+    if (!(m.dist <= radius) || !star_keeps_area(s, w, g->face, m.target) ||
+        !((isnan(m.gain) ? move_gain(s, w, m.p, 0) : m.gain) >= 0) ||
+        !try_surface_move(s, w, m.p, t))
+        return false;
+    s->on_edge[2 * (size_t)w] = m.target[0], s->on_edge[2 * (size_t)w + 1] = m.target[1];
+    record_move(s, w);
+    return true;
+}
+
+/* Whether no neighbour of w that comes before it in the order is still undecided. */
+static bool first_among_neighbours(const snap_state *s, uint32_t w)
+{
+    const uint32_t r = s->rank[w];
+    for (uint32_t k = s->start[w]; k < s->start[w + 1]; k++) {
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        for (int c = 0; c < 3; c++)
+            if (s->rank[t[c]] < r) return false; /* SRM_NONE (decided) is never below */
+    }
+    return true;
+}
+
+/* Moves the candidates onto an edge of their input face, nearest first, with the same result
+ * as one sequential pass in that order, but in rounds that run in parallel: a candidate is
+ * decided once every neighbour before it in the order is decided, and then no neighbour after
+ * it is (they wait for it), so it sees what the sequential pass would. The candidates of one
+ * round are not neighbours, and a decision reads and writes its own star only, so they do not
+ * interfere. pending: room for count entries. Returns how many moved. */
+static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *cand,
+                                uint32_t *pending)
 {
     uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
     qsort(cand, count, sizeof *cand, by_distance);
     for (uint32_t k = 0; k < count; k++) {
-        uint32_t w = cand[k].id, t = s->source[w];
-        const srm_sample_site *g = &s->ref->site[w];
-        edge_move m = edge_move_onto(s, w, t, radius); /* neighbours may have moved */
-        if (!(m.dist <= radius) || !star_keeps_area(s, w, g->face, m.target) ||
-            !((isnan(m.gain) ? move_gain(s, w, m.p, 0) : m.gain) >= 0) ||
-            !try_surface_move(s, w, m.p, t))
-            continue;
-        s->on_edge[2 * (size_t)w] = m.target[0], s->on_edge[2 * (size_t)w + 1] = m.target[1];
-        record_move(s, w);
-        moved++;
+        s->rank[cand[k].id] = k;
+        pending[k] = cand[k].id;
+    }
+    uint8_t *ready = (uint8_t *)cand; /* the distances are no longer needed */
+    while (count > 0) {
+#pragma omp parallel for schedule(dynamic, 512)
+        for (uint32_t k = 0; k < count; k++)
+            ready[k] = first_among_neighbours(s, pending[k]);
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
+        for (uint32_t k = 0; k < count; k++)
+            if (ready[k]) moved += snap_one_onto_edge(s, pending[k], radius);
+        uint32_t left = 0;
+        for (uint32_t k = 0; k < count; k++) {
+            if (ready[k]) s->rank[pending[k]] = SRM_NONE;
+            else pending[left++] = pending[k];
+        }
+        count = left;
     }
     return moved;
 }
@@ -582,17 +635,22 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
         srm_alloc_array(input->face_count ? input->face_count : 1, 3 * sizeof(double));
     s.area2 = srm_alloc_array(out->face_count ? out->face_count : 1, sizeof *s.area2);
     s.moved_near = srm_calloc(out->vertex_count ? out->vertex_count : 1, 1);
-    if (edges) s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
+    uint32_t *pending = NULL;
+    if (edges) {
+        s.on_edge = srm_alloc_array(out->vertex_count, 2 * sizeof *s.on_edge);
+        s.rank = srm_alloc_array(out->vertex_count, sizeof *s.rank);
+        pending = srm_alloc_array(out->vertex_count, sizeof *pending);
+    }
     srm_status st = cand && s.owner && s.resampled && s.curvature && s.input_normals && s.area2 &&
-                            s.moved_near && (!edges || s.on_edge)
+                            s.moved_near && (!edges || (s.on_edge && s.rank && pending))
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
         for (size_t w = 0; w < out->vertex_count; w++)
             s.owner[w] = SRM_NONE, s.curvature[w] = NAN;
         if (edges)
-            for (size_t k = 0; k < 2 * out->vertex_count; k++)
-                s.on_edge[k] = NAN;
+            for (size_t k = 0; k < out->vertex_count; k++)
+                s.on_edge[2 * k] = s.on_edge[2 * k + 1] = NAN, s.rank[k] = SRM_NONE;
         memcpy(s.resampled, out->positions, 3 * out->vertex_count * sizeof *s.resampled);
         srm_face_unit_normals(input, s.input_normals);
         for (size_t f = 0; f < out->face_count; f++)
@@ -603,7 +661,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
             if (snap_one(&s, cand[k].id) != SRM_NONE) stats->snapped++;
         }
         stats->candidates = count;
-        if (edges) stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand);
+        if (edges) stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand, pending);
     }
     srm_free(cand);
     srm_free(s.owner);
@@ -615,6 +673,8 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     srm_free(s.input_normals);
     srm_free(s.area2);
     srm_free(s.moved_near);
+    srm_free(s.rank);
+    srm_free(pending);
     if (st != SRM_OK) return srm_fail(err, st, "out of memory for snapping the samples");
     return SRM_OK;
 }
