@@ -582,8 +582,10 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
             if (ready[k]) moved += snap_one_onto_edge(s, pending[k], radius);
         uint32_t left = 0;
         for (uint32_t k = 0; k < count; k++) {
-            if (ready[k]) s->rank[pending[k]] = SRM_NONE;
-            else pending[left++] = pending[k];
+            if (ready[k])
+                s->rank[pending[k]] = SRM_NONE;
+            else
+                pending[left++] = pending[k];
         }
         count = left;
     }
