@@ -29,7 +29,6 @@
 #include "base/base.h"
 #include "core/validate.h"
 
-#include <klu.h>
 #include <math.h>
 #include <string.h>
 
@@ -576,23 +575,10 @@ static srm_status build_system(const init_work *w, uint32_t b, const uint32_t *v
     return SRM_OK;
 }
 
-/* Factorizes and solves one tile's system with KLU (the stored rows are the transpose's
- * columns, so klu_tsolve solves the system itself). */
+/* Factorizes and solves one tile's system with KLU (srm_mvp_solve). */
 static srm_status solve_system(tile_system *s)
 {
-    klu_common common;
-    klu_defaults(&common);
-    klu_symbolic *sym = klu_analyze(s->n, s->Ap, s->Ai, &common);
-    if (!sym) return common.status == KLU_OUT_OF_MEMORY ? SRM_ERR_NOMEM : SRM_ERR_NUMERIC;
-    klu_numeric *num = klu_factor(s->Ap, s->Ai, s->Ax, sym, &common);
-    srm_status st = SRM_OK;
-    if (!num || common.status != KLU_OK)
-        st = common.status == KLU_OUT_OF_MEMORY ? SRM_ERR_NOMEM : SRM_ERR_NUMERIC;
-    else if (!klu_tsolve(sym, num, s->n, 2, s->B, &common))
-        st = SRM_ERR_NUMERIC;
-    if (num) klu_free_numeric(&num, &common);
-    klu_free_symbolic(&sym, &common);
-    return st;
+    return srm_mvp_solve(s->n, s->Ap, s->Ai, s->Ax, s->B);
 }
 
 /* A triangle with three surface-boundary vertices of one tile: all three lie on the real axis of

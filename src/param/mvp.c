@@ -9,6 +9,7 @@
  * weights. Both are counted, so degenerate input is visible but never produces NaN. */
 #include "param.h"
 
+#include <klu.h>
 #include <math.h>
 #include <string.h>
 
@@ -176,4 +177,23 @@ srm_status srm_mvp_build(srm_mvp *mvp, const srm_topo *t, const double *pos, srm
 nomem:
     srm_mvp_free(mvp);
     return srm_fail(err, SRM_ERR_NOMEM, "out of memory building the mean-value weights");
+}
+
+srm_status srm_mvp_solve(int n, const int *rp, const int *ci, const double *val, double *rhs)
+{
+    klu_common common;
+    klu_defaults(&common);
+    /* KLU takes columns: the rows given are the columns of the transpose, so klu_tsolve solves
+     * the system itself */
+    klu_symbolic *sym = klu_analyze(n, (int *)rp, (int *)ci, &common);
+    if (!sym) return common.status == KLU_OUT_OF_MEMORY ? SRM_ERR_NOMEM : SRM_ERR_NUMERIC;
+    klu_numeric *num = klu_factor((int *)rp, (int *)ci, (double *)val, sym, &common);
+    srm_status st = SRM_OK;
+    if (!num || common.status != KLU_OK)
+        st = common.status == KLU_OUT_OF_MEMORY ? SRM_ERR_NOMEM : SRM_ERR_NUMERIC;
+    else if (!klu_tsolve(sym, num, n, 2, rhs, &common) || common.status != KLU_OK)
+        st = SRM_ERR_NUMERIC;
+    if (num) klu_free_numeric(&num, &common);
+    klu_free_symbolic(&sym, &common);
+    return st;
 }

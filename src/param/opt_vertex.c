@@ -29,7 +29,6 @@
  * solve's. */
 #include "param.h"
 
-#include <klu.h>
 #include <math.h>
 #include <string.h>
 
@@ -175,15 +174,7 @@ static void fill_system(const srm_opt_problem *p, uint32_t b, const srm_opt_work
 /* Solves (I − A_ff) ρ = rhs in place; false when KLU fails (singular or out of memory). */
 static bool solve(vsystem *s)
 {
-    klu_common common;
-    klu_defaults(&common);
-    klu_symbolic *sym = klu_analyze((int)s->n, s->rp, s->ci, &common);
-    if (!sym) return false;
-    klu_numeric *num = klu_factor(s->rp, s->ci, s->val, sym, &common);
-    bool ok = num && klu_tsolve(sym, num, (int)s->n, 2, s->rhs, &common);
-    if (num) klu_free_numeric(&num, &common);
-    klu_free_symbolic(&sym, &common);
-    return ok && common.status == KLU_OK;
+    return srm_mvp_solve((int)s->n, s->rp, s->ci, s->val, s->rhs) == SRM_OK;
 }
 
 /* ---- the stretch refinement (beyond the paper, opt_vertex_stretch.c) ---- */

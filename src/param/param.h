@@ -214,6 +214,10 @@ typedef struct srm_mvp {
 srm_status srm_mvp_build(srm_mvp *mvp, const srm_topo *topo, const double *positions,
                          srm_error *err);
 void srm_mvp_free(srm_mvp *mvp);
+/* Solves the sparse n × n system given by its rows (CSR: rp, ci, val) for the two right-hand
+ * sides rhs[0..n) and rhs[n..2n), in place (KLU; mvp.c). SRM_ERR_NOMEM, or SRM_ERR_NUMERIC
+ * when the matrix is singular. */
+srm_status srm_mvp_solve(int n, const int *rp, const int *ci, const double *val, double *rhs);
 
 /* Mean-value weights of one closed ring: centre x, ring positions ring[3j..3j+2] for
  * j = 0..d−1 in cyclic order; writes d weights summing to 1 into w. Returns the number of

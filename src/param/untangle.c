@@ -32,6 +32,10 @@ typedef struct untangle_work {
     double *rho;        /* 2 per region vertex */
     uint8_t *is_free;
     uint32_t saved_capacity, rho_capacity, free_capacity;
+    uint32_t *var;     /* region index → unknown of the system, SRM_NONE when fixed */
+    int *rp, *ci;      /* its rows (CSR) */
+    double *val, *rhs; /* and the fixed part, then the solution (2 columns) */
+    uint32_t var_capacity, rp_capacity, ci_capacity, val_capacity, rhs_capacity;
     uint32_t *local;    /* V: region-local index (valid where mark == stamp) */
     uint32_t stamp;
 } untangle_work;
@@ -140,27 +144,57 @@ static void mark_free(untangle_work *w, const srm_mvp *mvp)
     }
 }
 
-/* Gauss–Seidel on the mean-value system: the rows sum to 1 with positive weights and the
- * region has fixed vertices, so it converges; the regions are a few dozen vertices. */
-static void solve(untangle_work *w, const srm_mvp *mvp)
+/* The mean-value system of the free vertices, (I − A_ff) ρ_f = A_fx ρ_x with the others held,
+ * solved directly (srm_mvp_solve): the rows sum to 1 with positive weights and the region has
+ * fixed vertices, so it is regular. Gauss–Seidel, used before, needs about k² sweeps for k
+ * rings and stopped at 500 short of the solution on the 12-ring regions of a dense scan (the
+ * dragon spent some 10 s in them). False when the system could not be solved (*nomem: for
+ * want of memory). */
+static bool solve(untangle_work *w, const srm_mvp *mvp, bool *nomem)
 {
-    for (int it = 0; it < 500; it++) {
-        double change = 0.0;
-        for (uint32_t i = 0; i < w->count; i++) {
-            if (!w->is_free[i]) continue;
-            uint32_t v = w->region[i];
-            double x = 0.0, y = 0.0;
-            for (uint32_t j = mvp->start[v]; j < mvp->start[v + 1]; j++) {
-                uint32_t l = w->local[mvp->nbr[j]];
-                x += mvp->weight[j] * w->rho[2 * l];
-                y += mvp->weight[j] * w->rho[2 * l + 1];
-            }
-            change = fmax(change, fabs(x - w->rho[2 * i]) + fabs(y - w->rho[2 * i + 1]));
-            w->rho[2 * i] = x;
-            w->rho[2 * i + 1] = y;
-        }
-        if (change < 1e-14) break;
+    uint32_t n = 0, nz = 0;
+    if (!grow((void **)&w->var, &w->var_capacity, w->count, sizeof *w->var)) goto out_of_memory;
+    for (uint32_t i = 0; i < w->count; i++) {
+        w->var[i] = w->is_free[i] ? n++ : SRM_NONE;
+        if (w->is_free[i]) nz += 1 + mvp->start[w->region[i] + 1] - mvp->start[w->region[i]];
     }
+    if (!grow((void **)&w->rp, &w->rp_capacity, n + 1, sizeof *w->rp) ||
+        !grow((void **)&w->ci, &w->ci_capacity, nz, sizeof *w->ci) ||
+        !grow((void **)&w->val, &w->val_capacity, nz, sizeof *w->val) ||
+        !grow((void **)&w->rhs, &w->rhs_capacity, 2 * n, sizeof *w->rhs))
+        goto out_of_memory;
+    uint32_t k = 0;
+    for (uint32_t i = 0; i < w->count; i++) {
+        const uint32_t row = w->var[i], v = w->region[i];
+        if (row == SRM_NONE) continue;
+        w->rp[row] = (int)k;
+        w->ci[k] = (int)row;
+        w->val[k++] = 1.0;
+        w->rhs[row] = w->rhs[n + row] = 0.0;
+        for (uint32_t j = mvp->start[v]; j < mvp->start[v + 1]; j++) {
+            const uint32_t l = w->local[mvp->nbr[j]];
+            if (w->var[l] != SRM_NONE) {
+                w->ci[k] = (int)w->var[l];
+                w->val[k++] = -mvp->weight[j];
+            } else {
+                w->rhs[row] += mvp->weight[j] * w->rho[2 * l];
+                w->rhs[n + row] += mvp->weight[j] * w->rho[2 * l + 1];
+            }
+        }
+    }
+    w->rp[n] = (int)k;
+    srm_status st = srm_mvp_solve((int)n, w->rp, w->ci, w->val, w->rhs);
+    if (st == SRM_ERR_NOMEM) goto out_of_memory;
+    if (st != SRM_OK) return false;
+    for (uint32_t i = 0; i < w->count; i++)
+        if (w->var[i] != SRM_NONE) {
+            w->rho[2 * i] = w->rhs[w->var[i]];
+            w->rho[2 * i + 1] = w->rhs[n + w->var[i]];
+        }
+    return true;
+out_of_memory:
+    *nomem = true;
+    return false;
 }
 
 /* Tries to repair the flip of face f in chart b with `rings` rings; true when kept. */
@@ -184,8 +218,7 @@ static bool repair(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp, con
     }
     if (!nfree) return false;
     uint32_t before = count_flips(mt, a, uv, w->faces, w->face_count);
-    solve(w, mvp);
-    bool inside = true;
+    bool inside = solve(w, mvp, nomem);
     for (uint32_t i = 0; i < w->count && inside; i++) {
         if (!w->is_free[i]) continue;
         srm_uv s;
@@ -302,6 +335,11 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     srm_free(w.saved);
     srm_free(w.rho);
     srm_free(w.is_free);
+    srm_free(w.var);
+    srm_free(w.rp);
+    srm_free(w.ci);
+    srm_free(w.val);
+    srm_free(w.rhs);
     if (nomem) st->flips_after = srm_count_chart_flips(mt, a, uv);
     return nomem ? srm_fail(err, SRM_ERR_NOMEM, "out of memory untangling the parameterization") : SRM_OK;
 }
