@@ -296,6 +296,8 @@ static bool repair_face(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp
     return false;
 }
 
+enum { GIVEN_UP = 1, UNCHANGED = 2 };
+
 srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_atlas *a,
                               srm_uv *uv, srm_untangle_stats *stats, srm_error *err)
 {
@@ -308,7 +310,9 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     w.local = srm_alloc_array(mt->vertex_count, sizeof *w.local);
     w.face_mark = srm_calloc(mt->face_count, sizeof *w.face_mark);
     uint8_t *bad = srm_alloc_array(mt->face_count + 1, 1);
-    uint8_t *given_up = srm_calloc(mt->face_count + 1, 1); /* only bad in the domain, failed */
+    /* failed: GIVEN_UP for a face only bad in the domain (not tried again), UNCHANGED for a
+     * chart flip (tried again once a kept repair has moved a vertex of it) */
+    uint8_t *given_up = srm_calloc(mt->face_count + 1, 1);
     bool nomem = !w.mark || !w.local || !w.face_mark || !bad || !given_up;
     uint32_t nbad = nomem ? 0 : scan(mt, a, uv, bad, &st->flips_before);
     st->flips_after = st->flips_before;
@@ -318,7 +322,10 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
             if (!bad[f] || given_up[f]) continue;
             bool chart_flip, done = repair_face(&w, mt, mvp, a, uv, f, &chart_flip, &nomem);
             repaired += done;
-            given_up[f] = !done && !chart_flip;
+            given_up[f] = done ? 0 : chart_flip ? UNCHANGED : GIVEN_UP;
+            if (done) /* the faces around the re-solved vertices may now be repairable */
+                for (uint32_t i = 0; i < w.face_count; i++)
+                    given_up[w.faces[i]] &= (uint8_t)~UNCHANGED;
         }
         st->repaired_regions += repaired;
         st->sweeps = sweep + 1;
