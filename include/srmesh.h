@@ -683,6 +683,9 @@ typedef struct srm_remesh_stats {
     srm_chart_stats chart;
     struct {
         double chartify, param_init, optimize, resample, total;
+        /* parts of optimize: its edge regions, vertex regions and untangling (before and
+         * after); of resample: the snapping onto input vertices and edges */
+        double edge_regions, vertex_regions, untangle, snap;
     } seconds;
 } srm_remesh_stats;
 

@@ -303,9 +303,13 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     s->param.energy_initial = os.energy_initial;
     s->param.energy_final = os.energy_final;
     s->param.rejected_regions = os.rejected_regions;
+    s->seconds.edge_regions = os.seconds_edge;
+    s->seconds.vertex_regions = os.seconds_vertex;
     srm_untangle_stats us;
+    double t1 = srm_now();
     st = srm_param_untangle(&p->topo, &p->mvp, &p->atlas, p->uv, &us, err);
     if (st != SRM_OK) return st;
+    s->seconds.untangle = os.seconds_untangle + (srm_now() - t1);
     s->param.untangled_regions = os.untangled_regions + us.repaired_regions;
     srm_flip_count flips;
     srm_param_count_flips(&p->topo, &p->atlas, p->uv, NULL, &flips, NULL, NULL);
@@ -334,9 +338,11 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     st = srm_resample(&p->charts, &p->atlas, p->in->positions, p->in->triangles, &p->ref,
                       r->mesh.positions, source, &rs, err);
     srm_snap_stats ss = {0};
+    double t1 = srm_now();
     if (st == SRM_OK && (p->opt->snap > 0 || p->opt->snap_edges > 0))
         st = srm_snap_samples(&p->ref, p->in, &p->topo, p->uv, (uint32_t)p->caller->vertex_count, p->opt->snap,
                               p->opt->snap_edges, &r->mesh, source, &ss, err);
+    s->seconds.snap = srm_now() - t1;
     srm_unfold_stats us;
     if (st == SRM_OK) st = srm_unfold(p->in, &p->topo, &r->mesh, source, p->ref.base_vertex_count, &us, err);
     srm_free(source);

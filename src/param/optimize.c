@@ -400,9 +400,11 @@ srm_status srm_param_optimize(const srm_topo *mesh_topo, const double *positions
          * the tiles' boundary curves) have an infinite stretch term, so the regions would leave
          * them out and never fatten them: they are re-solved first */
         srm_untangle_stats us;
+        double t0 = srm_now();
         st = srm_param_untangle(mesh_topo, mvp, atlas, uv, &us, err);
         if (st != SRM_OK) return st;
         stats->untangled_regions = us.repaired_regions;
+        stats->seconds_untangle = srm_now() - t0;
         srm_opt_problem p;
         double *weights = NULL;
         st = srm_stretch_weights(mesh_topo, positions, atlas->face_count, opt->stretch,

@@ -657,6 +657,7 @@ typedef struct srm_optimize_stats {
     double seconds_edge;       /* wall time of the edge regions */
     double seconds_vertex;     /* and of the vertex regions */
     uint32_t untangled_regions; /* srm_param_untangle's repairs before the first pass */
+    double seconds_untangle;    /* wall time of that untangling */
 } srm_optimize_stats;
 
 /* The default γ: measured on horse, bunny and 3holes (DESIGN §5.5, bench/results/optimize.md). */

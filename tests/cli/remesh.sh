@@ -33,6 +33,11 @@ for key in ("energy_initial", "energy_final", "flipped_triangles", "uncovered_sa
     assert key in s["param"], key
 for key in ("read", "chartify", "param_init", "optimize", "resample", "write", "total"):
     assert key in s["seconds"], key
+# the parts of a stage lie within it (1 ms for the rounding of the JSON)
+t = s["seconds"]
+assert min(t["edge_regions"], t["vertex_regions"], t["untangle"], t["snap"]) >= 0, t
+assert t["edge_regions"] + t["vertex_regions"] + t["untangle"] <= t["optimize"] + 1e-3, t
+assert t["snap"] <= t["resample"] + 1e-3, t
 V0, E0, F0 = s["base"]["vertices"], s["base"]["edges"], s["base"]["faces"]
 assert V0 - E0 + F0 == 2
 def counts(path):
