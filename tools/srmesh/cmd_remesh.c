@@ -271,10 +271,11 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
                "\"rejected_regions\": %u, \"untangled_regions\": %u},\n",
             s->param.flipped_triangles, s->param.degenerate_triangles, s->param.uncovered_samples,
             s->param.rejected_regions, s->param.untangled_regions);
-    fprintf(f, "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
-               "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f, "
-               "\"edge_regions\": %.4f, \"vertex_regions\": %.4f, \"untangle\": %.4f, "
-               "\"snap\": %.4f},\n",
+    fprintf(f,
+            "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
+            "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f, "
+            "\"edge_regions\": %.4f, \"vertex_regions\": %.4f, \"untangle\": %.4f, "
+            "\"snap\": %.4f},\n",
             read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
             s->seconds.resample, write_s, total_s, s->seconds.edge_regions,
             s->seconds.vertex_regions, s->seconds.untangle, s->seconds.snap);
