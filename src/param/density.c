@@ -14,7 +14,8 @@
  * (4 A_f) (θ_e the angle between the normals across e, each edge shared by two faces), averaged
  * once with the faces across its edges (area-weighted) so that the density does not follow
  * the triangulation's noise face by face. Faces at most as curved as the quantile
- * SRM_DENSITY_QUANTILE of the surface area keep w = 1; above it w = κ_f / κ_q, at most
+ * SRM_DENSITY_QUANTILE of the surface area (or as the sphere of the same area, where that
+ * quantile is flat) keep w = 1; above it w = κ_f / κ_q, at most
  * max_ratio: a bound on how much denser a strongly curved part may get, and thus on how much
  * it may thin out the rest. */
 #include "param.h"

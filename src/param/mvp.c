@@ -6,7 +6,10 @@
  * tan(α/2) is evaluated from sine and cosine without calling an inverse trigonometric function:
  * s / (1 + c) for α ≤ π/2 and (1 − c) / s beyond (each accurate where the other cancels). Near
  * α = π it is capped at SRM_MVP_TAN_MAX; rings with a zero-length edge fall back to uniform
- * weights. Both are counted, so degenerate input is visible but never produces NaN. */
+ * weights. Both are counted, so degenerate input is visible but never produces NaN.
+ *
+ * srm_mvp_solve is the one sparse solve (KLU) of the mean-value systems: a tile's in the
+ * initialization, a vertex region's and an untangling region's. */
 #include "param.h"
 
 #include <klu.h>

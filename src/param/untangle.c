@@ -274,7 +274,10 @@ static uint32_t scan(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, u
 /* Repairs face f if it is still flipped or bad (an earlier repair may have mended it); true
  * when a re-solve was kept. A face flipped in no chart, only bad in the domain, is re-solved
  * within SRM_UNTANGLE_DOMAIN_RINGS rings and not tried again once that failed: on bunny and horse
- * 96 % of all repairs hold with one or two rings, and the hopeless faces cost most of the time. */
+ * 96 % of all repairs hold with one or two rings, and the hopeless faces cost most of the time.
+ * A chart flip that failed is tried again in a later sweep only once a kept repair has touched
+ * it (srm_param_untangle): before, each of the dragon's ~600 hopeless flips cost 48 region
+ * solves in every sweep. */
 static bool repair_face(untangle_work *w, const srm_topo *mt, const srm_mvp *mvp,
                         const srm_atlas *a, srm_uv *uv, uint32_t f, bool *chart_flip, bool *nomem)
 {
