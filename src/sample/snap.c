@@ -62,6 +62,41 @@ static int by_distance(const void *a, const void *b)
     return x->id < y->id ? -1 : x->id > y->id;
 }
 
+/* Sorts candidates listed in increasing id by distance, ties by id (by_distance's order): a
+ * stable radix sort on the bits of the distance (non-negative doubles order as their bit
+ * patterns), 8 bits a pass; qsort when there is no room for the second buffer. */
+static void sort_by_distance(snap_candidate *cand, uint32_t count)
+{
+    snap_candidate *tmp = count > 1 ? srm_alloc_array(count, sizeof *tmp) : NULL;
+    if (!tmp) {
+        qsort(cand, count, sizeof *cand, by_distance);
+        return;
+    }
+    snap_candidate *from = cand, *to = tmp;
+    for (unsigned shift = 0; shift < 64; shift += 8) {
+        uint32_t start[257] = {0};
+        for (uint32_t k = 0; k < count; k++) {
+            uint64_t bits;
+            double d = from[k].dist + 0.0; /* −0 → +0 */
+            memcpy(&bits, &d, sizeof bits);
+            start[(bits >> shift & 0xffu) + 1]++;
+        }
+        if (start[1] == count) continue; /* every key has this byte 0: nothing to move */
+        for (int b = 0; b < 256; b++) start[b + 1] += start[b];
+        for (uint32_t k = 0; k < count; k++) {
+            uint64_t bits;
+            double d = from[k].dist + 0.0;
+            memcpy(&bits, &d, sizeof bits);
+            to[start[bits >> shift & 0xffu]++] = from[k];
+        }
+        snap_candidate *t = from;
+        from = to;
+        to = t;
+    }
+    if (from != cand) memcpy(cand, from, count * sizeof *cand);
+    srm_free(tmp);
+}
+
 /* Distance in grid steps between barycentric grid offsets (di, dj) when the base face is laid
  * out equilateral: the metric in which every grid triangle has unit edges. */
 static double grid_dist(double di, double dj)
@@ -567,7 +602,7 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
                                 uint32_t *pending)
 {
     uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
-    qsort(cand, count, sizeof *cand, by_distance);
+    sort_by_distance(cand, count);
     for (uint32_t k = 0; k < count; k++) {
         s->rank[cand[k].id] = k;
         pending[k] = cand[k].id;
@@ -648,17 +683,20 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
-        for (size_t w = 0; w < out->vertex_count; w++)
+        /* in parallel: the first touch of these fresh pages is most of their cost */
+        const int64_t nv = (int64_t)out->vertex_count, nf = (int64_t)out->face_count;
+#pragma omp parallel for schedule(static)
+        for (int64_t w = 0; w < nv; w++) {
             s.owner[w] = SRM_NONE, s.curvature[w] = NAN;
-        if (edges)
-            for (size_t k = 0; k < out->vertex_count; k++)
-                s.on_edge[2 * k] = s.on_edge[2 * k + 1] = NAN, s.rank[k] = SRM_NONE;
-        memcpy(s.resampled, out->positions, 3 * out->vertex_count * sizeof *s.resampled);
-        srm_face_unit_normals(input, s.input_normals);
-        for (size_t f = 0; f < out->face_count; f++)
+            memcpy(s.resampled + 3 * w, out->positions + 3 * w, 3 * sizeof *s.resampled);
+            if (edges) s.on_edge[2 * w] = s.on_edge[2 * w + 1] = NAN, s.rank[w] = SRM_NONE;
+        }
+#pragma omp parallel for schedule(static)
+        for (int64_t f = 0; f < nf; f++)
             s.area2[f] = NAN;
+        srm_face_unit_normals(input, s.input_normals);
         uint32_t count = collect(&s, vertex_count, cand);
-        qsort(cand, count, sizeof *cand, by_distance);
+        sort_by_distance(cand, count);
         for (uint32_t k = 0; k < count; k++) {
             if (snap_one(&s, cand[k].id) != SRM_NONE) stats->snapped++;
         }
