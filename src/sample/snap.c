@@ -55,23 +55,11 @@ typedef struct grid_point {
     double dist; /* from u(v), in grid steps */
 } grid_point;
 
-static int by_distance(const void *a, const void *b)
-{
-    const snap_candidate *x = a, *y = b;
-    if (x->dist != y->dist) return x->dist < y->dist ? -1 : 1;
-    return x->id < y->id ? -1 : x->id > y->id;
-}
-
-/* Sorts candidates listed in increasing id by distance, ties by id (by_distance's order): a
+/* Sorts candidates listed in increasing id by distance, ties by id: a
  * stable radix sort on the bits of the distance (non-negative doubles order as their bit
- * patterns), 8 bits a pass; qsort when there is no room for the second buffer. */
-static void sort_by_distance(snap_candidate *cand, uint32_t count)
+ * patterns), 8 bits a pass; tmp has room for count entries. */
+static void sort_by_distance(snap_candidate *cand, uint32_t count, snap_candidate *tmp)
 {
-    snap_candidate *tmp = count > 1 ? srm_alloc_array(count, sizeof *tmp) : NULL;
-    if (!tmp) {
-        qsort(cand, count, sizeof *cand, by_distance);
-        return;
-    }
     snap_candidate *from = cand, *to = tmp;
     for (unsigned shift = 0; shift < 64; shift += 8) {
         uint32_t start[257] = {0};
@@ -94,7 +82,6 @@ static void sort_by_distance(snap_candidate *cand, uint32_t count)
         to = t;
     }
     if (from != cand) memcpy(cand, from, count * sizeof *cand);
-    srm_free(tmp);
 }
 
 /* Distance in grid steps between barycentric grid offsets (di, dj) when the base face is laid
@@ -597,12 +584,12 @@ static bool first_among_neighbours(const snap_state *s, uint32_t w)
  * decided once every neighbour before it in the order is decided, and then no neighbour after
  * it is (they wait for it), so it sees what the sequential pass would. The candidates of one
  * round are not neighbours, and a decision reads and writes its own star only, so they do not
- * interfere. pending: room for count entries. Returns how many moved. */
+ * interfere. sort_tmp and pending: room for count entries. Returns how many moved. */
 static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *cand,
-                                uint32_t *pending)
+                                snap_candidate *sort_tmp, uint32_t *pending)
 {
     uint32_t count = collect_edge_candidates(s, radius, cand), moved = 0;
-    sort_by_distance(cand, count);
+    sort_by_distance(cand, count, sort_tmp);
     for (uint32_t k = 0; k < count; k++) {
         s->rank[cand[k].id] = k;
         pending[k] = cand[k].id;
@@ -665,6 +652,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     const bool edges = edge_radius > 0;
     size_t slots = edges && out->vertex_count > vertex_count ? out->vertex_count : vertex_count;
     snap_candidate *cand = srm_alloc_array(slots ? slots : 1, sizeof *cand);
+    snap_candidate *sort_tmp = srm_alloc_array(slots ? slots : 1, sizeof *sort_tmp);
     s.owner = srm_alloc_array(out->vertex_count, sizeof *s.owner);
     s.resampled = srm_alloc_array(out->vertex_count, 3 * sizeof *s.resampled);
     s.curvature = srm_alloc_array(out->vertex_count, sizeof *s.curvature);
@@ -678,8 +666,8 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
         s.rank = srm_alloc_array(out->vertex_count, sizeof *s.rank);
         pending = srm_alloc_array(out->vertex_count, sizeof *pending);
     }
-    srm_status st = cand && s.owner && s.resampled && s.curvature && s.input_normals && s.area2 &&
-                            s.moved_near && (!edges || (s.on_edge && s.rank && pending))
+    srm_status st = cand && sort_tmp && s.owner && s.resampled && s.curvature && s.input_normals &&
+                            s.area2 && s.moved_near && (!edges || (s.on_edge && s.rank && pending))
                         ? build_vertex_faces(out, &s.start, &s.faces)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
@@ -696,14 +684,16 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
             s.area2[f] = NAN;
         srm_face_unit_normals(input, s.input_normals);
         uint32_t count = collect(&s, vertex_count, cand);
-        sort_by_distance(cand, count);
+        sort_by_distance(cand, count, sort_tmp);
         for (uint32_t k = 0; k < count; k++) {
             if (snap_one(&s, cand[k].id) != SRM_NONE) stats->snapped++;
         }
         stats->candidates = count;
-        if (edges) stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand, pending);
+        if (edges)
+            stats->snapped_to_edges = snap_onto_edges(&s, edge_radius, cand, sort_tmp, pending);
     }
     srm_free(cand);
+    srm_free(sort_tmp);
     srm_free(s.owner);
     srm_free(s.resampled);
     srm_free(s.start);
