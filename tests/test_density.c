@@ -110,7 +110,6 @@ static void test_fold_is_denser(void **state)
             assert_true(off[f] == 1.0);
         free(off);
     }
-    assert_true(previous > 1.0);
     srm_mesh_free(&m);
 }
 

@@ -255,6 +255,17 @@ static double stretch_cost(region_env *env, uint32_t e)
     return s;
 }
 
+typedef struct edge_cost_ctx {
+    region_env *env; /* with the stretch term */
+    uint32_t e;
+} edge_cost_ctx;
+
+static double edge_stretch_now(void *ctx)
+{
+    edge_cost_ctx *c = ctx;
+    return stretch_cost(c->env, c->e);
+}
+
 /* A fan squeezed against one side: a step with the stretch term (F + S) ends with a lower S
  * than a step with the paper's F alone (at the two minima F + S ≤ F' + S' and F' ≤ F, so
  * S ≤ S'), and neither raises J (the acceptance test is the paper's). */
@@ -285,25 +296,8 @@ static void test_stretch_step_spreads_squeezed_fan(void **state)
     assert_true(srm_diamond_from_y(&r.d, y, &fx.uv[r.free_vertex[0]]));
     srm_uv_normalize(&fx.uv[r.free_vertex[0]]);
     srm_edge_region_free(&r);
-    size_t n = fx.topo.vertex_count;
-    srm_uv *squeezed = malloc(n * sizeof *squeezed);
-    memcpy(squeezed, fx.uv, n * sizeof *squeezed);
-    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1), s0 = stretch_cost(&with, e);
-    double cost[2];
-    region_env *envs[2] = {&without, &with};
-    for (int i = 0; i < 2; i++) {
-        memcpy(fx.uv, squeezed, n * sizeof *squeezed);
-        srm_opt_problem_index(&envs[i]->p);
-        srm_region_result res;
-        SRM_ASSERT_OK(srm_opt_edge_region(&envs[i]->p, e, &envs[i]->ws, &res, NULL));
-        assert_true(res.accepted);
-        assert_true(srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1) <= j0);
-        cost[i] = stretch_cost(&with, e);
-    }
-    if (!(cost[1] < cost[0] && cost[0] < s0))
-        fail_msg("stretch cost squeezed %.9g, after F alone %.9g, after F + S %.9g", s0, cost[0],
-                 cost[1]);
-    free(squeezed);
+    edge_cost_ctx ctx = {&with, e};
+    check_squeeze_relieved(&fx, &without, &with, srm_opt_edge_region, e, edge_stretch_now, &ctx);
     env_free(&with);
     env_free(&without);
     fx_free(&fx);

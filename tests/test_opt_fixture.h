@@ -313,4 +313,40 @@ static inline void env_free(region_env *e)
     srm_free(e->stretch);
 }
 
+/* One region step (srm_opt_edge_region or srm_opt_vertex_region) and the stretch it leaves
+ * (cost, evaluated on fx->uv). */
+typedef srm_status (*region_step_fn)(const srm_opt_problem *p, uint32_t id, srm_opt_workspace *ws,
+                                     srm_region_result *res, srm_error *err);
+typedef double (*stretch_now_fn)(void *ctx);
+
+/* From the squeezed parameterization in fx->uv, a step of region id without the stretch term
+ * and one with it: both are accepted and raise neither J nor the chart flips, and the stretch
+ * ends lower with the term than without, which is lower than the squeeze's. */
+static inline void check_squeeze_relieved(opt_fixture *fx, region_env *without, region_env *with,
+                                          region_step_fn step, uint32_t id, stretch_now_fn cost,
+                                          void *ctx)
+{
+    size_t n = fx->topo.vertex_count;
+    srm_uv *squeezed = malloc(n * sizeof *squeezed);
+    assert_non_null(squeezed);
+    memcpy(squeezed, fx->uv, n * sizeof *squeezed);
+    double j0 = srm_energy(&fx->mvp, &fx->atlas, fx->uv, 1), s0 = cost(ctx), after[2];
+    uint32_t flips0 = srm_count_chart_flips(&fx->topo, &fx->atlas, fx->uv);
+    region_env *envs[2] = {without, with};
+    for (int i = 0; i < 2; i++) {
+        memcpy(fx->uv, squeezed, n * sizeof *squeezed);
+        srm_opt_problem_index(&envs[i]->p);
+        srm_region_result res;
+        SRM_ASSERT_OK(step(&envs[i]->p, id, &envs[i]->ws, &res, NULL));
+        assert_true(res.accepted);
+        assert_true(srm_energy(&fx->mvp, &fx->atlas, fx->uv, 1) <= j0);
+        assert_true(srm_count_chart_flips(&fx->topo, &fx->atlas, fx->uv) <= flips0);
+        after[i] = cost(ctx);
+    }
+    if (!(after[1] < after[0] && after[0] < s0))
+        fail_msg("stretch squeezed %.9g, after the step without the term %.9g, with it %.9g", s0,
+                 after[0], after[1]);
+    free(squeezed);
+}
+
 #endif

@@ -251,6 +251,18 @@ static double stretch_now(vstretch_case *c, const opt_fixture *fx, uint32_t b)
     return srm_vertex_stretch_energy(&c->vs, c->x, NULL);
 }
 
+typedef struct vertex_cost_ctx {
+    vstretch_case *c;
+    const opt_fixture *fx;
+    uint32_t b;
+} vertex_cost_ctx;
+
+static double vertex_stretch_now(void *ctx)
+{
+    vertex_cost_ctx *v = ctx;
+    return stretch_now(v->c, v->fx, v->b);
+}
+
 /* A vertex near b squeezed toward a ring neighbour: a step with the stretch term ends less
  * stretched than the paper's mean-value solve alone (at the minima Q + S ≤ S' with Q' = 0), which
  * is less stretched than the squeeze; neither raises J. */
@@ -276,29 +288,12 @@ static void test_stretch_step_spreads_squeezed_vertex(void **state)
     srm_chart_unmap(&fx.atlas, b, t, &fx.uv[v]);
     srm_uv_normalize(&fx.uv[v]);
     assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
-    size_t n = fx.topo.vertex_count;
-    srm_uv *squeezed = malloc(n * sizeof *squeezed);
-    memcpy(squeezed, fx.uv, n * sizeof *squeezed);
     vstretch_case c; /* every vertex a region step of b can move is free in it */
     vstretch_build(&c, &fx, &with, b, INFINITY);
-    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1), s0 = stretch_now(&c, &fx, b);
-    double cost[2];
-    region_env *envs[2] = {&without, &with};
-    for (int i = 0; i < 2; i++) {
-        memcpy(fx.uv, squeezed, n * sizeof *squeezed);
-        srm_opt_problem_index(&envs[i]->p);
-        srm_region_result res;
-        SRM_ASSERT_OK(srm_opt_vertex_region(&envs[i]->p, b, &envs[i]->ws, &res, NULL));
-        assert_true(res.accepted);
-        assert_true(srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1) <= j0);
-        assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
-        cost[i] = stretch_now(&c, &fx, b);
-    }
-    if (!(cost[1] < cost[0] && cost[0] < s0))
-        fail_msg("stretch squeezed %.9g, after the solve %.9g, with the term %.9g", s0, cost[0],
-                 cost[1]);
+    vertex_cost_ctx ctx = {&c, &fx, b};
+    check_squeeze_relieved(&fx, &without, &with, srm_opt_vertex_region, b, vertex_stretch_now,
+                           &ctx);
     vstretch_free(&c);
-    free(squeezed);
     env_free(&with);
     env_free(&without);
     fx_free(&fx);

@@ -34,19 +34,19 @@ static double vec_length(const double v[3])
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-/* the angle between the faces' normals (0 for coplanar faces, π for a fold onto itself) */
-static double normal_angle(const double *x, const uint32_t *tri, uint32_t f, uint32_t g)
+/* the angle between faces f and g from their (unnormalized) normals: 0 for coplanar faces, π
+ * for a fold onto itself, 0 when one is degenerate */
+static double normal_angle(const double *normal, uint32_t f, uint32_t g)
 {
-    double n[3], m[3];
-    srm_face_normal(x, tri + 3 * (size_t)f, n);
-    srm_face_normal(x, tri + 3 * (size_t)g, m);
+    const double *n = normal + 3 * (size_t)f, *m = normal + 3 * (size_t)g;
     double ln = vec_length(n), lm = vec_length(m);
     if (!(ln > 0.0) || !(lm > 0.0)) return 0.0;
     double c = (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]) / (ln * lm);
     return acos(c > 1.0 ? 1.0 : c < -1.0 ? -1.0 : c);
 }
 
-static double face_curvature(const srm_topo *t, const double *x, const double *area, uint32_t f)
+static double face_curvature(const srm_topo *t, const double *x, const double *normal,
+                             const double *area, uint32_t f)
 {
     if (!(area[f] > 0.0)) return 0.0;
     double sum = 0.0;
@@ -54,8 +54,7 @@ static double face_curvature(const srm_topo *t, const double *x, const double *a
         uint32_t h = 3 * f + (uint32_t)e, o = t->twin[h];
         if (o == SRM_NONE) continue; /* a boundary edge does not bend */
         const double *a = x + 3 * (size_t)t->tri[h], *b = x + 3 * (size_t)t->tri[srm_he_next(h)];
-        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        sum += normal_angle(x, t->tri, f, srm_he_face(o)) * vec_length(d);
+        sum += normal_angle(normal, f, srm_he_face(o)) * srm_distance3(a, b);
     }
     return sum / (4.0 * area[f]);
 }
@@ -106,23 +105,28 @@ srm_status srm_density_weights(const srm_topo *mesh_topo, const double *position
     for (uint32_t f = 0; f < nf; f++)
         w[f] = 1.0;
     if (!(max_ratio > 1.0) || nf == 0) return SRM_OK;
-    double *k = srm_alloc_array(nf, sizeof *k);
+    double *k = srm_alloc_array(nf, sizeof *k), *normal = srm_alloc_array(nf, 3 * sizeof *normal);
     curvature_area *pairs = srm_alloc_array(nf, sizeof *pairs);
-    if (!k || !pairs) {
+    if (!k || !normal || !pairs) {
         srm_free(k);
+        srm_free(normal);
         srm_free(pairs);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the sampling density");
     }
+    for (uint32_t f = 0; f < nf; f++) /* once each: every face is seen from its three edges */
+        srm_face_normal(positions, mesh_topo->tri + 3 * (size_t)f, normal + 3 * (size_t)f);
     for (uint32_t f = 0; f < nf; f++)
-        k[f] = face_curvature(mesh_topo, positions, face_area, f);
+        k[f] = face_curvature(mesh_topo, positions, normal, face_area, f);
+    srm_free(normal);
     smooth_once(mesh_topo, face_area, k, w);
     for (uint32_t f = 0; f < nf; f++)
         pairs[f] = (curvature_area){w[f], face_area[f]};
     double kq = quantile_curvature(pairs, nf), total = 0.0;
     for (uint32_t f = 0; f < nf; f++)
         total += face_area[f];
-    /* a mostly flat surface (a CAD part) has κ_q = 0: then the reference is the curvature of
-     * the sphere of the same area, the least any closed surface bends on average */
+    /* a mostly flat surface (a CAD part) has κ_q = 0, or the rounding noise of its flat faces'
+     * normals: then the reference is the curvature of the sphere of the same area, the least
+     * any closed surface bends on average */
     double sphere = total > 0.0 ? 1.0 / sqrt(total / (4.0 * PI)) : 0.0;
     if (kq < sphere) kq = sphere;
     for (uint32_t f = 0; f < nf; f++) {
