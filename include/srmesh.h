@@ -653,6 +653,12 @@ typedef struct srm_options {
                                 the rest, in proportion to their curvature, so that the error
                                 evens out (carried by the stretch term: none when stretch is
                                 0); 1 = uniform: 8 */
+    int fit;                 /* beyond the paper: nonzero moves the output vertices off the input
+                                surface along their normals, by the least-squares fit of the
+                                output to the input (sample/fit.h): resampled triangles are
+                                chords of the surface, the fit centres them on it. Lowers the
+                                RMS distance by about a fifth; the vertices then no longer lie
+                                exactly on the input: 0 */
 } srm_options;
 void srm_options_default(srm_options *opt);
 
@@ -686,7 +692,16 @@ typedef struct srm_remesh_stats {
         /* parts of optimize: its edge regions, vertex regions and untangling (before and
          * after); of resample: the snapping onto input vertices and edges */
         double edge_regions, vertex_regions, untangle, snap;
+        double fit; /* part of resample: the fit (srm_options.fit) */
     } seconds;
+    struct {                   /* the fit (srm_options.fit; all 0 when it is off) */
+        uint32_t moved;        /* output vertices given an offset */
+        uint32_t limited;      /* of those, vertices whose offset was cut back so that no face
+                                  turns by more than 60 degrees or loses half its area */
+        double rms_before_rel; /* RMS distance of the fit's samples to the input, before the
+                                  fit, over the input's bounding-box diagonal */
+        double offset_rms_rel, offset_max_rel; /* the offsets, over that diagonal */
+    } fit;
 } srm_remesh_stats;
 
 typedef struct srm_result {

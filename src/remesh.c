@@ -9,6 +9,7 @@
 #include "core/core.h"
 #include "core/topo.h"
 #include "param/param.h"
+#include "sample/fit.h"
 #include "sample/refine.h"
 #include "sample/resample.h"
 #include "sample/snap.h"
@@ -320,6 +321,24 @@ static srm_status stage_parameterize(pipeline *p, srm_error *err)
     return SRM_OK;
 }
 
+/* The least-squares fit of the output to the input (srm_options.fit), a part of resample. */
+static srm_status stage_fit(pipeline *p, const uint32_t *source, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    double t0 = srm_now();
+    srm_fit_stats fs;
+    srm_status st = srm_fit_to_surface(p->in, &p->topo, source, &p->result->mesh, &fs, err);
+    if (st != SRM_OK) return st;
+    const double to_rel = s->input.bbox_diagonal > 0 ? p->scale / s->input.bbox_diagonal : 0.0;
+    s->fit.moved = fs.moved;
+    s->fit.limited = fs.limited;
+    s->fit.rms_before_rel = fs.rms_before * to_rel;
+    s->fit.offset_rms_rel = fs.offset_rms * to_rel;
+    s->fit.offset_max_rel = fs.offset_max * to_rel;
+    s->seconds.fit = srm_now() - t0;
+    return SRM_OK;
+}
+
 static srm_status stage_resample(pipeline *p, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -345,6 +364,7 @@ static srm_status stage_resample(pipeline *p, srm_error *err)
     s->seconds.snap = srm_now() - t1;
     srm_unfold_stats us;
     if (st == SRM_OK) st = srm_unfold(p->in, &p->topo, &r->mesh, source, p->ref.base_vertex_count, &us, err);
+    if (st == SRM_OK && p->opt->fit) st = stage_fit(p, source, err);
     srm_free(source);
     if (st != SRM_OK) return st;
     s->output.folded_faces_resampled = us.folded_before;

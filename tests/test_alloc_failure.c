@@ -20,6 +20,7 @@ static void options(srm_options *opt)
     opt->level = 2;
     opt->passes = 1;
     opt->threads = 1;
+    opt->fit = 1; /* the last stage too */
 }
 
 /* Runs srm_remesh with the hooks failing at call fail_at (0: never); returns its status and

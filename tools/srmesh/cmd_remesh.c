@@ -65,6 +65,11 @@ static void usage(FILE *f)
         "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
         "                         the input face under it moves onto that edge: closer to\n"
         "                         the input, less round triangles; 0 = off (default %.3g)\n"
+        "  --fit                  last, move the output vertices off the input surface along\n"
+        "                         their normals by the least-squares fit of the output to\n"
+        "                         the input: resampled triangles are chords of the surface,\n"
+        "                         the fit centres them on it (RMS about a fifth lower; the\n"
+        "                         vertices no longer lie exactly on the input)\n"
         "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
         "  --seed S               random seed of the chartification (default %llu)\n"
         "  --threads T            worker threads, 0 = all cores (default %d)\n"
@@ -174,6 +179,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
     }
     if (!strcmp(name, "--all-levels")) a->all_levels = true;
     else if (!strcmp(name, "--weld")) a->weld = true;
+    else if (!strcmp(name, "--fit")) a->opt.fit = 1;
     else if (!strcmp(name, "--json")) a->json = true;
     else if (!strcmp(name, "--quiet") || !strcmp(name, "-q")) a->quiet = true;
     else return cli_usage_error(CMD, "unknown option '%s'", name);
@@ -244,10 +250,11 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
             "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"density\": %g, "
             "\"aniso\": %g, "
-            "\"snap\": %g, \"snap_edges\": %g, \"seed\": %llu},\n",
+            "\"snap\": %g, \"snap_edges\": %g, \"fit\": %s, \"seed\": %llu},\n",
             a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
             a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.density, a->opt.aniso,
-            a->opt.snap, a->opt.snap_edges, (unsigned long long)a->opt.chart.seed);
+            a->opt.snap, a->opt.snap_edges, a->opt.fit ? "true" : "false",
+            (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
     fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, "
@@ -275,10 +282,18 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
             "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f, "
             "\"edge_regions\": %.4f, \"vertex_regions\": %.4f, \"untangle\": %.4f, "
-            "\"snap\": %.4f},\n",
+            "\"snap\": %.4f, \"fit\": %.4f},\n",
             read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
             s->seconds.resample, write_s, total_s, s->seconds.edge_regions,
-            s->seconds.vertex_regions, s->seconds.untangle, s->seconds.snap);
+            s->seconds.vertex_regions, s->seconds.untangle, s->seconds.snap, s->seconds.fit);
+    fprintf(f, "  \"fit\": {\"moved\": %u, \"limited\": %u, \"rms_before_rel\": ", s->fit.moved,
+            s->fit.limited);
+    json_real(f, s->fit.rms_before_rel);
+    fprintf(f, ", \"offset_rms_rel\": ");
+    json_real(f, s->fit.offset_rms_rel);
+    fprintf(f, ", \"offset_max_rel\": ");
+    json_real(f, s->fit.offset_max_rel);
+    fprintf(f, "},\n");
     fprintf(f, "  \"small_components\": {\"mode\": \"%s\", \"min_vertices\": %d, \"components\": %zu, "
                "\"vertices\": %zu, \"faces\": %zu},\n",
             SMALL_MODE_NAMES[a->small_mode], SMALL_COMPONENT_VERTICES, a->split.small_components,
