@@ -155,7 +155,8 @@ typedef struct srm_chart_check {
                                  * of a local refinement, which do not count towards the size
                                  * that exempts a tile from the normal condition (0: all count) */
     char first_failure[512]; /* a sentence describing the first failure */
-    double max_normal_error; /* max over tiles, on the unit-area mesh */
+    double max_normal_error; /* max over tiles, on the unit-area mesh (0 when normal_eps is 0:
+                              * not computed) */
 } srm_chart_check;
 void srm_chart_check_free(srm_chart_check *k);
 

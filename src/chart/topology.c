@@ -348,11 +348,13 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
             st = add_seed(k, is_seed, v, (srm_chart_condition)f);
     }
     if (st == SRM_OK) st = check_mn(t, p, c, is_seed, k);
-    if (st == SRM_OK) st = srm_chart_normal_error(topo, p, t->label, nt, total_area, nerr);
-    if (st != SRM_OK) goto done;
+    /* with the criterion off the errors are not needed (a tenth of a round on the horse) */
+    if (st == SRM_OK && normal_eps > 0)
+        st = srm_chart_normal_error(topo, p, t->label, nt, total_area, nerr);
+    if (st != SRM_OK || !(normal_eps > 0)) goto done;
     for (uint32_t T = 0; T < nt && st == SRM_OK; T++) {
         if (nerr[T] > k->max_normal_error) k->max_normal_error = nerr[T];
-        if (failed[T] || normal_eps <= 0 || nerr[T] < normal_eps * normal_eps) continue;
+        if (failed[T] || nerr[T] < normal_eps * normal_eps) continue;
         /* a tile too small to split into two useful tiles is exempt: at a sharp crease or a
          * spike even a one-vertex tile can have a large normal error, and splitting towards it
          * only ends in a tile below the minimum size */
