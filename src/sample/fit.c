@@ -21,21 +21,25 @@
 #define WALK_STEPS 64
 #define WALK_FAN 64
 
-typedef struct fit_sample {
-    double r;   /* signed distance to the closest input point along its face normal */
-    float c[3]; /* n_k . m_s for the face's corners k */
-} fit_sample;
+/* A face corner's share of its vertex's row of the normal equations: the products of the
+ * samples' coefficients b c of that corner with those of each corner of the face, and with the
+ * samples' distances, weighted. Single precision: the offsets need no more. */
+typedef struct corner_row {
+    float a[3];
+    float rhs;
+} corner_row;
 
 typedef struct fit_state {
     const srm_mesh *input, *out;
     const srm_topo *input_topo;
     const uint32_t *source;
     uint32_t *start, *faces; /* the faces around each output vertex (CSR) */
+    uint32_t *slot;          /* per face corner 3f + c: its place k in that CSR */
+    corner_row *row;         /* per place k: that face corner's share of the row */
     double *normal;          /* unit vertex normals, 0 where undefined */
-    double *weight;          /* per output face: area / 3 */
-    fit_sample *sample;      /* 3 per output face */
-    /* the normal equations, row v over v and its neighbours: at row_start(v), count[v] entries
-     * (room for 2 per face around v and v itself) */
+    double *input_normal;    /* unit normals of the input faces, 0 where undefined */
+    double *weight, *err2;   /* per output face: area / 3, and its samples' weighted r^2 */
+    /* the normal equations, row v over v and its neighbours: at row_start(v), count[v] entries */
     uint32_t *column, *count;
     double *value, *rhs, *offset, *next;
 } fit_state;
@@ -50,7 +54,8 @@ static bool build_stars(fit_state *s)
     const srm_mesh *m = s->out;
     s->start = srm_calloc(m->vertex_count + 1, sizeof *s->start);
     s->faces = srm_alloc_array(3 * m->face_count + 1, sizeof *s->faces);
-    if (!s->start || !s->faces) return false;
+    s->slot = srm_alloc_array(3 * m->face_count + 1, sizeof *s->slot);
+    if (!s->start || !s->faces || !s->slot) return false;
     for (size_t k = 0; k < 3 * m->face_count; k++)
         s->start[m->triangles[k] + 1]++;
     for (size_t v = 0; v < m->vertex_count; v++)
@@ -58,8 +63,10 @@ static bool build_stars(fit_state *s)
     uint32_t *fill = srm_alloc_array(m->vertex_count + 1, sizeof *fill);
     if (!fill) return false;
     memcpy(fill, s->start, m->vertex_count * sizeof *fill);
-    for (size_t k = 0; k < 3 * m->face_count; k++)
-        s->faces[fill[m->triangles[k]]++] = (uint32_t)(k / 3);
+    for (size_t k = 0; k < 3 * m->face_count; k++) {
+        s->slot[k] = fill[m->triangles[k]]++;
+        s->faces[s->slot[k]] = (uint32_t)(k / 3);
+    }
     srm_free(fill);
     return true;
 }
@@ -119,11 +126,11 @@ static uint32_t closer_in_fan(const fit_state *s, uint32_t h0, uint32_t f, const
  * corners, if it is closer; while it lies inside, to a closer face across one of its edges (a
  * crease). Strictly decreasing, so it ends, at a local minimum: for a point this close to the
  * surface (a part of an output edge), the closest point. A point within on2 (squared) of a
- * face lies on it: the walk ends there. Returns the face. */
+ * face lies on it: the walk ends there. Starts from f's closest point (q, bary, at squared
+ * distance best), and returns the face. */
 static uint32_t closest_by_walk(const fit_state *s, uint32_t f, const double p[3], double on2,
-                                double q[3])
+                                double best, double q[3], double bary[3])
 {
-    double bary[3], best = face_closest(s->input, f, p, q, bary);
     for (unsigned step = 0; step < WALK_STEPS && best > on2; step++) {
         const double at[3] = {bary[0], bary[1], bary[2]}; /* the search may overwrite bary */
         uint32_t next = SRM_NONE;
@@ -154,87 +161,121 @@ static uint32_t closest_by_walk(const fit_state *s, uint32_t f, const double p[3
 /* Of the input faces the corners t of an output face lie on, the one closest to p (a vertex
  * snapped onto an input vertex or edge names one face around it, which need not be the one
  * under the output face), from corner `first` on, ending at one within on2 (squared) of p;
- * SRM_NONE when no corner's is known. */
+ * its squared distance, closest point and barycentric coordinates in *best, q, bary; SRM_NONE
+ * when no corner's is known. */
 static uint32_t nearest_source(const fit_state *s, const uint32_t t[3], unsigned first,
-                               const double p[3], double on2)
+                               const double p[3], double on2, double *best, double q[3],
+                               double bary[3])
 {
     uint32_t best_face = SRM_NONE;
-    double best = INFINITY;
-    for (unsigned k = 0; k < 3 && best > on2; k++) {
+    *best = INFINITY;
+    for (unsigned k = 0; k < 3 && *best > on2; k++) {
         const uint32_t f = s->source[t[(first + k) % 3]];
         if (f == SRM_NONE || f == best_face) continue;
-        double q[3], bary[3], d = face_closest(s->input, f, p, q, bary);
-        if (d < best) best = d, best_face = f;
+        double fq[3], fb[3], d = face_closest(s->input, f, p, fq, fb);
+        if (d < *best) {
+            *best = d, best_face = f;
+            memcpy(q, fq, sizeof fq);
+            memcpy(bary, fb, sizeof fb);
+        }
     }
     return best_face;
 }
 
-/* The closest input point of each rule point of each output face, walked to from the nearest
- * of the input faces its corners lie on (its own corner's first). */
+static void unit_input_normals(fit_state *s)
+{
+    const srm_mesh *in = s->input;
+#pragma omp parallel for schedule(static)
+    for (size_t f = 0; f < in->face_count; f++) {
+        double *n = s->input_normal + 3 * f;
+        srm_face_normal(in->positions, in->triangles + 3 * f, n);
+        const double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3; c++)
+            n[c] = l > 0 ? n[c] / l : 0.0;
+    }
+}
+
+/* The closest input point of each rule point of output face f, walked to from the nearest of
+ * the input faces its corners lie on (its own corner's first): its distance r along that input
+ * face's unit normal m, and the coefficients c_k = n_k . m of the corners (all 0 when no
+ * closest point is known or the input face is degenerate: no weight). */
+static void face_samples(const fit_state *s, size_t f, double r[3], double c[3][3])
+{
+    const srm_mesh *m = s->out;
+    const uint32_t *t = m->triangles + 3 * f;
+    const double *x[3] = {m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
+                          m->positions + 3 * (size_t)t[2]};
+    for (unsigned j = 0; j < 3; j++) {
+        r[j] = c[j][0] = c[j][1] = c[j][2] = 0.0;
+        double p[3], q[3] = {0, 0, 0}, bary[3] = {0, 0, 0}, d2;
+        for (int k = 0; k < 3; k++)
+            p[k] =
+                rule_bary(j, 0) * x[0][k] + rule_bary(j, 1) * x[1][k] + rule_bary(j, 2) * x[2][k];
+        /* on the surface to a billionth of the distance to the nearest corner */
+        const double on = 1e-9 * srm_distance3(p, x[j]), on2 = on * on;
+        uint32_t g = nearest_source(s, t, j, p, on2, &d2, q, bary);
+        if (g == SRM_NONE) continue;
+        g = closest_by_walk(s, g, p, on2, d2, q, bary);
+        const double *mn = s->input_normal + 3 * (size_t)g;
+        r[j] = (q[0] - p[0]) * mn[0] + (q[1] - p[1]) * mn[1] + (q[2] - p[2]) * mn[2];
+        for (int k = 0; k < 3; k++) {
+            const double *n = s->normal + 3 * (size_t)t[k];
+            c[j][k] = n[0] * mn[0] + n[1] * mn[1] + n[2] * mn[2];
+        }
+    }
+}
+
+/* Samples every output face and writes its corners' shares of the normal equations, each at
+ * its place in the CSR of its vertex (so that a row is then summed from consecutive entries). */
 static void find_samples(fit_state *s)
 {
     const srm_mesh *m = s->out;
 #pragma omp parallel for schedule(dynamic, 1024)
     for (size_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = m->triangles + 3 * f;
-        const double *x[3] = {m->positions + 3 * (size_t)t[0], m->positions + 3 * (size_t)t[1],
-                              m->positions + 3 * (size_t)t[2]};
-        double fn[3];
-        srm_face_normal(m->positions, t, fn);
-        s->weight[f] = 0.5 * sqrt(fn[0] * fn[0] + fn[1] * fn[1] + fn[2] * fn[2]) / 3.0;
-        for (unsigned j = 0; j < 3; j++) {
-            fit_sample *smp = &s->sample[3 * f + j];
-            *smp = (fit_sample){0, {0, 0, 0}}; /* no weight unless a closest point is found */
-            double p[3], q[3], mn[3];
-            for (int c = 0; c < 3; c++)
-                p[c] = rule_bary(j, 0) * x[0][c] + rule_bary(j, 1) * x[1][c] +
-                       rule_bary(j, 2) * x[2][c];
-            /* on the surface to a billionth of the distance to the nearest corner */
-            const double on = 1e-9 * srm_distance3(p, x[j]), on2 = on * on;
-            const uint32_t start = nearest_source(s, t, j, p, on2);
-            if (start == SRM_NONE) continue;
-            const uint32_t g = closest_by_walk(s, start, p, on2, q);
-            srm_face_normal(s->input->positions, s->input->triangles + 3 * (size_t)g, mn);
-            const double l = sqrt(mn[0] * mn[0] + mn[1] * mn[1] + mn[2] * mn[2]);
-            if (!(l > 0)) continue; /* a degenerate input face: no direction to fit along */
-            for (int c = 0; c < 3; c++)
-                mn[c] /= l;
-            smp->r = (q[0] - p[0]) * mn[0] + (q[1] - p[1]) * mn[1] + (q[2] - p[2]) * mn[2];
-            for (int k = 0; k < 3; k++) {
-                const double *n = s->normal + 3 * (size_t)t[k];
-                smp->c[k] = (float)(n[0] * mn[0] + n[1] * mn[1] + n[2] * mn[2]);
+        double n[3], r[3], c[3][3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        const double w = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) / 3.0;
+        face_samples(s, f, r, c);
+        s->weight[f] = w;
+        s->err2[f] = w * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        for (unsigned corner = 0; corner < 3; corner++) {
+            corner_row *row = &s->row[s->slot[3 * f + corner]];
+            double rhs = 0.0, a[3] = {0, 0, 0};
+            for (unsigned j = 0; j < 3; j++) {
+                const double mine = w * rule_bary(j, corner) * c[j][corner];
+                rhs += mine * r[j];
+                for (unsigned k = 0; k < 3; k++)
+                    a[k] += mine * rule_bary(j, k) * c[j][k];
             }
+            row->rhs = (float)rhs;
+            for (unsigned k = 0; k < 3; k++)
+                row->a[k] = (float)a[k];
         }
     }
 }
 
+/* Row v has room for v and its neighbours: as many as its faces, one more on a boundary. */
 static size_t row_start(const fit_state *s, size_t v)
 {
-    return 2 * (size_t)s->start[v] + v;
+    return (size_t)s->start[v] + 2 * v;
 }
 
-/* Row v of the normal equations: for each face around v, the products of the samples'
- * coefficients b c of v with those of each corner, weighted; and the right-hand side. */
+/* Row v of the normal equations, summed over the faces around v. */
 static void assemble_row(fit_state *s, size_t v)
 {
     const size_t at = row_start(s, v);
     uint32_t n = 0;
     double rhs = 0.0;
     for (uint32_t k = s->start[v]; k < s->start[v + 1]; k++) {
-        const uint32_t f = s->faces[k], *t = s->out->triangles + 3 * (size_t)f;
-        const unsigned corner = t[0] == v ? 0 : t[1] == v ? 1 : 2;
-        for (unsigned j = 0; j < 3; j++) {
-            const fit_sample *smp = &s->sample[3 * (size_t)f + j];
-            const double mine = s->weight[f] * rule_bary(j, corner) * smp->c[corner];
-            rhs += mine * smp->r;
-            for (unsigned c = 0; c < 3; c++) {
-                const double a = mine * rule_bary(j, c) * smp->c[c];
-                uint32_t e = 0;
-                while (e < n && s->column[at + e] != t[c])
-                    e++;
-                if (e == n) s->column[at + n] = t[c], s->value[at + n++] = 0.0;
-                s->value[at + e] += a;
-            }
+        const uint32_t *t = s->out->triangles + 3 * (size_t)s->faces[k];
+        const corner_row *row = &s->row[k];
+        rhs += row->rhs;
+        for (unsigned c = 0; c < 3; c++) {
+            uint32_t e = 0;
+            while (e < n && s->column[at + e] != t[c])
+                e++;
+            if (e == n) s->column[at + n] = t[c], s->value[at + n++] = 0.0;
+            s->value[at + e] += row->a[c];
         }
     }
     s->count[v] = n;
@@ -329,9 +370,12 @@ static void free_state(fit_state *s)
 {
     srm_free(s->start);
     srm_free(s->faces);
+    srm_free(s->slot);
+    srm_free(s->row);
     srm_free(s->normal);
+    srm_free(s->input_normal);
     srm_free(s->weight);
-    srm_free(s->sample);
+    srm_free(s->err2);
     srm_free(s->column);
     srm_free(s->count);
     srm_free(s->value);
@@ -354,27 +398,29 @@ srm_status srm_fit_to_surface(const srm_mesh *input, const srm_topo *input_topo,
     s.out = out;
     const size_t nv = out->vertex_count, nf = out->face_count;
     s.normal = srm_alloc_array(nv, 3 * sizeof *s.normal);
+    s.input_normal = srm_alloc_array(input->face_count + 1, 3 * sizeof *s.input_normal);
+    s.row = srm_alloc_array(nf, 3 * sizeof *s.row);
     s.weight = srm_alloc_array(nf, sizeof *s.weight);
-    s.sample = srm_alloc_array(nf, 3 * sizeof *s.sample);
-    const size_t entries = 6 * nf + nv; /* 2 per face corner, 1 per vertex */
+    s.err2 = srm_alloc_array(nf, sizeof *s.err2);
+    const size_t entries = 3 * nf + 2 * nv; /* row_start */
     s.column = srm_alloc_array(entries, sizeof *s.column);
     s.value = srm_alloc_array(entries, sizeof *s.value);
     s.count = srm_alloc_array(nv, sizeof *s.count);
     s.rhs = srm_alloc_array(nv, sizeof *s.rhs);
     s.offset = srm_alloc_array(nv, sizeof *s.offset);
     s.next = srm_alloc_array(nv, sizeof *s.next);
-    if (!build_stars(&s) || !s.normal || !s.weight || !s.sample || !s.column || !s.value ||
-        !s.count || !s.rhs || !s.offset || !s.next) {
+    if (!build_stars(&s) || !s.normal || !s.input_normal || !s.row || !s.weight || !s.err2 ||
+        !s.column || !s.value || !s.count || !s.rhs || !s.offset || !s.next) {
         free_state(&s);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory fitting the output to the input");
     }
     vertex_normals(&s);
+    unit_input_normals(&s);
     find_samples(&s);
     double sum = 0.0, area = 0.0; /* in order: the same for any thread count */
     for (size_t f = 0; f < nf; f++) {
         area += 3.0 * s.weight[f];
-        for (unsigned j = 0; j < 3; j++)
-            sum += s.weight[f] * s.sample[3 * f + j].r * s.sample[3 * f + j].r;
+        sum += s.err2[f];
     }
     solve_offsets(&s);
     double *moved = srm_alloc_array(nv, 3 * sizeof *moved);

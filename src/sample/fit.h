@@ -16,8 +16,10 @@
  * m_s, and b_sk are s's barycentric coordinates. The closest points are found once, for the
  * output as resampled (the change they see from offsets this small is second order). lambda
  * is SRM_FIT_DAMPING times the mean diagonal of the system: it keeps vertices that few samples
- * see where they are. The system (a weighted mass matrix) is solved by damped Jacobi sweeps,
- * each vertex gathering from its faces, so the result does not depend on the thread count.
+ * see where they are. Each face writes its corners' shares of the normal equations (a weighted
+ * mass matrix) next to each other in the star of their vertex; each row is summed from them, in
+ * order, and the system is solved by damped Jacobi sweeps, so the result does not depend on
+ * the thread count.
  *
  * Guard: an output face whose normal would turn by more than 60 degrees, or whose area would
  * fall below half, has the offsets of its corners halved until it does not (at most
