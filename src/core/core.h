@@ -41,6 +41,13 @@ void srm_error_clear(srm_error *err);
 bool srm_mul_size(size_t a, size_t b, size_t *out);
 bool srm_add_size(size_t a, size_t b, size_t *out);
 
+/* The faces around each vertex of mesh (CSR): vertex v's faces, in increasing order, are
+ * faces[start[v] .. start[v+1]); start has vertex_count + 1 entries, faces 3 face_count. When
+ * slot is non-NULL it receives, per face corner 3f + c, the place of f in its vertex's list.
+ * SRM_ERR_NOMEM (nothing left allocated) when memory runs out; the caller frees the arrays. */
+srm_status srm_mesh_vertex_faces(const srm_mesh *mesh, uint32_t **start, uint32_t **faces,
+                                 uint32_t **slot);
+
 /* Monotonic wall clock in seconds. */
 double srm_now(void);
 

@@ -1,4 +1,4 @@
-/* srm_mesh lifetime: allocation, copy, free. */
+/* srm_mesh lifetime: allocation, copy, free; the faces around each vertex. */
 #include "core.h"
 
 #include <string.h>
@@ -54,5 +54,36 @@ srm_status srm_mesh_copy(srm_mesh *dst, const srm_mesh *src)
         srm_mesh_free(dst);
         return SRM_ERR_NOMEM;
     }
+    return SRM_OK;
+}
+
+srm_status srm_mesh_vertex_faces(const srm_mesh *mesh, uint32_t **start, uint32_t **faces,
+                                 uint32_t **slot)
+{
+    const size_t nv = mesh->vertex_count, corners = 3 * mesh->face_count;
+    *start = srm_calloc(nv + 1, sizeof **start);
+    *faces = srm_alloc_array(corners + 1, sizeof **faces);
+    uint32_t *fill = srm_alloc_array(nv + 1, sizeof *fill), *at = NULL;
+    if (slot) at = *slot = srm_alloc_array(corners + 1, sizeof **slot);
+    if (!*start || !*faces || !fill || (slot && !at)) {
+        srm_free(*start);
+        srm_free(*faces);
+        srm_free(fill);
+        srm_free(at);
+        *start = *faces = NULL;
+        if (slot) *slot = NULL;
+        return SRM_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < corners; k++)
+        (*start)[mesh->triangles[k] + 1]++;
+    for (size_t v = 0; v < nv; v++)
+        (*start)[v + 1] += (*start)[v];
+    memcpy(fill, *start, nv * sizeof *fill);
+    for (size_t k = 0; k < corners; k++) {
+        const uint32_t place = fill[mesh->triangles[k]]++;
+        (*faces)[place] = (uint32_t)(k / 3);
+        if (at) at[k] = place;
+    }
+    srm_free(fill);
     return SRM_OK;
 }

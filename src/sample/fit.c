@@ -49,28 +49,6 @@ static double rule_bary(unsigned sample, unsigned corner)
     return sample == corner ? RULE_NEAR : RULE_FAR;
 }
 
-static bool build_stars(fit_state *s)
-{
-    const srm_mesh *m = s->out;
-    s->start = srm_calloc(m->vertex_count + 1, sizeof *s->start);
-    s->faces = srm_alloc_array(3 * m->face_count + 1, sizeof *s->faces);
-    s->slot = srm_alloc_array(3 * m->face_count + 1, sizeof *s->slot);
-    if (!s->start || !s->faces || !s->slot) return false;
-    for (size_t k = 0; k < 3 * m->face_count; k++)
-        s->start[m->triangles[k] + 1]++;
-    for (size_t v = 0; v < m->vertex_count; v++)
-        s->start[v + 1] += s->start[v];
-    uint32_t *fill = srm_alloc_array(m->vertex_count + 1, sizeof *fill);
-    if (!fill) return false;
-    memcpy(fill, s->start, m->vertex_count * sizeof *fill);
-    for (size_t k = 0; k < 3 * m->face_count; k++) {
-        s->slot[k] = fill[m->triangles[k]]++;
-        s->faces[s->slot[k]] = (uint32_t)(k / 3);
-    }
-    srm_free(fill);
-    return true;
-}
-
 /* Area-weighted unit vertex normals (each vertex sums its own faces: no race, fixed order). */
 static void vertex_normals(fit_state *s)
 {
@@ -409,8 +387,9 @@ srm_status srm_fit_to_surface(const srm_mesh *input, const srm_topo *input_topo,
     s.rhs = srm_alloc_array(nv, sizeof *s.rhs);
     s.offset = srm_alloc_array(nv, sizeof *s.offset);
     s.next = srm_alloc_array(nv, sizeof *s.next);
-    if (!build_stars(&s) || !s.normal || !s.input_normal || !s.row || !s.weight || !s.err2 ||
-        !s.column || !s.value || !s.count || !s.rhs || !s.offset || !s.next) {
+    if (srm_mesh_vertex_faces(out, &s.start, &s.faces, &s.slot) != SRM_OK || !s.normal ||
+        !s.input_normal || !s.row || !s.weight || !s.err2 || !s.column || !s.value || !s.count ||
+        !s.rhs || !s.offset || !s.next) {
         free_state(&s);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory fitting the output to the input");
     }

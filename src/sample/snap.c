@@ -614,28 +614,6 @@ static uint32_t snap_onto_edges(snap_state *s, double radius, snap_candidate *ca
     return moved;
 }
 
-/* The output faces around each output vertex (CSR). */
-static srm_status build_vertex_faces(const srm_mesh *out, uint32_t **start, uint32_t **faces)
-{
-    size_t nv = out->vertex_count, nf = out->face_count;
-    *start = srm_alloc_array(nv + 1, sizeof **start);
-    *faces = srm_alloc_array(3 * nf, sizeof **faces);
-    uint32_t *fill = srm_alloc_array(nv, sizeof *fill);
-    srm_status st = *start && *faces && fill ? SRM_OK : SRM_ERR_NOMEM;
-    if (st == SRM_OK) {
-        memset(*start, 0, (nv + 1) * sizeof **start);
-        for (size_t k = 0; k < 3 * nf; k++)
-            (*start)[out->triangles[k] + 1]++;
-        for (size_t v = 0; v < nv; v++)
-            (*start)[v + 1] += (*start)[v];
-        memcpy(fill, *start, nv * sizeof *fill);
-        for (size_t k = 0; k < 3 * nf; k++)
-            (*faces)[fill[out->triangles[k]]++] = (uint32_t)(k / 3);
-    }
-    srm_free(fill);
-    return st;
-}
-
 srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
                             const srm_topo *input_topo, const srm_uv *uv, uint32_t vertex_count,
                             double radius, double edge_radius, srm_mesh *out, uint32_t *source,
@@ -668,7 +646,7 @@ srm_status srm_snap_samples(const srm_refinement *ref, const srm_mesh *input,
     }
     srm_status st = cand && sort_tmp && s.owner && s.resampled && s.curvature && s.input_normals &&
                             s.area2 && s.moved_near && (!edges || (s.on_edge && s.rank && pending))
-                        ? build_vertex_faces(out, &s.start, &s.faces)
+                        ? srm_mesh_vertex_faces(out, &s.start, &s.faces, NULL)
                         : SRM_ERR_NOMEM;
     if (st == SRM_OK) {
         /* in parallel: the first touch of these fresh pages is most of their cost */

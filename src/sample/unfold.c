@@ -57,18 +57,8 @@ static void mark_boundary(const srm_mesh *out, adjacency *a, uint32_t v)
 
 static bool adjacency_build(const srm_mesh *out, adjacency *a)
 {
-    const size_t nv = out->vertex_count, nf = out->face_count;
-    a->start = srm_calloc(nv + 1, sizeof *a->start);
-    a->face = srm_alloc_array(3 * nf + 1, sizeof *a->face);
-    a->boundary = srm_calloc(nv + 1, 1);
-    if (!a->start || !a->face || !a->boundary) return false;
-    for (size_t i = 0; i < 3 * nf; i++) a->start[out->triangles[i] + 1]++;
-    for (size_t v = 0; v < nv; v++) a->start[v + 1] += a->start[v];
-    for (size_t f = 0; f < nf; f++)
-        for (int k = 0; k < 3; k++) a->face[a->start[out->triangles[3 * f + k]]++] = (uint32_t)f;
-    for (size_t v = nv; v > 0; v--) a->start[v] = a->start[v - 1];
-    a->start[0] = 0;
-    return true;
+    a->boundary = srm_calloc(out->vertex_count + 1, 1);
+    return a->boundary && srm_mesh_vertex_faces(out, &a->start, &a->face, NULL) == SRM_OK;
 }
 
 /* How deep the faces around v are folded: the sum of their negative agreements (0: none). */
