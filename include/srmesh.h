@@ -608,6 +608,18 @@ typedef struct srm_chart_stats {
 srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt, srm_mesh *base,
                         uint32_t *tile_of_vertex, srm_chart_stats *stats, srm_error *err);
 
+/* The initial seed count for which srm_chartify(mesh, opt) ends with the number of tiles
+ * closest to `target` (opt->base_vertices is ignored): the repairs, and the normal condition
+ * unless opt->normal_eps is 0, add tiles to the seeds, about as many near the target, so each
+ * try subtracts the last excess from the seed count, for at most SRM_CHART_COUNT_TRIES
+ * chartifications, stopping at an exact hit or a count tried before; of equally close counts the
+ * first found. *seeds and *tiles (nullable) get the count and the tiles it ends with. Fails as
+ * srm_chartify does (on the first try; a later failing try is skipped). */
+#define SRM_CHART_COUNT_TRIES 8
+srm_status srm_chartify_seeds_for(const srm_mesh *mesh, const srm_chart_options *opt,
+                                  uint32_t target, uint32_t *seeds, uint32_t *tiles,
+                                  srm_error *err);
+
 /* SRM_SECTION_REMESH */
 
 /* ------------------------------------------------------------------------------------------ */

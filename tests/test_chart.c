@@ -511,6 +511,54 @@ static void test_bad_options(void **state)
     srm_mesh_free(&m);
 }
 
+static uint32_t distance(uint32_t a, uint32_t b)
+{
+    return a > b ? a - b : b - a;
+}
+
+/* The tiles srm_chartify ends with from `seeds` seeds, normal condition off. */
+static uint32_t tiles_from_seeds(const srm_mesh *m, uint32_t seeds)
+{
+    srm_chart_options opt;
+    srm_chart_options_default(&opt);
+    opt.normal_eps = 0;
+    opt.base_vertices = seeds;
+    srm_mesh base;
+    srm_chart_stats st;
+    SRM_ASSERT_OK(srm_chartify(m, &opt, &base, NULL, &st, NULL));
+    srm_mesh_free(&base);
+    return st.base_vertices;
+}
+
+/* srm_chartify_seeds_for: on the disk the EB repairs add 11 tiles to 40 seeds and on the
+ * genus-3 surface the MN repairs 5; the search ends closer to the target than starting from
+ * it, and its seed count gives the tiles it reports. A target of 0 is refused. */
+static void test_seeds_for_final_count(void **state)
+{
+    (void)state;
+    const char *specs[] = {"@disk", "@genus:3"};
+    for (int i = 0; i < 2; i++) {
+        srm_mesh m;
+        SRM_ASSERT_OK(srm_procedural(specs[i], &m, NULL));
+        srm_chart_options opt;
+        srm_chart_options_default(&opt);
+        opt.normal_eps = 0;
+        const uint32_t target = 40, plain = tiles_from_seeds(&m, target);
+        uint32_t seeds = 0, tiles = 0;
+        SRM_ASSERT_OK(srm_chartify_seeds_for(&m, &opt, target, &seeds, &tiles, NULL));
+        print_message("%s: %u seeds -> %u tiles; %u seeds -> %u\n", specs[i], target, plain, seeds,
+                      tiles);
+        assert_true(plain > target); /* the repairs add tiles here */
+        assert_true(seeds < target);
+        assert_true(distance(tiles, target) < distance(plain, target));
+        assert_int_equal(tiles_from_seeds(&m, seeds), tiles);
+        srm_error err;
+        assert_int_equal(srm_chartify_seeds_for(&m, &opt, 0, &seeds, &tiles, &err),
+                         SRM_ERR_INVALID);
+        srm_mesh_free(&m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -529,6 +577,7 @@ int main(void)
         cmocka_unit_test(test_tiny_tunnel),
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_bad_options),
+        cmocka_unit_test(test_seeds_for_final_count),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

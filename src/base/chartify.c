@@ -52,3 +52,52 @@ srm_status srm_chartify(const srm_mesh *mesh, const srm_chart_options *opt_in, s
     stats->seconds = srm_now() - t0;
     return st;
 }
+
+/* The tiles srm_chartify ends with from `seeds` initial seeds; 0 when it fails. */
+static uint32_t tiles_from(const srm_mesh *mesh, srm_chart_options opt, uint32_t seeds,
+                           srm_status *st, srm_error *err)
+{
+    opt.base_vertices = seeds;
+    srm_mesh base;
+    srm_chart_stats stats;
+    *st = srm_chartify(mesh, &opt, &base, NULL, &stats, err);
+    srm_mesh_free(&base);
+    return *st == SRM_OK ? stats.base_vertices : 0;
+}
+
+srm_status srm_chartify_seeds_for(const srm_mesh *mesh, const srm_chart_options *opt_in,
+                                  uint32_t target, uint32_t *seeds, uint32_t *tiles, srm_error *err)
+{
+    srm_chart_options opt;
+    if (opt_in)
+        opt = *opt_in;
+    else
+        srm_chart_options_default(&opt);
+    if (target < 1)
+        return srm_fail(err, SRM_ERR_INVALID, "the target tile count must be at least 1");
+    uint32_t tried[SRM_CHART_COUNT_TRIES], best_seeds = 0, best_tiles = 0, count = target;
+    for (unsigned n = 0; n < SRM_CHART_COUNT_TRIES; n++) {
+        bool seen = false;
+        for (unsigned k = 0; k < n; k++)
+            seen = seen || tried[k] == count;
+        if (seen) break;
+        tried[n] = count;
+        srm_status st;
+        srm_error sub;
+        const uint32_t got = tiles_from(mesh, opt, count, &st, n == 0 ? err : &sub);
+        if (st != SRM_OK) {
+            if (n == 0) return st;
+            break; /* keep the best so far */
+        }
+        const uint32_t off = got > target ? got - target : target - got;
+        if (!best_seeds || off < (best_tiles > target ? best_tiles - target : target - best_tiles))
+            best_seeds = count, best_tiles = got;
+        if (got == target) break;
+        /* seeds - (got - target), at least 1 */
+        const int64_t next = (int64_t)count - ((int64_t)got - (int64_t)target);
+        count = next < 1 ? 1 : (uint32_t)next;
+    }
+    if (seeds) *seeds = best_seeds;
+    if (tiles) *tiles = best_tiles;
+    return SRM_OK;
+}

@@ -24,6 +24,8 @@ static const char *const SMALL_MODE_NAMES[] = {"error", "drop", "keep"};
 typedef struct remesh_args {
     const char *input, *output, *save_base, *save_tiles, *stats;
     bool all_levels, quiet, json, weld;
+    bool base_given, normal_eps_given;
+    uint32_t final_base; /* --final-base: the base vertex count to end with, 0 = off */
     double handles; /* --remove-handles: radius relative to the bounding-box diagonal, 0 = off */
     int small_mode;              /* SMALL_ERROR, SMALL_DROP, SMALL_KEEP */
     srm_mesh small;              /* the components set aside (SMALL_KEEP writes them unchanged) */
@@ -45,7 +47,11 @@ static void usage(FILE *f)
         "its vertices in hierarchical order: level l is the first V_l vertices (see README).\n\n"
         "options:\n"
         "  -o, --output FILE      the finest level (.obj .off .ply .stl) (required)\n"
-        "  --base N               initial number of base vertices (default %u)\n"
+        "  --base N               initial number of base vertices; the topology repairs and\n"
+        "                         the normal condition add more (default %u)\n"
+        "  --final-base N         end with about N base vertices instead: the normal\n"
+        "                         condition is off (unless --normal-eps is given) and the\n"
+        "                         initial count is searched (at most %d chartifications)\n"
         "  --level L              refinement level, 0..%d (default %u)\n"
         "  --h H                  chart shape near base vertices, 0 (polar map) .. 1 (default %g)\n"
         "  --delta0 D             blending weight is 1 up to this base distance (default %g)\n"
@@ -58,7 +64,12 @@ static void usage(FILE *f)
         "  --density R            parts more curved than 90%% of the surface get up to R\n"
         "                         times the sampling density of the rest, in proportion\n"
         "                         to their curvature, so the error evens out (carried by\n"
-        "                         the stretch term); 1 = uniform (default %g)\n"
+        "                         the stretch term); 1 = uniform (default %g)\n",
+        d.chart.base_vertices, SRM_CHART_COUNT_TRIES, SRM_MAX_LEVELS, d.level, d.h, d.delta0,
+        d.delta1, d.chart.normal_eps, d.passes, d.stretch, d.density);
+    /* in two parts: one string literal may hold at most 4095 characters in C99 */
+    fprintf(
+        f,
         "  --snap R               an input vertex whose nearest grid point is at most R grid\n"
         "                         steps away moves that output vertex onto itself, so the\n"
         "                         output passes through it; 0 = off (default %.3g: any)\n"
@@ -90,9 +101,8 @@ static void usage(FILE *f)
         "  -q, --quiet            no progress display, no warnings\n"
         "  -h, --help             this help\n\n"
         "Exit codes: 0 success, 1 bad input or failure (nothing is written), 2 bad usage.\n",
-        d.chart.base_vertices, SRM_MAX_LEVELS, d.level, d.h, d.delta0, d.delta1, d.chart.normal_eps,
-        d.passes, d.stretch, d.density, d.snap, d.snap_edges, d.aniso,
-        (unsigned long long)d.chart.seed, d.threads, SMALL_COMPONENT_VERTICES);
+        d.snap, d.snap_edges, d.aniso, (unsigned long long)d.chart.seed, d.threads,
+        SMALL_COMPONENT_VERTICES);
 }
 
 /* Value of option argv[*i] (advancing *i); NULL and a usage error when it is missing. */
@@ -158,19 +168,21 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
             }
         return cli_usage_error(CMD, "--small-components: '%s' is not one of error, drop, keep", v);
     }
+    if (!strcmp(name, "--normal-eps")) a->normal_eps_given = true;
     for (size_t k = 0; k < sizeof reals / sizeof reals[0]; k++)
         if (!strcmp(name, reals[k].name)) {
             if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
             return parse_number(name, v, reals[k].min, reals[k].max, reals[k].dst);
         }
     if (!strcmp(name, "--base") || !strcmp(name, "--level") || !strcmp(name, "--passes") ||
-        !strcmp(name, "--seed") || !strcmp(name, "--threads")) {
+        !strcmp(name, "--seed") || !strcmp(name, "--threads") || !strcmp(name, "--final-base")) {
         if (!(v = option_value(argc, argv, i))) return EXIT_USAGE;
         long max = !strcmp(name, "--level") ? SRM_MAX_LEVELS : !strcmp(name, "--threads") ? 1024
                    : !strcmp(name, "--passes") ? 100 : 0x7fffffffL;
-        long min = !strcmp(name, "--base") ? 1 : 0;
+        long min = !strcmp(name, "--base") || !strcmp(name, "--final-base") ? 1 : 0;
         if (parse_count(name, v, min, max, &n)) return EXIT_USAGE;
-        if (!strcmp(name, "--base")) a->opt.chart.base_vertices = (uint32_t)n;
+        if (!strcmp(name, "--base")) a->opt.chart.base_vertices = (uint32_t)n, a->base_given = true;
+        if (!strcmp(name, "--final-base")) a->final_base = (uint32_t)n;
         if (!strcmp(name, "--level")) a->opt.level = (uint32_t)n;
         if (!strcmp(name, "--passes")) a->opt.passes = (uint32_t)n;
         if (!strcmp(name, "--seed")) a->opt.chart.seed = (uint64_t)n;
@@ -209,6 +221,34 @@ static int parse_args(int argc, char **argv, remesh_args *a)
     if (!a->output) return cli_usage_error(CMD, "no output file given (-o OUT)");
     if (!(a->opt.delta0 < a->opt.delta1))
         return cli_usage_error(CMD, "--delta0 (%g) must be smaller than --delta1 (%g)", a->opt.delta0, a->opt.delta1);
+    if (a->final_base && a->base_given)
+        return cli_usage_error(CMD, "--final-base and --base exclude each other");
+    if (a->final_base && !a->normal_eps_given) a->opt.chart.normal_eps = 0.0;
+    return 0;
+}
+
+/* --final-base: the initial seed count that ends closest to the count asked for. */
+static int search_seed_count(remesh_args *a, const srm_mesh *mesh)
+{
+    if (!a->final_base) return 0;
+    uint32_t seeds = 0, tiles = 0;
+    double t0 = srm_now();
+    srm_error err;
+    srm_error_clear(&err);
+    srm_status st =
+        srm_chartify_seeds_for(mesh, &a->opt.chart, a->final_base, &seeds, &tiles, &err);
+    if (st != SRM_OK) {
+        cli_error(CMD, "%s: --final-base %u: %s", a->input, a->final_base,
+                  err.message[0] ? err.message : srm_status_str(st));
+        return EXIT_FAILURE_INPUT;
+    }
+    a->opt.chart.base_vertices = seeds;
+    if (!a->quiet)
+        cli_error(
+            CMD,
+            "--final-base %u: %u initial seeds end with %u base vertices%s (searched in %.2f s)",
+            a->final_base, seeds, tiles, a->normal_eps_given ? "" : " (normal condition off)",
+            srm_now() - t0);
     return 0;
 }
 
@@ -250,10 +290,10 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
             "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"density\": %g, "
             "\"aniso\": %g, "
-            "\"snap\": %g, \"snap_edges\": %g, \"fit\": %s, \"seed\": %llu},\n",
+            "\"snap\": %g, \"snap_edges\": %g, \"fit\": %s, \"final_base\": %u, \"seed\": %llu},\n",
             a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
             a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.density, a->opt.aniso,
-            a->opt.snap, a->opt.snap_edges, a->opt.fit ? "true" : "false",
+            a->opt.snap, a->opt.snap_edges, a->opt.fit ? "true" : "false", a->final_base,
             (unsigned long long)a->opt.chart.seed);
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
@@ -502,7 +542,12 @@ int cmd_remesh(int argc, char **argv)
     if ((r = load_input(&a, &mesh))) return r;
     if ((r = set_aside_small_components(&a, &mesh))) return r;
     if ((r = remove_handles(&a, &mesh))) return r;
-    double read_s = srm_now() - t0;
+    double read_s = srm_now() - t0; /* the --final-base search counts in the total only */
+    if ((r = search_seed_count(&a, &mesh))) {
+        srm_mesh_free(&mesh);
+        srm_mesh_free(&a.small);
+        return r;
+    }
     srm_result *res = NULL;
     srm_error err;
     srm_error_clear(&err);
