@@ -106,6 +106,10 @@ grep -q -- "--final-base 40: .* initial seeds end with" "$tmp/err" || fail "--fi
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["options"]["final_base"] == 40 and s["options"]["normal_eps"] == 0 and s["options"]["base"] < 40 and abs(s["base"]["vertices"] - 40) < 11))' \
     "$tmp/out" || fail "--final-base: the base count is not closer to 40"
 expect 2 remesh @disk -o "$tmp/fb.obj" --final-base 40 --base 20
+# where no chartification of that count succeeds (162 vertices), remesh starts from the count
+# (and lowers it, as for --base) with a warning
+expect 0 remesh @icosphere:2 -o "$tmp/fb.obj" --final-base 30 --level 1
+grep -q "warning: @icosphere:2: --final-base 30: no search" "$tmp/err" || fail "--final-base: no warning when the search fails"
 
 # --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
 expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1

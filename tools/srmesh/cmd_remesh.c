@@ -227,10 +227,12 @@ static int parse_args(int argc, char **argv, remesh_args *a)
     return 0;
 }
 
-/* --final-base: the initial seed count that ends closest to the count asked for. */
-static int search_seed_count(remesh_args *a, const srm_mesh *mesh)
+/* --final-base: the initial seed count that ends closest to the count asked for. Where the
+ * search cannot chartify (a mesh so coarse that srm_remesh lowers the count, or refines the
+ * input locally), srm_remesh starts from the count itself. */
+static void search_seed_count(remesh_args *a, const srm_mesh *mesh)
 {
-    if (!a->final_base) return 0;
+    if (!a->final_base) return;
     uint32_t seeds = 0, tiles = 0;
     double t0 = srm_now();
     srm_error err;
@@ -238,9 +240,12 @@ static int search_seed_count(remesh_args *a, const srm_mesh *mesh)
     srm_status st =
         srm_chartify_seeds_for(mesh, &a->opt.chart, a->final_base, &seeds, &tiles, &err);
     if (st != SRM_OK) {
-        cli_error(CMD, "%s: --final-base %u: %s", a->input, a->final_base,
-                  err.message[0] ? err.message : srm_status_str(st));
-        return EXIT_FAILURE_INPUT;
+        a->opt.chart.base_vertices = a->final_base;
+        if (!a->quiet)
+            cli_error(CMD, "warning: %s: --final-base %u: no search (%s); starting from %u seeds",
+                      a->input, a->final_base, err.message[0] ? err.message : srm_status_str(st),
+                      a->final_base);
+        return;
     }
     a->opt.chart.base_vertices = seeds;
     if (!a->quiet)
@@ -249,7 +254,6 @@ static int search_seed_count(remesh_args *a, const srm_mesh *mesh)
             "--final-base %u: %u initial seeds end with %u base vertices%s (searched in %.2f s)",
             a->final_base, seeds, tiles, a->normal_eps_given ? "" : " (normal condition off)",
             srm_now() - t0);
-    return 0;
 }
 
 static void show_progress(const char *stage, double fraction, void *user)
@@ -543,11 +547,7 @@ int cmd_remesh(int argc, char **argv)
     if ((r = set_aside_small_components(&a, &mesh))) return r;
     if ((r = remove_handles(&a, &mesh))) return r;
     double read_s = srm_now() - t0; /* the --final-base search counts in the total only */
-    if ((r = search_seed_count(&a, &mesh))) {
-        srm_mesh_free(&mesh);
-        srm_mesh_free(&a.small);
-        return r;
-    }
+    search_seed_count(&a, &mesh);
     srm_result *res = NULL;
     srm_error err;
     srm_error_clear(&err);
