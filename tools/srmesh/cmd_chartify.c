@@ -15,9 +15,9 @@ static void usage(FILE *f)
     srm_chart_options_default(&d);
     fprintf(
         f,
-        "usage: srmesh chartify MESH [--base N] [--seed S] [--normal-eps E] [--max-iter K]\n"
-        "                       [--min-tile K] [--farthest] -o BASE [--tiles TILES.ply] "
-        "[--json]\n\n"
+        "usage: srmesh chartify MESH [--base N | --final-base N] [--seed S] [--normal-eps E]\n"
+        "                       [--max-iter K] [--min-tile K] [--farthest] -o BASE\n"
+        "                       [--tiles TILES.ply] [--json]\n\n"
         "Splits MESH into Voronoi tiles by flooding from N seeds, repairs the tiles until their "
         "dual\n"
         "is a valid base mesh (conditions EB, NZ, MB, SC, MN and the L2,1 normal error, paper "
@@ -28,6 +28,8 @@ static void usage(FILE *f)
         "(unreferenced vertices dropped, a closed mesh wound inward flipped outward).\n\n"
         "options:\n"
         "  --base N          initial number of seeds; the final count can be larger (default %u)\n"
+        "  --final-base N    end with about N tiles instead: the normal condition is off\n"
+        "                    (unless --normal-eps is given) and the initial count searched\n"
         "  --seed S          random seed (default %llu)\n"
         "  --normal-eps E    normal-error threshold on the unit-area mesh, 0 = off (default %g:\n"
         "                    a tile of area fraction a on a sphere has error 2a^2, so a round\n"
@@ -47,7 +49,8 @@ static void usage(FILE *f)
 
 typedef struct args {
     const char *mesh, *out, *tiles;
-    bool json, quiet;
+    bool json, quiet, base_given, normal_eps_given;
+    uint32_t final_base; /* --final-base, 0 = off */
     srm_chart_options opt;
 } args;
 
@@ -59,6 +62,7 @@ static int parse_value(const char *a, const char *val, args *r)
         if (!cli_parse_double(val, &x) || x < 0)
             return cli_usage_error(CMD, "%s: '%s' is not a number >= 0", a, val);
         r->opt.normal_eps = x;
+        r->normal_eps_given = true;
         return 0;
     }
     long min = !strcmp(a, "--seed") || !strcmp(a, "--min-tile") ? 0 : 1;
@@ -66,7 +70,9 @@ static int parse_value(const char *a, const char *val, args *r)
     if (!cli_parse_long(val, min, max, &v))
         return cli_usage_error(CMD, "%s: '%s' is not an integer in [%ld, %ld]", a, val, min, max);
     if (!strcmp(a, "--base"))
-        r->opt.base_vertices = (uint32_t)v;
+        r->opt.base_vertices = (uint32_t)v, r->base_given = true;
+    else if (!strcmp(a, "--final-base"))
+        r->final_base = (uint32_t)v;
     else if (!strcmp(a, "--seed"))
         r->opt.seed = (uint64_t)v;
     else if (!strcmp(a, "--max-iter"))
@@ -78,8 +84,8 @@ static int parse_value(const char *a, const char *val, args *r)
 
 static int parse_args(int argc, char **argv, args *r)
 {
-    static const char *const valued[] = {"--base", "--seed", "--normal-eps", "--max-iter",
-                                         "--min-tile"};
+    static const char *const valued[] = {"--base",     "--seed",     "--normal-eps",
+                                         "--max-iter", "--min-tile", "--final-base"};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         bool is_valued = false;
@@ -113,6 +119,9 @@ static int parse_args(int argc, char **argv, args *r)
     }
     if (!r->mesh) return cli_usage_error(CMD, "expected a mesh");
     if (!r->out) return cli_usage_error(CMD, "expected an output base mesh (-o BASE)");
+    if (r->final_base && r->base_given)
+        return cli_usage_error(CMD, "--final-base and --base exclude each other");
+    if (r->final_base && !r->normal_eps_given) r->opt.normal_eps = 0.0;
     return 0;
 }
 
@@ -164,6 +173,14 @@ int cmd_chartify(int argc, char **argv)
     if (st == SRM_OK) st = srm_mesh_clean(&mesh, NULL, &cr, &err);
     if (st == SRM_OK && !(label = malloc((mesh.vertex_count + 1) * sizeof *label)))
         st = SRM_ERR_NOMEM;
+    if (st == SRM_OK && a.final_base) {
+        uint32_t tiles = 0;
+        st =
+            srm_chartify_seeds_for(&mesh, &a.opt, a.final_base, &a.opt.base_vertices, &tiles, &err);
+        if (st == SRM_OK && !a.quiet)
+            cli_error(CMD, "--final-base %u: %u initial seeds end with %u tiles", a.final_base,
+                      a.opt.base_vertices, tiles);
+    }
     if (st == SRM_OK) st = srm_chartify(&mesh, &a.opt, &base, label, &stats, &err);
     if (st == SRM_OK) st = srm_write_mesh(a.out, &base, NULL, &err);
     if (st == SRM_OK && a.tiles) st = cli_write_tiles(a.tiles, &mesh, &base, label, &err);

@@ -568,8 +568,10 @@ int cmd_remesh(int argc, char **argv)
     if (st == SRM_OK && a.stats) st = write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err);
     if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
     if (st == SRM_OK && !a.quiet && res->stats.chart.initial_seeds < a.opt.chart.base_vertices)
-        cli_error(CMD, "warning: %s: --base %u is too many for %zu vertices; started from %u base vertices "
-                  "(at most one per 16 input vertices)", a.input, a.opt.chart.base_vertices,
+        cli_error(CMD,
+                  "warning: %s: %s %u is too many for %zu vertices; started from %u base vertices "
+                  "(at most one per 16 input vertices)",
+                  a.input, a.final_base ? "--final-base" : "--base", a.opt.chart.base_vertices,
                   res->stats.input.vertices, res->stats.chart.initial_seeds);
     if (st == SRM_OK && !a.quiet && res->stats.chart.refine_rounds)
         cli_error(CMD, "%s: the topology squeezed tiles below %u vertices; the input was refined there "
