@@ -65,6 +65,11 @@ static uint32_t tiles_from(const srm_mesh *mesh, srm_chart_options opt, uint32_t
     return *st == SRM_OK ? stats.base_vertices : 0;
 }
 
+static uint32_t count_distance(uint32_t a, uint32_t b)
+{
+    return a > b ? a - b : b - a;
+}
+
 srm_status srm_chartify_seeds_for(const srm_mesh *mesh, const srm_chart_options *opt_in,
                                   uint32_t target, uint32_t *seeds, uint32_t *tiles, srm_error *err)
 {
@@ -89,8 +94,7 @@ srm_status srm_chartify_seeds_for(const srm_mesh *mesh, const srm_chart_options 
             if (n == 0) return st;
             break; /* keep the best so far */
         }
-        const uint32_t off = got > target ? got - target : target - got;
-        if (!best_seeds || off < (best_tiles > target ? best_tiles - target : target - best_tiles))
+        if (!best_seeds || count_distance(got, target) < count_distance(best_tiles, target))
             best_seeds = count, best_tiles = got;
         if (got == target) break;
         /* seeds - (got - target), at least 1 */

@@ -160,19 +160,6 @@ static uint32_t nearest_source(const fit_state *s, const uint32_t t[3], unsigned
     return best_face;
 }
 
-static void unit_input_normals(fit_state *s)
-{
-    const srm_mesh *in = s->input;
-#pragma omp parallel for schedule(static)
-    for (size_t f = 0; f < in->face_count; f++) {
-        double *n = s->input_normal + 3 * f;
-        srm_face_normal(in->positions, in->triangles + 3 * f, n);
-        const double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        for (int c = 0; c < 3; c++)
-            n[c] = l > 0 ? n[c] / l : 0.0;
-    }
-}
-
 /* The closest input point of each rule point of output face f, walked to from the nearest of
  * the input faces its corners lie on (its own corner's first): its distance r along that input
  * face's unit normal m, and the coefficients c_k = n_k . m of the corners (all 0 when no
@@ -394,7 +381,7 @@ srm_status srm_fit_to_surface(const srm_mesh *input, const srm_topo *input_topo,
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory fitting the output to the input");
     }
     vertex_normals(&s);
-    unit_input_normals(&s);
+    srm_face_unit_normals(input, s.input_normal);
     find_samples(&s);
     double sum = 0.0, area = 0.0; /* in order: the same for any thread count */
     for (size_t f = 0; f < nf; f++) {
@@ -419,7 +406,6 @@ srm_status srm_fit_to_surface(const srm_mesh *input, const srm_topo *input_topo,
         stats->offset_max = fmax(stats->offset_max, fabs(s.offset[v]));
     }
     stats->offset_rms = nv ? sqrt(sq / (double)nv) : 0.0;
-    stats->samples = 3 * (uint64_t)nf;
     stats->rms_before = area > 0 ? sqrt(sum / area) : 0.0;
     srm_free(moved);
     srm_free(cut);

@@ -36,10 +36,9 @@
 #define SRM_FIT_GUARD_ROUNDS 8
 
 typedef struct srm_fit_stats {
-    uint64_t samples;  /* points on the output whose distance was fitted */
     uint32_t moved;    /* output vertices given a non-zero offset */
     uint32_t limited;  /* output vertices whose offset the guard cut back */
-    double rms_before; /* RMS distance of the samples to the input, before */
+    double rms_before; /* RMS distance of the samples (3 a face) to the input, before */
     double offset_rms; /* RMS and largest |d_v| over all vertices, in mesh units */
     double offset_max;
 } srm_fit_stats;

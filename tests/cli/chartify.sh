@@ -59,11 +59,14 @@ cmp -s "$tmp/a.obj" "$tmp/b.obj" || fail "same seed gave different base meshes"
 expect 0 chartify @genus:2,1 --base 30 --seed 6 -o "$tmp/c.obj" -q
 cmp -s "$tmp/a.obj" "$tmp/c.obj" && fail "different seeds gave the same base mesh"
 
-# --final-base: the disk's boundary repairs add 11 tiles to 40 seeds; the search ends closer
+# --final-base: the disk's boundary repairs add tiles to 40 seeds; the search ends closer
+expect 0 chartify @disk --base 40 --normal-eps 0 -o "$tmp/fb.obj" --json
+plain=$(key "$tmp/out" base_vertices)
+[ "$plain" -gt 40 ] || fail "@disk: 40 seeds gave $plain tiles, no repair to search around"
 expect 0 chartify @disk --final-base 40 -o "$tmp/fb.obj" --json
 [ "$(key "$tmp/out" base_requested)" -lt 40 ] || fail "--final-base 40: not fewer seeds"
 n=$(key "$tmp/out" base_vertices)
-[ $((n > 40 ? n - 40 : 40 - n)) -lt 11 ] || fail "--final-base 40: $n tiles, not closer than 51"
+[ $((n > 40 ? n - 40 : 40 - n)) -lt $((plain - 40)) ] || fail "--final-base 40: $n tiles, not closer than $plain"
 expect 2 chartify @disk --final-base 40 --base 10 -o "$tmp/fb.obj"
 
 # a model that needs cleaning first (unreferenced vertices), when the shared models are present

@@ -99,12 +99,14 @@ expect 0 compare @bumpy "$tmp/f1.obj" --json -q
 python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); sys.exit(not b["rms_rel"] < 0.9 * a["rms_rel"])' \
     "$tmp/c0.json" "$tmp/out" || fail "--fit did not bring the output closer to the input"
 
-# --final-base: the disk's boundary repairs add 11 tiles to 40 seeds; the searched seed count
+# --final-base: the disk's boundary repairs add tiles to 40 seeds; the searched seed count
 # ends closer to 40; it excludes --base
+expect 0 remesh @disk -o "$tmp/fb.obj" --base 40 --normal-eps 0 --level 1 --json
+cp "$tmp/out" "$tmp/plain.json"
 expect 0 remesh @disk -o "$tmp/fb.obj" --final-base 40 --level 1 --json
 grep -q -- "--final-base 40: .* initial seeds end with" "$tmp/err" || fail "--final-base: no report of the search"
-python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["options"]["final_base"] == 40 and s["options"]["normal_eps"] == 0 and s["options"]["base"] < 40 and abs(s["base"]["vertices"] - 40) < 11))' \
-    "$tmp/out" || fail "--final-base: the base count is not closer to 40"
+python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["base"]["vertices"]; s=json.load(open(sys.argv[2])); sys.exit(not (p > 40 and s["options"]["final_base"] == 40 and s["options"]["normal_eps"] == 0 and s["options"]["base"] < 40 and abs(s["base"]["vertices"] - 40) < p - 40))' \
+    "$tmp/plain.json" "$tmp/out" || fail "--final-base: the base count is not closer to 40"
 expect 2 remesh @disk -o "$tmp/fb.obj" --final-base 40 --base 20
 # where no chartification of that count succeeds (162 vertices), remesh starts from the count
 # (and lowers it, as for --base) with a warning
