@@ -347,6 +347,46 @@ static void test_flat_torus_exact_stays(void **state)
     fx_free(&fx);
 }
 
+
+/* The preconditioner changes the path, not the problem: from the same start, one sweep over
+ * the edge regions with it and one without never raise J, end at about the same J, and with it
+ * L-BFGS needs fewer iterations. */
+static void test_preconditioner_changes_path_not_problem(void **state)
+{
+    (void)state;
+    const fx_kind kinds[] = {FX_OCTA, FX_PYRAMID};
+    for (int ki = 0; ki < 2; ki++)
+        for (int si = 0; si < 2; si++) {
+            double j_end[2];
+            uint64_t iterations[2] = {0, 0};
+            for (int plain = 0; plain < 2; plain++) {
+                opt_fixture fx;
+                fx_build(&fx, kinds[ki], 4, 1.0);
+                fx_rng = 0x9E3779B97F4A7C15ull; /* the same start for both */
+                fx_perturb_all(&fx, 0.3);
+                region_env env;
+                env_init_stretch(&env, &fx, si ? 3.0 : 0.0);
+                env.p.plain_lbfgs = plain;
+                for (uint32_t e = 0; e < fx.base_topo.edge_count; e++) {
+                    double j0 = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+                    srm_region_result res;
+                    SRM_ASSERT_OK(srm_opt_edge_region(&env.p, e, &env.ws, &res, NULL));
+                    assert_true(srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1) <= j0 * (1 + 1e-12));
+                    iterations[plain] += (uint64_t)res.iterations;
+                    srm_opt_problem_index(&env.p);
+                }
+                assert_int_equal(srm_count_chart_flips(&fx.topo, &fx.atlas, fx.uv), 0);
+                j_end[plain] = srm_energy(&fx.mvp, &fx.atlas, fx.uv, 1);
+                env_free(&env);
+                fx_free(&fx);
+            }
+            /* seen: J within −0.1 % and +3.7 %, 9 to 14 times fewer iterations without the
+             * stretch term, 1.5 with it */
+            assert_true(j_end[0] <= 1.05 * j_end[1]);
+            assert_true(3 * iterations[0] < 2 * iterations[1]);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_stretch_step_spreads_squeezed_fan),
         cmocka_unit_test(test_flat_torus_diamond_restored),
         cmocka_unit_test(test_flat_torus_exact_stays),
+        cmocka_unit_test(test_preconditioner_changes_path_not_problem),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,7 +19,14 @@
  * objective is F + S − floor, S the stretch term of stretch.c over the input faces around the
  * free vertices; the step is still kept or undone on the change of J alone. L-BFGS sees the
  * objective scaled by 1/its value at y0, so its stopping tests are relative whatever the
- * mesh's size. */
+ * mesh's size.
+ *
+ * Preconditioning (beyond the paper): F is close to a bilaplacian of the free vertices (ζ_k is
+ * affine at valence 6), whose condition number grows with the region's size, and L-BFGS's
+ * iteration count with it. L-BFGS therefore runs over z, y = y0 + T z, with T from the
+ * factorization of F's Gauss–Newton matrix at y0 (precond.c), where that matrix is about the
+ * identity: on the horse at 179 base vertices the median region needs 25 iterations instead
+ * of 57, and 12 regions instead of 62 stop at the cap. */
 #include "param.h"
 
 #include <lbfgs.h>
@@ -386,26 +393,128 @@ double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad)
     return f;
 }
 
+/* ---- the preconditioner (beyond the paper) ---- */
+
+/* Whether the term's residual in chart k is active at y0, and then its weight. It reads the
+ * chart flags and Jacobians that the evaluation at y0 in srm_edge_region_build left in the
+ * scratch: that evaluation computes ζ_k and its Jacobian for every member of every term of
+ * non-zero weight whose ring is in chart k, which are exactly the active ones. */
+static bool term_active(const srm_edge_region *r, const srm_edge_term *term, unsigned k, double *w)
+{
+    uint32_t c = term->centre_var;
+    if (!(term->fixed_ok >> k & 1u)) return false;
+    if (c == SRM_NONE) {
+        *w = term->w[k];
+    } else {
+        if (r->in_chart[4 * (size_t)c + k] != 2) return false;
+        *w = srm_diamond_weight(&r->d, k, r->y0 + 2 * (size_t)c, NULL);
+    }
+    if (!(*w > 0.0)) return false;
+    for (uint32_t j = term->ring_start; j < term->ring_end; j++)
+        if (r->in_chart[4 * (size_t)r->ring_var[j] + k] != 2) return false;
+    return true;
+}
+
+/* The Gauss–Newton matrix of the smoothness terms at y0, Σ 2 σ w Jᵣᵀ Jᵣ over the active
+ * residuals r = ζ_k(y_c) − Σ a ζ_k(y_v') (Jᵣ their Jacobian; the weight's derivative left out),
+ * scaled like the objective L-BFGS sees, as srm_precond_rows: one group per residual, its
+ * centre and free ring members, each with the 4 entries of its block M (J_k at the centre,
+ * −a J_k on the ring) times √(σ w). Σ_e M_i[e] M_j[e] is twice the isotropic part of the block
+ * M_iᵀ M_j (all of it where ζ_k is conformal): one matrix serves both coordinates. */
+static bool precond_rows(const srm_edge_region *r, srm_precond_rows *a)
+{
+    memset(a, 0, sizeof *a);
+    size_t groups = 4 * (size_t)r->term_count, entries = 0;
+    for (uint32_t i = 0; i < r->term_count; i++) {
+        const srm_edge_term *t = &r->term[i];
+        entries += 4 * ((t->centre_var != SRM_NONE) + (size_t)(t->ring_end - t->ring_start));
+    }
+    a->n = r->free_count;
+    a->width = 4;
+    a->start = srm_alloc_array(groups + 1, sizeof *a->start);
+    a->var = srm_alloc_array(entries ? entries : 1, sizeof *a->var);
+    a->value = srm_alloc_array(entries ? entries : 1, 4 * sizeof *a->value);
+    if (!a->start || !a->var || !a->value) return false;
+    size_t e = 0;
+    a->start[0] = 0;
+    for (uint32_t i = 0; i < r->term_count; i++) {
+        const srm_edge_term *t = &r->term[i];
+        for (unsigned k = 0; k < 4; k++) {
+            double w;
+            if (!term_active(r, t, k, &w)) continue;
+            double root = sqrt(t->sigma * w * r->scale);
+            /* member 0 is the centre (when free), member j ≥ 1 ring entry j − 1 */
+            for (uint32_t j = t->centre_var != SRM_NONE ? 0 : 1; j <= t->ring_end - t->ring_start;
+                 j++) {
+                uint32_t ring = t->ring_start + j - 1;
+                uint32_t v = j == 0 ? t->centre_var : r->ring_var[ring];
+                double coef = j == 0 ? root : -root * r->ring_a[ring];
+                const double *J = r->jac + 16 * (size_t)v + 4 * k;
+                a->var[e] = v;
+                for (unsigned q = 0; q < 4; q++)
+                    a->value[4 * e + q] = coef * J[q];
+                e++;
+            }
+            a->start[++a->count] = e;
+        }
+    }
+    return true;
+}
+
+static void precond_rows_free(srm_precond_rows *a)
+{
+    srm_free(a->start);
+    srm_free(a->var);
+    srm_free(a->value);
+    memset(a, 0, sizeof *a);
+}
+
+/* Factors that matrix, with SRM_OPT_PRECOND_DAMPING of its mean diagonal added (a variable no
+ * active term sees would make it singular). SRM_ERR_NUMERIC when that fails: the region is
+ * then minimized without (a preconditioner changes the path, not the problem). The stretch
+ * term is left out: its curvature at y0 comes from faces far from their optimum, and
+ * including it (its Hessian at y0 made positive semidefinite) tripled the regions that ran out
+ * of iterations on the horse. */
+static srm_status build_precond(const srm_edge_region *r, srm_precond *pc)
+{
+    srm_precond_rows a;
+    srm_status st = precond_rows(r, &a) ? srm_precond_factor(pc, &a, SRM_OPT_PRECOND_DAMPING)
+                                        : SRM_ERR_NOMEM;
+    precond_rows_free(&a);
+    return st;
+}
+
 /* ---- minimization ---- */
 
 typedef struct lbfgs_ctx {
     srm_edge_region *r;
+    const srm_precond *pc; /* nullable: L-BFGS runs over z, y = y0 + Pᵀ L⁻ᵀ D^{−½} z */
+    double *y, *gy;        /* with pc: y and the gradient in y */
     int iterations;
 } lbfgs_ctx;
+
+static double scaled_energy(srm_edge_region *r, const double *y, double *g, int n)
+{
+    double f = srm_edge_region_energy(r, y, g);
+    if (!isfinite(f)) {
+        memset(g, 0, (size_t)n * sizeof *g);
+        return INFINITY;
+    }
+    for (int i = 0; i < n; i++)
+        g[i] *= r->scale;
+    return f * r->scale;
+}
 
 static lbfgsfloatval_t lbfgs_evaluate(void *instance, const lbfgsfloatval_t *x, lbfgsfloatval_t *g,
                                       const int n, const lbfgsfloatval_t step)
 {
     (void)step;
     lbfgs_ctx *ctx = instance;
-    double f = srm_edge_region_energy(ctx->r, x, g);
-    if (!isfinite(f)) {
-        memset(g, 0, (size_t)n * sizeof *g);
-        return INFINITY;
-    }
-    for (int i = 0; i < n; i++)
-        g[i] *= ctx->r->scale;
-    return f * ctx->r->scale;
+    if (!ctx->pc) return scaled_energy(ctx->r, x, g, n);
+    srm_precond_to_y(ctx->pc, ctx->r->y0, x, ctx->y);
+    double f = scaled_energy(ctx->r, ctx->y, ctx->gy, n);
+    srm_precond_gradient(ctx->pc, ctx->gy, g);
+    return f;
 }
 
 static int lbfgs_progress(void *instance, const lbfgsfloatval_t *x, const lbfgsfloatval_t *g,
@@ -434,13 +543,39 @@ int srm_opt_lbfgs(int n, double *x, lbfgs_evaluate_t evaluate, lbfgs_progress_t 
     return lbfgs(n, x, &fx, evaluate, progress, instance, &prm);
 }
 
-/* Minimizes F from y0 into y; returns liblbfgs' status. */
-static int minimize(srm_edge_region *r, double *y, int *iterations)
+/* Minimizes the objective from y0 into y, preconditioned unless the problem says otherwise
+ * (it must run right after srm_edge_region_build: see term_active); returns liblbfgs'
+ * status, LBFGSERR_OUTOFMEMORY also for the preconditioner. */
+static int minimize(const srm_opt_problem *p, srm_edge_region *r, double *y, int *iterations)
 {
-    memcpy(y, r->y0, 2 * (size_t)r->free_count * sizeof *y);
-    lbfgs_ctx ctx = {r, 0};
-    int ret = srm_opt_lbfgs((int)(2 * r->free_count), y, lbfgs_evaluate, lbfgs_progress, &ctx);
+    int n = (int)(2 * r->free_count), ret;
+    lbfgs_ctx ctx = {r, NULL, NULL, NULL, 0};
+    srm_precond pc;
+    memset(&pc, 0, sizeof pc);
+    double *z = NULL;
+    srm_status st = p->plain_lbfgs ? SRM_ERR_NUMERIC : build_precond(r, &pc);
+    if (st == SRM_OK) {
+        z = srm_calloc((size_t)n, sizeof *z);
+        ctx.y = srm_alloc_array((size_t)n, sizeof *ctx.y);
+        ctx.gy = srm_alloc_array((size_t)n, sizeof *ctx.gy);
+        if (!z || !ctx.y || !ctx.gy) st = SRM_ERR_NOMEM;
+        ctx.pc = &pc;
+    }
+    if (st == SRM_ERR_NOMEM) {
+        memcpy(y, r->y0, (size_t)n * sizeof *y);
+        ret = LBFGSERR_OUTOFMEMORY;
+    } else if (st == SRM_OK) {
+        ret = srm_opt_lbfgs(n, z, lbfgs_evaluate, lbfgs_progress, &ctx);
+        srm_precond_to_y(&pc, r->y0, z, y);
+    } else {
+        memcpy(y, r->y0, (size_t)n * sizeof *y);
+        ret = srm_opt_lbfgs(n, y, lbfgs_evaluate, lbfgs_progress, &ctx);
+    }
     *iterations = ctx.iterations;
+    srm_free(z);
+    srm_free(ctx.y);
+    srm_free(ctx.gy);
+    srm_precond_free(&pc);
     return ret;
 }
 
@@ -514,7 +649,7 @@ srm_status srm_opt_edge_region(const srm_opt_problem *p, uint32_t edge, srm_opt_
         srm_edge_region_free(&r);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory optimizing base edge %u", edge);
     }
-    res->lbfgs_status = minimize(&r, y, &res->iterations);
+    res->lbfgs_status = minimize(p, &r, y, &res->iterations);
     double f1 = srm_edge_region_energy(&r, y, NULL);
     res->improved = res->lbfgs_status != LBFGSERR_OUTOFMEMORY && f1 < r.f0;
     if (res->lbfgs_status == LBFGSERR_OUTOFMEMORY)

@@ -475,6 +475,8 @@ typedef struct srm_opt_problem {
     const double *stretch_c; /* per input face: weight c_f of its stretch term, or NULL for
                                 the paper's F alone */
     const double *stretch_x; /* the positions the stretch term measures */
+    bool plain_lbfgs;        /* edge regions without the preconditioner (opt_edge.c), for
+                                tests and comparisons */
 } srm_opt_problem;
 
 srm_status srm_opt_problem_init(srm_opt_problem *p, const srm_topo *mesh_topo,
@@ -629,6 +631,42 @@ double srm_edge_region_energy(srm_edge_region *r, const double *y, double *grad)
 #define SRM_OPT_LBFGS_EPSILON 1e-5 /* |g| ≤ ε max(1, |y|), g of the scaled F */
 #define SRM_OPT_LBFGS_PAST 3       /* stop when the scaled F fell by less than */
 #define SRM_OPT_LBFGS_DELTA 1e-4   /*   δ (relative) over the last 3 iterations */
+#define SRM_OPT_PRECOND_DAMPING 1e-6 /* share of the mean diagonal added to H */
+
+/* A fixed preconditioner (precond.c) of an objective of n points of the plane: the
+ * factorization P H Pᵀ = L D Lᵀ of a symmetric positive definite n × n matrix H that
+ * approximates its Hessian on each coordinate alike (H ⊗ I₂), used as the change of variables
+ * y = y0 + Pᵀ L⁻ᵀ D^{−½} z. H = Σ_g Σ_{u, v ∈ g} a_u · a_v + β I over groups g of points, each
+ * with a vector a of `width` values (a residual's derivatives, say). */
+typedef struct srm_precond_rows {
+    uint32_t n;      /* points */
+    unsigned width;  /* values per entry */
+    size_t count;    /* groups */
+    size_t *start;   /* count + 1 */
+    uint32_t *var;   /* point of each entry */
+    double *value;   /* width per entry */
+} srm_precond_rows;
+
+typedef struct srm_precond {
+    uint32_t n;
+    uint32_t *perm; /* row k of L is variable perm[k] */
+    uint32_t *col;  /* n + 1: the entries of L below the diagonal, by column (unit diagonal) */
+    uint32_t *row;
+    float *val;    /* single precision: a preconditioner needs no more, and the solves run
+                    * at memory speed (the map it defines, and its transpose, stay exact) */
+    double *scale; /* D^{−½} */
+    double *work;  /* n, scratch of the solves */
+} srm_precond;
+
+/* Factors H with β = damping × the mean diagonal of the rest. SRM_ERR_NUMERIC when it is not
+ * numerically positive definite, SRM_ERR_NOMEM, SRM_ERR_INVALID for no points (pc is then
+ * empty). */
+srm_status srm_precond_factor(srm_precond *pc, const srm_precond_rows *a, double damping);
+void srm_precond_free(srm_precond *pc);
+/* y = y0 + Pᵀ L⁻ᵀ D^{−½} z (y must not alias z or y0), on each coordinate. */
+void srm_precond_to_y(const srm_precond *pc, const double *y0, const double *z, double *y);
+/* gz = D^{−½} L⁻¹ P gy, the gradient in z of the gradient gy in y, on each coordinate. */
+void srm_precond_gradient(const srm_precond *pc, const double *gy, double *gz);
 
 /* Runs liblbfgs with those settings on the n variables x (in place), objective and gradient from
  * evaluate(instance, …), progress (nullable) after each iteration; returns liblbfgs' status. */
