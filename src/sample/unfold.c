@@ -9,6 +9,10 @@
 #include <string.h>
 
 #define SRM_UNFOLD_ROUNDS 20
+/* Rounds without fewer folds after which the rest are given up: moves that only make a fold
+ * shallower can go on for every remaining round (on max-planck at level 5, 14 rounds of about
+ * 8 such moves each left its 21 folds as they were, 0.4 s). */
+#define SRM_UNFOLD_STALL 4
 #define SRM_UNFOLD_PATCH_RINGS 8
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
@@ -427,13 +431,15 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
         st = srm_bvh3_build(&u.bvh, in->positions, in->vertex_count, in->triangles, in->face_count, subset,
                             subset_count, err);
     srm_free(subset);
+    uint32_t fewest = u.folds.count, progress = 0; /* the round that last lowered the count */
     for (uint32_t round = 0; st == SRM_OK && round < SRM_UNFOLD_ROUNDS && u.folds.count; round++) {
         uint32_t moved = unfold_round(&u);
         if (moved == UINT32_MAX || !refresh_folds(&u)) st = SRM_ERR_NOMEM;
         if (st != SRM_OK) break;
         stats->moved += moved;
         stats->rounds = round + 1;
-        if (!moved) break;
+        if (u.folds.count < fewest) fewest = u.folds.count, progress = round;
+        if (!moved || round - progress >= SRM_UNFOLD_STALL) break;
     }
     stats->folded_after = u.folds.count;
     srm_bvh3_free(&u.bvh);
