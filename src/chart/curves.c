@@ -175,16 +175,18 @@ static void emit_loop(const loop_buffer *b, uint32_t T, const uint32_t *label, s
 static srm_status bucket_crossings(const srm_topo *t, const uint32_t *label, uint32_t tiles,
                                    uint32_t **start_out, uint32_t **list_out, uint32_t *count_out)
 {
-    const uint32_t nh = 3 * t->face_count;
     uint32_t *start = srm_calloc((size_t)tiles + 1, sizeof *start);
     if (!start) return SRM_ERR_NOMEM;
+    /* per face: its three labels once (most faces lie inside one tile) */
     uint32_t n = 0;
-    for (uint32_t h = 0; h < nh; h++) {
-        uint32_t a = label[t->tri[h]], b = label[t->tri[srm_he_next(h)]];
-        if (a != b) {
-            start[a + 1]++;
-            n++;
-        }
+    const uint32_t nf = t->face_count;
+    for (uint32_t f = 0; f < nf; f++) {
+        const uint32_t *v = t->tri + 3 * (size_t)f;
+        uint32_t l0 = label[v[0]], l1 = label[v[1]], l2 = label[v[2]];
+        if (l0 == l1 && l1 == l2) continue;
+        if (l0 != l1) start[l0 + 1]++, n++;
+        if (l1 != l2) start[l1 + 1]++, n++;
+        if (l2 != l0) start[l2 + 1]++, n++;
     }
     for (uint32_t k = 0; k < tiles; k++)
         start[k + 1] += start[k];
@@ -193,9 +195,13 @@ static srm_status bucket_crossings(const srm_topo *t, const uint32_t *label, uin
         srm_free(start);
         return SRM_ERR_NOMEM;
     }
-    for (uint32_t h = 0; h < nh; h++) {
-        uint32_t a = label[t->tri[h]], b = label[t->tri[srm_he_next(h)]];
-        if (a != b) list[start[a]++] = h;
+    for (uint32_t f = 0; f < nf; f++) {
+        const uint32_t *v = t->tri + 3 * (size_t)f;
+        uint32_t l0 = label[v[0]], l1 = label[v[1]], l2 = label[v[2]];
+        if (l0 == l1 && l1 == l2) continue;
+        if (l0 != l1) list[start[l0]++] = 3 * f;
+        if (l1 != l2) list[start[l1]++] = 3 * f + 1;
+        if (l2 != l0) list[start[l2]++] = 3 * f + 2;
     }
     for (uint32_t k = tiles; k > 0; k--)
         start[k] = start[k - 1];
