@@ -112,7 +112,6 @@ typedef struct srm_tile_curves {
      * for closed curves. Every curve is listed twice, once from each side. */
     uint32_t curve_count;
     uint32_t *tile, *neighbour, *begin_corner, *end_corner, *item_start;
-    double *length; /* polyline length: edge midpoints and face centroids */
     uint32_t item_count;
     uint32_t *item_in, *item_out, *item_face;
     /* per tile */
@@ -123,11 +122,16 @@ typedef struct srm_tile_curves {
     uint32_t *closed_curves; /* curves without corner nor boundary node */
     uint32_t *curve_first;   /* first curve of each tile (curves are grouped by tile), and */
     uint32_t *curve_end;     /*   one past its last */
+    const srm_topo *topo;    /* what srm_tile_curve_length measures (borrowed) */
+    const double *positions;
 } srm_tile_curves;
 /* Traces every tile's boundary in one pass over the crossing half-edges: O(V + F). */
 srm_status srm_tile_curves_build(const srm_topo *topo, const double *positions,
                                  const uint32_t *label, uint32_t tile_count, srm_tile_curves *c);
 void srm_tile_curves_free(srm_tile_curves *c);
+/* The polyline length of curve k through its edge midpoints and face centroids (computed on
+ * demand: only the repairs of a failing tile ask). */
+double srm_tile_curve_length(const srm_tile_curves *c, uint32_t k);
 
 /* ---- topology.c: the conditions and the normal error ---- */
 typedef enum srm_chart_failure {

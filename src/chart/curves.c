@@ -25,7 +25,6 @@ void srm_tile_curves_free(srm_tile_curves *c)
     srm_free(c->begin_corner);
     srm_free(c->end_corner);
     srm_free(c->item_start);
-    srm_free(c->length);
     srm_free(c->item_in);
     srm_free(c->item_out);
     srm_free(c->item_face);
@@ -67,9 +66,10 @@ static double dist3(const double a[3], const double b[3])
     return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-/* Length of curve c along mid(edge) / centroid(face) points. */
-static double curve_length(const srm_topo *t, const double *p, const srm_tile_curves *c, uint32_t k)
+double srm_tile_curve_length(const srm_tile_curves *c, uint32_t k)
 {
+    const srm_topo *t = c->topo;
+    const double *p = c->positions;
     double prev[3], q[3], len = 0.0;
     int have = 0;
     if (c->begin_corner[k] != SRM_NONE) {
@@ -221,7 +221,6 @@ static srm_status alloc_curves(srm_tile_curves *c, uint32_t items, uint32_t tile
     c->begin_corner = srm_alloc_array(ni, sizeof *c->begin_corner);
     c->end_corner = srm_alloc_array(ni, sizeof *c->end_corner);
     c->item_start = srm_alloc_array(ni + 1, sizeof *c->item_start);
-    c->length = srm_alloc_array(ni, sizeof *c->length);
     c->item_in = srm_alloc_array(ni, sizeof *c->item_in);
     c->item_out = srm_alloc_array(ni, sizeof *c->item_out);
     c->item_face = srm_alloc_array(ni, sizeof *c->item_face);
@@ -232,7 +231,7 @@ static srm_status alloc_curves(srm_tile_curves *c, uint32_t items, uint32_t tile
     c->curve_first = srm_calloc((size_t)tiles + 1, sizeof *c->curve_first);
     c->curve_end = srm_calloc((size_t)tiles + 1, sizeof *c->curve_end);
     if (!c->tile || !c->neighbour || !c->begin_corner || !c->end_corner || !c->item_start ||
-        !c->length || !c->item_in || !c->item_out || !c->item_face || !c->loops || !c->runs ||
+        !c->item_in || !c->item_out || !c->item_face || !c->loops || !c->runs ||
         !c->corners || !c->closed_curves || !c->curve_first || !c->curve_end)
         return SRM_ERR_NOMEM;
     c->item_start[0] = 0;
@@ -297,8 +296,8 @@ srm_status srm_tile_curves_build(const srm_topo *t, const double *positions, con
         c->curve_end[T] = c->curve_count;
     }
     if (st == SRM_OK) st = count_whole_boundary_loops(t, label, c);
-    for (uint32_t k = 0; st == SRM_OK && k < c->curve_count; k++)
-        c->length[k] = curve_length(t, positions, c, k);
+    c->topo = t;
+    c->positions = positions;
 done:
     srm_free(start);
     srm_free(list);

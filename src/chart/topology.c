@@ -228,7 +228,8 @@ static uint32_t repair_site(const srm_topo *topo, const srm_edge_graph *g, const
          * when T has no curve */
         uint32_t best = SRM_NONE;
         for (uint32_t k = c->curve_first[T]; k < c->curve_end[T]; k++)
-            if (best == SRM_NONE || c->length[k] > c->length[best]) best = k;
+            if (best == SRM_NONE || srm_tile_curve_length(c, k) > srm_tile_curve_length(c, best))
+                best = k;
         if (best != SRM_NONE) {
             uint32_t v = middle_of_curve(c, is_seed, best);
             if (v != SRM_NONE) return v;
@@ -267,7 +268,7 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
         uint32_t j = i + 1, shortest = (uint32_t)keys[2 * i + 1];
         while (j < n && keys[2 * j] == keys[2 * i]) {
             uint32_t cj = (uint32_t)keys[2 * j + 1];
-            if (c->length[cj] < c->length[shortest]) shortest = cj;
+            if (srm_tile_curve_length(c, cj) < srm_tile_curve_length(c, shortest)) shortest = cj;
             j++;
         }
         if (j - i > 1) {
