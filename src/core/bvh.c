@@ -10,9 +10,12 @@
 
 enum {
     BVH_BINS = 16,
-    BVH_LEAF_MIN = 2,   /* never split fewer items */
-    BVH_LEAF_MAX = 8,   /* the SAH may stop at up to this many items */
+    BVH_LEAF_MIN = 2,   /* never split fewer items (leaves hold at most this many) */
     BVH_SAH_DEPTH = 48, /* below this depth, object-median splits bound the depth by log2 n */
+    BVH_SAH_MIN = 64,   /* smaller ranges too: there clearing and sweeping the 16 bins per axis
+                         * cost more than the items, and the split quality hardly matters
+                         * (chart images of the horse: tree building 0.136 -> 0.10 s, the same
+                         * triangles found) */
     BVH_STACK = 128     /* > BVH_SAH_DEPTH + 32: enough for any tree we build */
 };
 
@@ -224,17 +227,13 @@ static uint32_t build_range(builder *b, uint32_t start, uint32_t count, int dept
     if (count <= BVH_LEAF_MIN) return idx;
 
     uint32_t mid = start;
-    if (depth < BVH_SAH_DEPTH) {
+    if (depth < BVH_SAH_DEPTH && count >= BVH_SAH_MIN) {
         split s = {-1, 0, INFINITY, 0, 0};
         sah_split(b, start, count, clo, chi, &s);
-        /* Cost of a leaf vs a split, both in units of one triangle test over the parent's
-         * measure; one traversal step costs about one test. */
-        double parent = box_measure(b->dim, node->lo, node->hi);
-        if (s.axis >= 0 && count <= BVH_LEAF_MAX && s.cost + parent >= count * parent) return idx;
         if (s.axis >= 0) mid = partition_bins(b, start, count, &s);
     }
     if (mid == start || mid == start + count) {
-        /* No usable SAH split (coincident centroids, or deep): halve by the object median
+        /* No usable SAH split (coincident centroids, deep, or small): halve by the object median
          * along the widest centroid axis. */
         int axis = 0;
         for (int k = 1; k < b->dim; k++)
