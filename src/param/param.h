@@ -655,7 +655,7 @@ typedef struct srm_precond {
     float *val;    /* single precision: a preconditioner needs no more, and the solves run
                     * at memory speed (the map it defines, and its transpose, stay exact) */
     double *scale; /* D^{−½} */
-    double *work;  /* n, scratch of the solves */
+    double *work;  /* 2n, scratch of the solves */
 } srm_precond;
 
 /* Factors H with β = damping × the mean diagonal of the rest. SRM_ERR_NUMERIC when it is not

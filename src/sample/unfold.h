@@ -7,8 +7,9 @@
  * vertices (not base vertices, not on the surface boundary) to the centroid of their output
  * neighbours and back onto the input surface (closest point), a move kept only when the faces
  * around get folded less deeply; then patches of 1–8 rings together; last, a one-ring patch
- * that may move base vertices too (a face at a sharp tip that holds one). The output stays on
- * the input surface and keeps its connectivity and hierarchy. */
+ * that may move base vertices too (a face at a sharp tip that holds one). Up to 20 rounds, and
+ * none after 4 rounds in a row without fewer folds. The output stays on the input surface and
+ * keeps its connectivity and hierarchy. */
 #ifndef SRM_UNFOLD_H
 #define SRM_UNFOLD_H
 
