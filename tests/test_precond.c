@@ -1,5 +1,6 @@
 /* The L-BFGS preconditioner (precond.c): its change of variables y = y0 + T z whitens the
- * matrix it factors (Tᵀ H T = I, H computed here independently from the groups), the gradient
+ * matrix it factors (Tᵀ H T = I, H computed here independently from the groups; also a dense
+ * H), the gradient
  * map is exactly the transpose of T, a matrix that is not positive definite is refused, and on
  * a quadratic with the condition number of a bilaplacian L-BFGS over z converges in a few
  * iterations where over y it stops far from the minimum. */
@@ -110,6 +111,53 @@ static void test_whitens_the_matrix(void **state)
         for (uint32_t j = 0; j < 2 * n; j++) worst = fmax(worst, fabs(col[j] - (i == j)));
     }
     /* single-precision L: the identity to about 1e-7 times the growth of the solves */
+    assert_true(worst < 1e-4);
+    free(zero), free(z), free(t), free(ht), free(col);
+    srm_precond_free(&pc);
+    chain_free(&c);
+}
+
+/* One group holding every point: H is dense (n² / 2 entries, more than the assembly reserves
+ * at first), and still whitened. */
+static void test_dense_matrix(void **state)
+{
+    (void)state;
+    srand(13);
+    const uint32_t n = 80;
+    chain c;
+    chain_build(&c, n, 0);
+    srm_precond_rows *a = &c.rows; /* replace the last group by one over all points */
+    size_t first = a->start[a->count - 1];
+    a->var = realloc(a->var, (first + n) * sizeof *a->var);
+    a->value = realloc(a->value, 4 * (first + n) * sizeof *a->value);
+    for (uint32_t v = 0; v < n; v++) {
+        a->var[first + v] = v;
+        for (int q = 0; q < 4; q++) a->value[4 * (first + v) + q] = 2 * rnd() - 1;
+    }
+    a->start[a->count] = first + n;
+    memset(c.dense, 0, (size_t)n * n * sizeof *c.dense); /* recompute H from the groups */
+    for (size_t g = 0; g < a->count; g++)
+        for (size_t i = a->start[g]; i < a->start[g + 1]; i++)
+            for (size_t j = a->start[g]; j < a->start[g + 1]; j++) {
+                double d = 0;
+                for (int q = 0; q < 4; q++) d += a->value[4 * i + q] * a->value[4 * j + q];
+                c.dense[(size_t)a->var[i] * n + a->var[j]] += d;
+            }
+    srm_precond pc;
+    SRM_ASSERT_OK(srm_precond_factor(&pc, a, 1e-3));
+    assert_true(pc.col[n] >= n * (n - 1) / 2 - n); /* L is (nearly) full */
+    double beta = added_beta(&c, 1e-3), worst = 0;
+    double *zero = calloc(2 * n, sizeof *zero), *z = calloc(2 * n, sizeof *z);
+    double *t = malloc(2 * n * sizeof *t), *ht = malloc(2 * n * sizeof *ht);
+    double *col = malloc(2 * n * sizeof *col);
+    for (uint32_t i = 0; i < 2 * n; i += 7) {
+        memset(z, 0, 2 * n * sizeof *z);
+        z[i] = 1.0;
+        srm_precond_to_y(&pc, zero, z, t);
+        apply_h(&c, beta, t, ht);
+        srm_precond_gradient(&pc, ht, col);
+        for (uint32_t j = 0; j < 2 * n; j++) worst = fmax(worst, fabs(col[j] - (i == j)));
+    }
     assert_true(worst < 1e-4);
     free(zero), free(z), free(t), free(ht), free(col);
     srm_precond_free(&pc);
@@ -244,6 +292,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_whitens_the_matrix),
+        cmocka_unit_test(test_dense_matrix),
         cmocka_unit_test(test_gradient_map_is_the_transpose),
         cmocka_unit_test(test_refuses_what_it_cannot_factor),
         cmocka_unit_test(test_lbfgs_converges_fast_over_z),

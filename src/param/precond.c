@@ -59,13 +59,27 @@ static double dot(const double *a, const double *b, unsigned n)
     return s;
 }
 
+/* Room for at least `need` entries in h's rows and values (doubling). */
+static bool grow(upper *h, size_t *capacity, size_t need)
+{
+    size_t cap = 2 * *capacity > need ? 2 * *capacity : need;
+    uint32_t *row = srm_realloc_array(h->row, cap, sizeof *row);
+    if (!row) return false;
+    h->row = row;
+    double *val = srm_realloc_array(h->val, cap, sizeof *val);
+    if (!val) return false;
+    h->val = val;
+    *capacity = cap;
+    return true;
+}
+
 /* H = Σ_g Σ_{u, v ∈ g} a_u · a_v + β I: column v sums over the groups holding v, for u ≤ v, in
  * a dense scatter (acc, mark) of n entries. */
 static bool assemble(const srm_precond_rows *a, double damping, upper *h)
 {
     uint32_t n = a->n;
     const unsigned wd = a->width;
-    size_t nnz = a->start[a->count], bound = n;
+    size_t nnz = a->start[a->count], capacity = 16 * (size_t)n; /* grown as needed */
     memset(h, 0, sizeof *h);
     uint32_t *vstart = srm_calloc((size_t)n + 1, sizeof *vstart);
     entry_ref *vref = srm_alloc_array(nnz ? nnz : 1, sizeof *vref);
@@ -74,8 +88,6 @@ static bool assemble(const srm_precond_rows *a, double damping, upper *h)
     bool ok = vstart && vref && acc && mark && list;
     double trace = 0.0;
     for (size_t g = 0; ok && g < a->count; g++) {
-        size_t m = a->start[g + 1] - a->start[g];
-        bound += m * m;
         for (size_t e = a->start[g]; e < a->start[g + 1]; e++) {
             vstart[a->var[e] + 1]++;
             trace += dot(a->value + wd * e, a->value + wd * e, wd);
@@ -92,8 +104,8 @@ static bool assemble(const srm_precond_rows *a, double damping, upper *h)
         vstart[0] = 0;
         h->n = n;
         h->start = srm_alloc_array((size_t)n + 1, sizeof *h->start);
-        h->row = srm_alloc_array(bound, sizeof *h->row);
-        h->val = srm_alloc_array(bound, sizeof *h->val);
+        h->row = srm_alloc_array(capacity, sizeof *h->row);
+        h->val = srm_alloc_array(capacity, sizeof *h->val);
         ok = h->start && h->row && h->val;
     }
     if (ok) {
@@ -113,11 +125,12 @@ static bool assemble(const srm_precond_rows *a, double damping, upper *h)
                     acc[u] += dot(ref->value, a->value + wd * f, wd);
                 }
             }
+            if (k + (size_t)len > capacity && !(ok = grow(h, &capacity, k + (size_t)len))) break;
             h->start[v] = k;
             for (uint32_t i = 0; i < len; i++)
                 h->row[k] = list[i], h->val[k++] = acc[list[i]];
         }
-        h->start[n] = k;
+        if (ok) h->start[n] = k;
     }
     srm_free(vstart);
     srm_free(vref);
