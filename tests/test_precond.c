@@ -21,6 +21,21 @@ typedef struct chain {
     double *dense; /* H without β, n × n */
 } chain;
 
+/* c->dense = Σ_g Σ_{i, j ∈ g} a_i · a_j, from the groups alone. */
+static void dense_from_groups(chain *c)
+{
+    const srm_precond_rows *a = &c->rows;
+    const uint32_t n = a->n;
+    memset(c->dense, 0, (size_t)n * n * sizeof *c->dense);
+    for (size_t g = 0; g < a->count; g++)
+        for (size_t i = a->start[g]; i < a->start[g + 1]; i++)
+            for (size_t j = a->start[g]; j < a->start[g + 1]; j++) {
+                double d = 0;
+                for (int q = 0; q < 4; q++) d += a->value[4 * i + q] * a->value[4 * j + q];
+                c->dense[(size_t)a->var[i] * n + a->var[j]] += d;
+            }
+}
+
 static void chain_build(chain *c, uint32_t n, uint32_t extra)
 {
     srm_precond_rows *a = &c->rows;
@@ -31,7 +46,7 @@ static void chain_build(chain *c, uint32_t n, uint32_t extra)
     a->start = malloc((groups + 1) * sizeof *a->start);
     a->var = malloc(3 * groups * sizeof *a->var);
     a->value = malloc(12 * groups * sizeof *a->value);
-    c->dense = calloc((size_t)n * n, sizeof *c->dense);
+    c->dense = malloc((size_t)n * n * sizeof *c->dense);
     size_t e = 0;
     a->start[0] = 0;
     for (size_t g = 0; g < groups; g++) {
@@ -49,14 +64,9 @@ static void chain_build(chain *c, uint32_t n, uint32_t extra)
             for (int q = 0; q < 4; q++) a->value[4 * e + q] = s * coef[k] * (q == 0 ? 1.0 : 0.3 * q);
         }
         a->start[g + 1] = e;
-        for (size_t i = a->start[g]; i < e; i++)
-            for (size_t j = a->start[g]; j < e; j++) {
-                double d = 0;
-                for (int q = 0; q < 4; q++) d += a->value[4 * i + q] * a->value[4 * j + q];
-                c->dense[(size_t)a->var[i] * n + a->var[j]] += d;
-            }
     }
     a->count = groups;
+    dense_from_groups(c);
 }
 
 static void chain_free(chain *c)
@@ -87,6 +97,26 @@ static void apply_h(const chain *c, double beta, const double *x, double *out)
         }
 }
 
+/* max |Tᵀ (H + β) T − I| over every `stride`-th column, T the preconditioner's map. */
+static double whitening_error(const srm_precond *pc, const chain *c, double beta, uint32_t stride)
+{
+    const uint32_t n = c->rows.n;
+    double *zero = calloc(2 * n, sizeof *zero), *z = calloc(2 * n, sizeof *z);
+    double *t = malloc(2 * n * sizeof *t), *ht = malloc(2 * n * sizeof *ht);
+    double *col = malloc(2 * n * sizeof *col);
+    double worst = 0;
+    for (uint32_t i = 0; i < 2 * n; i += stride) {
+        memset(z, 0, 2 * n * sizeof *z);
+        z[i] = 1.0;
+        srm_precond_to_y(pc, zero, z, t);
+        apply_h(c, beta, t, ht);
+        srm_precond_gradient(pc, ht, col);
+        for (uint32_t j = 0; j < 2 * n; j++) worst = fmax(worst, fabs(col[j] - (i == j)));
+    }
+    free(zero), free(z), free(t), free(ht), free(col);
+    return worst;
+}
+
 static void test_whitens_the_matrix(void **state)
 {
     (void)state;
@@ -97,22 +127,8 @@ static void test_whitens_the_matrix(void **state)
     chain_build(&c, n, 25);
     srm_precond pc;
     SRM_ASSERT_OK(srm_precond_factor(&pc, &c.rows, damping));
-    double beta = added_beta(&c, damping);
-    double *zero = calloc(2 * n, sizeof *zero), *z = calloc(2 * n, sizeof *z);
-    double *t = malloc(2 * n * sizeof *t), *ht = malloc(2 * n * sizeof *ht);
-    double *col = malloc(2 * n * sizeof *col);
-    double worst = 0;
-    for (uint32_t i = 0; i < 2 * n; i++) { /* column i of Tᵀ H T */
-        memset(z, 0, 2 * n * sizeof *z);
-        z[i] = 1.0;
-        srm_precond_to_y(&pc, zero, z, t);
-        apply_h(&c, beta, t, ht);
-        srm_precond_gradient(&pc, ht, col);
-        for (uint32_t j = 0; j < 2 * n; j++) worst = fmax(worst, fabs(col[j] - (i == j)));
-    }
     /* single-precision L: the identity to about 1e-7 times the growth of the solves */
-    assert_true(worst < 1e-4);
-    free(zero), free(z), free(t), free(ht), free(col);
+    assert_true(whitening_error(&pc, &c, added_beta(&c, damping), 1) < 1e-4);
     srm_precond_free(&pc);
     chain_free(&c);
 }
@@ -135,31 +151,11 @@ static void test_dense_matrix(void **state)
         for (int q = 0; q < 4; q++) a->value[4 * (first + v) + q] = 2 * rnd() - 1;
     }
     a->start[a->count] = first + n;
-    memset(c.dense, 0, (size_t)n * n * sizeof *c.dense); /* recompute H from the groups */
-    for (size_t g = 0; g < a->count; g++)
-        for (size_t i = a->start[g]; i < a->start[g + 1]; i++)
-            for (size_t j = a->start[g]; j < a->start[g + 1]; j++) {
-                double d = 0;
-                for (int q = 0; q < 4; q++) d += a->value[4 * i + q] * a->value[4 * j + q];
-                c.dense[(size_t)a->var[i] * n + a->var[j]] += d;
-            }
+    dense_from_groups(&c);
     srm_precond pc;
     SRM_ASSERT_OK(srm_precond_factor(&pc, a, 1e-3));
     assert_true(pc.col[n] >= n * (n - 1) / 2 - n); /* L is (nearly) full */
-    double beta = added_beta(&c, 1e-3), worst = 0;
-    double *zero = calloc(2 * n, sizeof *zero), *z = calloc(2 * n, sizeof *z);
-    double *t = malloc(2 * n * sizeof *t), *ht = malloc(2 * n * sizeof *ht);
-    double *col = malloc(2 * n * sizeof *col);
-    for (uint32_t i = 0; i < 2 * n; i += 7) {
-        memset(z, 0, 2 * n * sizeof *z);
-        z[i] = 1.0;
-        srm_precond_to_y(&pc, zero, z, t);
-        apply_h(&c, beta, t, ht);
-        srm_precond_gradient(&pc, ht, col);
-        for (uint32_t j = 0; j < 2 * n; j++) worst = fmax(worst, fabs(col[j] - (i == j)));
-    }
-    assert_true(worst < 1e-4);
-    free(zero), free(z), free(t), free(ht), free(col);
+    assert_true(whitening_error(&pc, &c, added_beta(&c, 1e-3), 7) < 1e-4);
     srm_precond_free(&pc);
     chain_free(&c);
 }

@@ -185,27 +185,19 @@ srm_status srm_topo_boundary_loops(const srm_topo *t, uint32_t **loop_start, uin
     const uint32_t nh = 3 * t->face_count;
     uint32_t nb = 0;
     for (uint32_t h = 0; h < nh; h++) nb += t->twin[h] == SRM_NONE;
-    if (nb == 0) { /* closed: no scratch (chartification asks every round) */
-        *loop_start = srm_calloc(1, sizeof **loop_start);
-        *he = srm_alloc_array(1, sizeof **he);
-        *loop_count = 0;
-        if (*loop_start && *he) return SRM_OK;
-        srm_free(*loop_start);
-        srm_free(*he);
-        *loop_start = *he = NULL;
-        return SRM_ERR_NOMEM;
-    }
-    uint8_t *seen = srm_calloc(nh ? nh : 1, 1);
-    uint32_t *list = srm_alloc_array(nb, sizeof *list);
+    /* the per-half-edge flags only where there is a boundary to walk (chartification asks
+     * every round, mostly of closed meshes) */
+    uint8_t *seen = nb ? srm_calloc(nh, 1) : NULL;
+    uint32_t *list = srm_alloc_array(nb ? nb : 1, sizeof *list);
     uint32_t *starts = srm_alloc_array((size_t)nb + 1, sizeof *starts);
-    if (!seen || !list || !starts) {
+    if ((nb && !seen) || !list || !starts) {
         srm_free(seen);
         srm_free(list);
         srm_free(starts);
         return SRM_ERR_NOMEM;
     }
     uint32_t n = 0, loops = 0;
-    for (uint32_t h = 0; h < nh; h++) {
+    for (uint32_t h = 0; h < nh && nb; h++) {
         if (t->twin[h] != SRM_NONE || seen[h]) continue;
         starts[loops++] = n;
         /* the next boundary half-edge starts at dst(h): it is out[dst(h)] */
