@@ -557,6 +557,12 @@ typedef enum srm_chart_seeding {
     SRM_SEEDING_FARTHEST    /* farthest-point sampling (geodesic) from one random vertex */
 } srm_chart_seeding;
 
+/* The default bound of the sampling density's ratio (srm_chart_options.density,
+ * srm_options.density): measured at level 5 on the nine models of bench/table1 (1 → 8: RMS
+ * lower on all nine, max on eight, unchanged on the ninth; 16 changes little, as few faces are
+ * that curved after the smoothing). */
+#define SRM_DEFAULT_DENSITY 8.0
+
 typedef struct srm_chart_options {
     uint32_t base_vertices;     /* initial number of seeds N (the final count is >= N): 100 */
     uint64_t seed;              /* random seed: 1 */
@@ -569,6 +575,11 @@ typedef struct srm_chart_options {
                                  * near-conformal parameterization would squeeze (README). */
     uint32_t max_iterations;    /* flood/check/re-seed rounds before giving up: 200 */
     uint32_t min_tile_vertices; /* smaller tiles are an error (topological noise): 4 */
+    double density;             /* beyond the paper: the tiles grow and are centred in the surface
+                                 * metric scaled by the curvature-adaptive sampling density (see
+                                 * srm_options.density), so they are smaller where the surface
+                                 * bends; 1 = uniform, as in the paper: SRM_DEFAULT_DENSITY.
+                                 * srm_remesh sets it to srm_options.density */
 } srm_chart_options;
 void srm_chart_options_default(srm_chart_options *opt);
 
@@ -660,11 +671,12 @@ typedef struct srm_options {
                                 where the move pays most), so output edges follow the input's
                                 creases: closer to the input, less round triangles. SRM_SNAP_ALL
                                 (the default) reaches every grid point's cell, 0 turns it off */
-    double density;          /* beyond the paper: parts of the surface more curved than 90 % of
+    double density;          /* beyond the paper: parts of the surface more curved than 75 % of
                                 its area get a sampling density up to this many times that of
                                 the rest, in proportion to their curvature, so that the error
-                                evens out (carried by the stretch term: none when stretch is
-                                0); 1 = uniform: 8 */
+                                evens out. Carried by the chartification (smaller tiles there;
+                                it overrides chart.density) and by the stretch term (none when
+                                stretch is 0); 1 = uniform: SRM_DEFAULT_DENSITY */
     int fit;                 /* beyond the paper: nonzero moves the output vertices off the input
                                 surface along their normals, by the least-squares fit of the
                                 output to the input (sample/fit.h): resampled triangles are

@@ -260,6 +260,7 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
      * stats.chart.initial_seeds tells by how much. Too few seeds for the topology need no
      * care here: the NZ/MB/SC/MN repairs add them. */
     srm_chart_options chart = p->opt->chart;
+    chart.density = p->opt->density;
     const uint32_t cap = (uint32_t)(s->input.vertices / SRM_VERTICES_PER_BASE_VERTEX);
     if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
     srm_status st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, &chart, &p->tiling, &s->chart, err);

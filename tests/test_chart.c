@@ -6,6 +6,8 @@
 
 #include "chart/chart.h"
 
+#include <math.h>
+
 /* ---- helpers ---- */
 
 /* The vertex of m closest to p. */
@@ -478,6 +480,11 @@ static void test_bad_options(void **state)
     assert_int_equal(srm_chartify(&m, &o, &base, NULL, NULL, &err), SRM_ERR_INVALID);
     srm_chart_options_default(&o);
     o.normal_eps = -1;
+    assert_int_equal(srm_chartify(&m, &o, &base, NULL, NULL, &err), SRM_ERR_INVALID);
+    srm_chart_options_default(&o);
+    o.density = NAN;
+    assert_int_equal(srm_chartify(&m, &o, &base, NULL, NULL, &err), SRM_ERR_INVALID);
+    o.density = 1e4;
     assert_int_equal(srm_chartify(&m, &o, &base, NULL, NULL, &err), SRM_ERR_INVALID);
     /* explicit seeds that leave a connected component without a seed are refused */
     {

@@ -1,11 +1,13 @@
-/* The curvature-adaptive sampling density (param/density.c): weights 1 where the surface is
+/* The curvature-adaptive sampling density (core/density.c): weights 1 where the surface is
  * flat or uniformly curved, above 1 only near where it bends, at most the bound, the same at
- * any scale; and srm_remesh puts more of its samples where they are above 1. */
+ * any scale; the chartification makes its tiles smaller there; and srm_remesh puts more of its
+ * samples where they are above 1. */
 #include "remesh_check.h"
 
 #include "core/bvh.h"
 #include "core/topo.h"
 #include "core/validate.h"
+#include "chart/chart.h"
 #include "param/param.h"
 
 #include <math.h>
@@ -144,6 +146,93 @@ static void test_scale_invariant(void **state)
     srm_mesh_free(&m);
 }
 
+/* A vertex's weight is the area-weighted mean of its faces' weights. */
+static void test_vertex_weights_average_faces(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    load("@disk:30", &m);
+    fold(&m, 1.0);
+    double *w = weights_of(&m, 8.0);
+    double *sum = calloc(m.vertex_count, sizeof *sum), *area = calloc(m.vertex_count, sizeof *area);
+    double *vw = malloc(m.vertex_count * sizeof *vw);
+    assert_non_null(sum);
+    assert_non_null(area);
+    assert_non_null(vw);
+    for (size_t f = 0; f < m.face_count; f++)
+        for (int k = 0; k < 3; k++) {
+            sum[m.triangles[3 * f + k]] += w[f] * face_area(&m, f);
+            area[m.triangles[3 * f + k]] += face_area(&m, f);
+        }
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_density_vertex_weights(&t, m.positions, 8.0, vw, NULL));
+    size_t above = 0;
+    for (size_t v = 0; v < m.vertex_count; v++) {
+        assert_true(fabs(vw[v] - sum[v] / area[v]) <= 1e-12 * vw[v]);
+        above += vw[v] > 1.0;
+    }
+    assert_true(above > 0 && above < m.vertex_count / 4);
+    srm_topo_free(&t);
+    free(sum);
+    free(area);
+    free(vw);
+    free(w);
+    srm_mesh_free(&m);
+}
+
+/* the mean area of the tiles whose seed lies within `band` of the fold line x = 0, over the
+ * mean area of the others */
+static double fold_tile_area_ratio(const srm_mesh *m, const srm_tiling *t, double band)
+{
+    double near = 0.0, far = 0.0;
+    uint32_t n_near = 0, n_far = 0;
+    double *area = calloc(t->tile_count, sizeof *area);
+    assert_non_null(area);
+    for (size_t f = 0; f < m->face_count; f++) /* a third of each face to each corner's tile */
+        for (int k = 0; k < 3; k++) area[t->label[m->triangles[3 * f + k]]] += face_area(m, f) / 3.0;
+    for (uint32_t T = 0; T < t->tile_count; T++) {
+        bool is_near = fabs(m->positions[3 * (size_t)t->seed[T]]) < band;
+        if (is_near) near += area[T], n_near++;
+        else far += area[T], n_far++;
+    }
+    free(area);
+    assert_true(n_near > 0 && n_far > 0);
+    return (near / n_near) / (far / n_far);
+}
+
+/* The tiles are smaller along a fold with the density on, and the same size on either side of
+ * it without (srm_chart_options.density, chart/tiling.c). */
+static void test_tiles_follow_density(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    load("@disk:30", &m);
+    fold(&m, 1.0);
+    double band = 2.0 * longest_edge(&m);
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    double ratio[2];
+    const double density[2] = {1.0, SRM_DEFAULT_DENSITY};
+    for (int i = 0; i < 2; i++) {
+        srm_chart_options o;
+        srm_chart_options_default(&o);
+        o.base_vertices = 40;
+        o.normal_eps = 0.0;
+        o.density = density[i];
+        srm_tiling tiling;
+        SRM_ASSERT_OK(srm_chart_tile(&t, m.positions, &o, &tiling, NULL, NULL));
+        ratio[i] = fold_tile_area_ratio(&m, &tiling, band);
+        srm_tiling_free(&tiling);
+    }
+    print_message("tile area along the fold / elsewhere: %.2f uniform, %.2f with the density\n",
+                  ratio[0], ratio[1]);
+    assert_true(ratio[0] > 0.75);
+    assert_true(ratio[1] < 0.85 * ratio[0]); /* measured: 1.00 and 0.75 */
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
 /* the share of the output's vertices whose nearest input face has a weight above 1 (the most curved
  * tenth of the area) */
 static double share_on_curved(const srm_mesh *in, const double *w, const srm_mesh *out)
@@ -191,7 +280,9 @@ static void test_remesh_follows_density(void **state)
     srm_distance_result d1, d8;
     SRM_ASSERT_OK(srm_mesh_distance(&in, &uniform->mesh, NULL, &d1, NULL));
     SRM_ASSERT_OK(srm_mesh_distance(&in, &adapted->mesh, NULL, &d8, NULL));
-    /* measured: 8.7 % → 11.4 % of the vertices, RMS 9.3e-5 → 7.0e-5, max 3.4e-3 → 3.3e-3 */
+    print_message("on the fold: %.1f %% -> %.1f %% of the vertices; RMS %.2e -> %.2e, max %.2e -> %.2e\n",
+                  100 * s1, 100 * s8, d1.both.rms, d8.both.rms, d1.both.max, d8.both.max);
+    /* measured: 8.6 % → 13.7 % of the vertices, RMS 2.78e-4 → 2.12e-4, max 1.03e-2 → 8.8e-3 */
     assert_true(s8 > 1.2 * s1);
     assert_true(d8.both.rms < 0.9 * d1.both.rms);
     assert_true(d8.both.max < d1.both.max);
@@ -206,6 +297,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flat_is_uniform),          cmocka_unit_test(test_fold_is_denser),
         cmocka_unit_test(test_sphere_is_nearly_uniform), cmocka_unit_test(test_scale_invariant),
+        cmocka_unit_test(test_vertex_weights_average_faces),
+        cmocka_unit_test(test_tiles_follow_density),
         cmocka_unit_test(test_remesh_follows_density),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

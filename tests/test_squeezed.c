@@ -302,9 +302,11 @@ static void test_remesh_tiny_tunnel(void **state)
     srm_mesh_free(&m);
 }
 
-/* A tube three vertices around and 0.005 thick is too thin even after 4 refinements: the error
- * says how much was refined, and a seed it names is one of the caller's vertices or is called a
- * refinement midpoint, never a vertex number the input does not have. */
+/* A tube three vertices around and 0.005 thick is too thin for the paper's Euclidean tiles
+ * (density 1) even after 4 refinements: the error says how much was refined, and a seed it
+ * names is one of the caller's vertices or is called a refinement midpoint, never a vertex
+ * number the input does not have. (With the default density the same tube is remeshed after
+ * 2 refinements, with 1894 base vertices.) */
 static void test_refining_gives_up_clearly(void **state)
 {
     (void)state;
@@ -313,6 +315,7 @@ static void test_refining_gives_up_clearly(void **state)
     srm_options opt;
     srm_options_default(&opt);
     opt.chart.base_vertices = 60;
+    opt.density = 1.0;
     srm_result *r = NULL;
     srm_error err;
     srm_error_clear(&err);

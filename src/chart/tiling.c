@@ -24,6 +24,7 @@ void srm_chart_options_default(srm_chart_options *opt)
     opt->normal_eps = 0.05;
     opt->max_iterations = 200;
     opt->min_tile_vertices = 4;
+    opt->density = SRM_DEFAULT_DENSITY;
 }
 
 void srm_tiling_free(srm_tiling *t)
@@ -187,6 +188,26 @@ static srm_status round_once(driver *d, const srm_chart_options *opt, uint32_t i
     return SRM_OK;
 }
 
+/* The surface metric scaled by the sampling density w (core/density.c): edge lengths by √w,
+ * vertex areas by w, so that the Voronoi tiles grow in that metric and Lloyd centres them by
+ * weighted area, and tiles of equal weighted area are smaller where the surface bends. Only
+ * relative distances and areas are read from here on; the normal condition keeps the plain
+ * total area. */
+static srm_status weigh_by_density(driver *d, double max_ratio, srm_error *err)
+{
+    const uint32_t nv = d->topo->vertex_count;
+    double *vw = srm_alloc_array((size_t)nv + 1, sizeof *vw);
+    if (!vw) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the sampling density");
+    srm_status st = srm_density_vertex_weights(d->topo, d->p, max_ratio, vw, err);
+    for (uint32_t v = 0; st == SRM_OK && v < nv; v++) {
+        d->varea[v] *= vw[v];
+        for (uint32_t i = d->graph.start[v]; i < d->graph.start[v + 1]; i++)
+            d->graph.length[i] *= sqrt(0.5 * (vw[v] + vw[d->graph.nbr[i]]));
+    }
+    srm_free(vw);
+    return st;
+}
+
 static srm_status setup(driver *d, const srm_topo *topo, const double *p, const srm_chart_options *opt,
                         const uint32_t *initial, uint32_t initial_count, srm_error *err)
 {
@@ -206,6 +227,10 @@ static srm_status setup(driver *d, const srm_topo *topo, const double *p, const 
     for (uint32_t v = 0; v < nv; v++) d->total_area += d->varea[v];
     if (!(d->total_area > 0) || !isfinite(d->total_area))
         return srm_fail(err, SRM_ERR_INVALID, "cannot chartify: the mesh has no area (or a non-finite coordinate)");
+    if (opt->density > 1.0) {
+        srm_status st = weigh_by_density(d, opt->density, err);
+        if (st != SRM_OK) return st;
+    }
     if (initial) {
         d->seeds = srm_alloc_array((size_t)initial_count + 1, sizeof *d->seeds);
         if (!d->seeds) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
@@ -233,6 +258,8 @@ static srm_status check_options(const srm_chart_options *opt, srm_error *err)
     if (opt->max_iterations < 1) return srm_fail(err, SRM_ERR_INVALID, "the iteration cap must be at least 1");
     if (!(opt->normal_eps >= 0) || !isfinite(opt->normal_eps))
         return srm_fail(err, SRM_ERR_INVALID, "the normal error threshold must be finite and >= 0 (got %g)", opt->normal_eps);
+    if (!(opt->density >= 0.0) || opt->density > 1e3)
+        return srm_fail(err, SRM_ERR_INVALID, "the sampling density ratio must lie in [0, 1000] (got %g)", opt->density);
     if (opt->seeding != SRM_SEEDING_RANDOM && opt->seeding != SRM_SEEDING_FARTHEST)
         return srm_fail(err, SRM_ERR_INVALID, "unknown seeding method %d", (int)opt->seeding);
     return SRM_OK;

@@ -69,4 +69,15 @@ srm_status srm_topo_boundary_loops(const srm_topo *t, uint32_t **loop_start, uin
 /* Component label (0..count-1) of every face, by face adjacency. Caller frees. */
 srm_status srm_topo_face_components(const srm_topo *t, uint32_t **label, uint32_t *count);
 
+/* The relative sampling density w_f ≥ 1 of every face (core/density.c): 1 up to the curvature
+ * of the SRM_DENSITY_QUANTILE share of the area, then proportional to the face's curvature, at
+ * most max_ratio (≤ 1: all 1). face_area holds each face's area. */
+srm_status srm_density_weights(const srm_topo *mesh_topo, const double *positions,
+                               const double *face_area, double max_ratio, double *w,
+                               srm_error *err);
+/* The same per vertex: the area-weighted mean of the weights of its faces (1 for a vertex no
+ * face with area uses). vw holds vertex_count entries. */
+srm_status srm_density_vertex_weights(const srm_topo *mesh_topo, const double *positions,
+                                      double max_ratio, double *vw, srm_error *err);
+
 #endif

@@ -548,12 +548,6 @@ typedef struct srm_stretch_face {
 srm_status srm_stretch_weights(const srm_topo *mesh_topo, const double *positions,
                                uint32_t base_face_count, double gamma, double max_density,
                                double **weights, srm_error *err);
-/* The relative sampling density w_f ≥ 1 of every face (density.c): 1 up to the curvature of
- * the SRM_DENSITY_QUANTILE share of the area, then proportional to the face's curvature, at
- * most max_ratio (≤ 1: all 1). face_area holds each face's area. */
-srm_status srm_density_weights(const srm_topo *mesh_topo, const double *positions,
-                               const double *face_area, double max_ratio, double *w,
-                               srm_error *err);
 /* Sets the face's weight c and its surface metric from the corners' positions. */
 void srm_stretch_face_set(srm_stretch_face *sf, double c, const double *positions,
                           const uint32_t corners[3]);
@@ -700,10 +694,6 @@ typedef struct srm_optimize_stats {
 
 /* The default γ: measured on horse, bunny and 3holes (DESIGN §5.5, bench/results/optimize.md). */
 #define SRM_DEFAULT_STRETCH 3.0
-/* The default bound of the sampling density's ratio: measured at level 5 on the nine models
- * of bench/table1 (1 → 8: RMS lower on all nine, max on eight, unchanged on the ninth; 16
- * changes little, as few faces are that curved after the smoothing). */
-#define SRM_DEFAULT_DENSITY 8.0
 
 typedef struct srm_optimize_options {
     uint32_t passes; /* 0 = nothing, only J is reported */

@@ -16,7 +16,7 @@ static void usage(FILE *f)
     fprintf(
         f,
         "usage: srmesh chartify MESH [--base N | --final-base N] [--seed S] [--normal-eps E]\n"
-        "                       [--max-iter K] [--min-tile K] [--farthest] -o BASE\n"
+        "                       [--density R] [--max-iter K] [--min-tile K] [--farthest] -o BASE\n"
         "                       [--tiles TILES.ply] [--json]\n\n"
         "Splits MESH into Voronoi tiles by flooding from N seeds, repairs the tiles until their "
         "dual\n"
@@ -34,6 +34,9 @@ static void usage(FILE *f)
         "  --normal-eps E    normal-error threshold on the unit-area mesh, 0 = off (default %g:\n"
         "                    a tile of area fraction a on a sphere has error 2a^2, so a round\n"
         "                    surface of 28 tiles passes; tiles on protrusions are split)\n"
+        "  --density R       tiles grow in the surface metric scaled by the sampling density\n"
+        "                    of 'srmesh remesh --density R', so they are smaller where the\n"
+        "                    surface bends (default %g, as remesh; 1 = uniform, the paper's)\n"
         "  --max-iter K      flood/check/re-seed rounds before stopping (default %u)\n"
         "  --min-tile K      smaller tiles are an error (default %u)\n"
         "  --farthest        farthest-point initial seeds instead of random ones\n"
@@ -43,7 +46,7 @@ static void usage(FILE *f)
         "  -q, --quiet       no summary on stderr\n"
         "  -h, --help        this help\n\n"
         "Exit codes: 0 success, 1 bad input or no valid tiling, 2 bad usage.\n",
-        d.base_vertices, (unsigned long long)d.seed, d.normal_eps, d.max_iterations,
+        d.base_vertices, (unsigned long long)d.seed, d.normal_eps, d.density, d.max_iterations,
         d.min_tile_vertices);
 }
 
@@ -63,6 +66,12 @@ static int parse_value(const char *a, const char *val, args *r)
             return cli_usage_error(CMD, "%s: '%s' is not a number >= 0", a, val);
         r->opt.normal_eps = x;
         r->normal_eps_given = true;
+        return 0;
+    }
+    if (!strcmp(a, "--density")) {
+        if (!cli_parse_double(val, &x) || !(x >= 0) || x > 1e3)
+            return cli_usage_error(CMD, "%s: '%s' is not a number from 0 to 1000", a, val);
+        r->opt.density = x;
         return 0;
     }
     long min = !strcmp(a, "--seed") || !strcmp(a, "--min-tile") ? 0 : 1;
@@ -85,7 +94,7 @@ static int parse_value(const char *a, const char *val, args *r)
 static int parse_args(int argc, char **argv, args *r)
 {
     static const char *const valued[] = {"--base",     "--seed",     "--normal-eps",
-                                         "--max-iter", "--min-tile", "--final-base"};
+                                         "--max-iter", "--min-tile", "--final-base", "--density"};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         bool is_valued = false;

@@ -40,7 +40,8 @@ static void usage(FILE *f)
         "  --stretch W       weight of the optimizer's stretch term (area and shear of the\n"
         "                    map; default %g; 0 = the paper's smoothness energy alone)\n"
         "  --density R       curved parts get up to R times the sampling density of the\n"
-        "                    rest, carried by the stretch term (default %g; 1 = uniform)\n"
+        "                    rest, carried by smaller tiles there and by the stretch\n"
+        "                    term (default %g; 1 = uniform)\n"
         "  -o, --output FILE the OBJ to write (required)\n"
         "  --json            print the statistics as JSON\n"
         "  -q, --quiet       print nothing but errors\n"
@@ -161,6 +162,7 @@ static srm_status run_stages(const param_args *a, param_run *r, srm_error *err)
     opt.base_vertices = (uint32_t)a->base;
     opt.seed = (uint64_t)a->seed;
     opt.normal_eps = a->normal_eps;
+    opt.density = a->density;
     if (st == SRM_OK) st = srm_chart_tile(&r->topo, r->mesh.positions, &opt, &r->tiling, NULL, err);
     if (st == SRM_OK) st = srm_base_build(&r->mesh, &r->topo, &r->tiling, &r->base, err);
     r->seconds_chartify = srm_now() - t0;

@@ -61,10 +61,11 @@ static void usage(FILE *f)
         "  --stretch W            weight of the optimizer's stretch term (area and shear of\n"
         "                         the map), which keeps protrusions from being undersampled;\n"
         "                         0 = the paper's smoothness energy alone (default %g)\n"
-        "  --density R            parts more curved than 90%% of the surface get up to R\n"
+        "  --density R            parts more curved than 75%% of the surface get up to R\n"
         "                         times the sampling density of the rest, in proportion\n"
         "                         to their curvature, so the error evens out (carried by\n"
-        "                         the stretch term); 1 = uniform (default %g)\n",
+        "                         smaller tiles there and by the stretch term); 1 =\n"
+        "                         uniform (default %g)\n",
         d.chart.base_vertices, SRM_CHART_COUNT_TRIES, SRM_MAX_LEVELS, d.level, d.h, d.delta0,
         d.delta1, d.chart.normal_eps, d.passes, d.stretch, d.density);
     /* in two parts: one string literal may hold at most 4095 characters in C99 */
@@ -237,8 +238,9 @@ static void search_seed_count(remesh_args *a, const srm_mesh *mesh)
     double t0 = srm_now();
     srm_error err;
     srm_error_clear(&err);
-    srm_status st =
-        srm_chartify_seeds_for(mesh, &a->opt.chart, a->final_base, &seeds, &tiles, &err);
+    srm_chart_options chart = a->opt.chart;
+    chart.density = a->opt.density; /* as srm_remesh chartifies */
+    srm_status st = srm_chartify_seeds_for(mesh, &chart, a->final_base, &seeds, &tiles, &err);
     if (st != SRM_OK) {
         a->opt.chart.base_vertices = a->final_base;
         if (!a->quiet)

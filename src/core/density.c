@@ -1,4 +1,4 @@
-/* Curvature-adaptive sampling density, beyond the paper (DESIGN §5.5): the resampling places
+/* Curvature-adaptive sampling density, beyond the paper (DESIGN §2, §5.5): the resampling places
  * equally many samples on equal domain areas, and the stretch term (stretch.c) hands every
  * face a fair share of domain area, so the samples spread uniformly over the surface. But the
  * error of a flat triangle of size h over a surface of curvature κ is about κ h² / 8: uniform
@@ -6,9 +6,16 @@
  * crumpled patch), while flat parts are sampled finer than they need. Equal error asks for a
  * density proportional to κ.
  *
- * The weight w_f of a face scales the surface metric the stretch term sees by √w_f (its area
- * by w_f): at the term's balance a face's domain area goes like w_f A_f (with c_f ∝ (w A)²:
- * Σ c_f / d_f at fixed Σ d_f is least at d_f ∝ √c_f), so it gets w_f times the density.
+ * The weight w_f of a face scales the surface metric by √w_f (its area by w_f), and two stages
+ * see that metric:
+ *  - chartification (chart/tiling.c, srm_density_vertex_weights): the Voronoi tiles grow in it
+ *    and Lloyd centres them by weighted area, so tiles of equal weighted area are w times
+ *    smaller where the surface bends, and each base triangle gets the same 4^L samples;
+ *  - the stretch term (param/stretch.c): at its balance a face's domain area goes like w_f A_f
+ *    (with c_f ∝ (w A)²: Σ c_f / d_f at fixed Σ d_f is least at d_f ∝ √c_f), which spreads
+ *    the samples the same way within the regions the optimizer moves.
+ * The second alone cannot do it: the smoothness energy keeps the samples of one base triangle
+ * nearly evenly spaced, so a strongly curved part inside a large tile stays undersampled.
  *
  * The curvature of a face is the mean-curvature measure of its edges, κ_f = Σ_e θ_e |e| /
  * (4 A_f) (θ_e the angle between the normals across e, each edge shared by two faces), averaged
@@ -18,15 +25,17 @@
  * quantile is flat) keep w = 1; above it w = κ_f / κ_q, at most
  * max_ratio: a bound on how much denser a strongly curved part may get, and thus on how much
  * it may thin out the rest. */
-#include "param.h"
-
-#include "core/validate.h"
+#include "topo.h"
+#include "validate.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-/* the share of the surface area (the least curved) that keeps the plain density */
-static const double SRM_DENSITY_QUANTILE = 0.9;
+/* the share of the surface area (the least curved) that keeps the plain density. Measured at
+ * level 5 with the tiles following the density, mean RMS over three random seeds on the nine
+ * models of bench/table1: 0.9 → 0.75 lowered it on seven (fandisk −26 %, face −16 %, horse
+ * −8 %) and raised it on camelhead (+8 %) and eight (+4 %); 0.5 added folds on camelhead */
+static const double SRM_DENSITY_QUANTILE = 0.75;
 static const double PI = 3.14159265358979323846;
 
 static double vec_length(const double v[3])
@@ -136,4 +145,36 @@ srm_status srm_density_weights(const srm_topo *mesh_topo, const double *position
     srm_free(k);
     srm_free(pairs);
     return SRM_OK;
+}
+
+srm_status srm_density_vertex_weights(const srm_topo *mesh_topo, const double *positions,
+                                      double max_ratio, double *vw, srm_error *err)
+{
+    const uint32_t nf = mesh_topo->face_count, nv = mesh_topo->vertex_count;
+    double *area = srm_alloc_array((size_t)nf + 1, sizeof *area), *w = srm_alloc_array((size_t)nf + 1, sizeof *w);
+    double *sum = srm_calloc((size_t)nv + 1, sizeof *sum);
+    if (!area || !w || !sum) {
+        srm_free(area);
+        srm_free(w);
+        srm_free(sum);
+        return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the sampling density");
+    }
+    for (uint32_t f = 0; f < nf; f++) {
+        double n[3];
+        srm_face_normal(positions, mesh_topo->tri + 3 * (size_t)f, n);
+        area[f] = 0.5 * vec_length(n);
+    }
+    srm_status st = srm_density_weights(mesh_topo, positions, area, max_ratio, w, err);
+    for (uint32_t v = 0; v < nv; v++) vw[v] = 0.0;
+    for (uint32_t f = 0; st == SRM_OK && f < nf; f++)
+        for (int k = 0; k < 3; k++) {
+            uint32_t v = mesh_topo->tri[3 * (size_t)f + (uint32_t)k];
+            vw[v] += w[f] * area[f];
+            sum[v] += area[f];
+        }
+    for (uint32_t v = 0; st == SRM_OK && v < nv; v++) vw[v] = sum[v] > 0.0 ? vw[v] / sum[v] : 1.0;
+    srm_free(area);
+    srm_free(w);
+    srm_free(sum);
+    return st;
 }
