@@ -234,7 +234,7 @@ static void test_tiles_follow_density(void **state)
 }
 
 /* the share of the output's vertices whose nearest input face has a weight above 1 (the most curved
- * tenth of the area) */
+ * quarter of the area) */
 static double share_on_curved(const srm_mesh *in, const double *w, const srm_mesh *out)
 {
     srm_bvh3 tree;
@@ -282,7 +282,8 @@ static void test_remesh_follows_density(void **state)
     SRM_ASSERT_OK(srm_mesh_distance(&in, &adapted->mesh, NULL, &d8, NULL));
     print_message("on the fold: %.1f %% -> %.1f %% of the vertices; RMS %.2e -> %.2e, max %.2e -> %.2e\n",
                   100 * s1, 100 * s8, d1.both.rms, d8.both.rms, d1.both.max, d8.both.max);
-    /* measured: 8.6 % → 13.7 % of the vertices, RMS 2.78e-4 → 2.12e-4, max 1.03e-2 → 8.8e-3 */
+    /* measured: 8.6 % → 13.7 % of the vertices, RMS 2.78e-4 → 2.12e-4, max 1.03e-2 → 8.8e-3
+     * (absolute distances) */
     assert_true(s8 > 1.2 * s1);
     assert_true(d8.both.rms < 0.9 * d1.both.rms);
     assert_true(d8.both.max < d1.both.max);

@@ -20,8 +20,11 @@ expect 2 chartify @icosphere:3
 expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --bogus
 expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --base 0
 expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --normal-eps -1
+expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --density -1
+expect 2 chartify @icosphere:3 -o "$tmp/b.obj" --density nan
 expect 0 chartify --help
 grep -q -- "--normal-eps" "$tmp/out" || fail "--help does not list --normal-eps"
+grep -q -- "--density" "$tmp/out" || fail "--help does not list --density"
 
 # bad input: unreadable mesh, and a tiling that cannot be valid (tiles too small) leaves no file
 expect 1 chartify "$tmp/missing.obj" -o "$tmp/b.obj"
