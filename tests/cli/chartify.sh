@@ -72,6 +72,13 @@ n=$(key "$tmp/out" base_vertices)
 [ $((n > 40 ? n - 40 : 40 - n)) -lt $((plain - 40)) ] || fail "--final-base 40: $n tiles, not closer than $plain"
 expect 2 chartify @disk --final-base 40 --base 10 -o "$tmp/fb.obj"
 
+# --density: reported, and on a bumpy sphere the tiles it weighs differ from the uniform ones
+expect 0 chartify @bumpy --base 30 --normal-eps 0 --density 1 -o "$tmp/d1.obj" --json
+[ "$(key "$tmp/out" density)" = 1 ] || fail "--density 1 not reported"
+expect 0 chartify @bumpy --base 30 --normal-eps 0 -o "$tmp/d8.obj" --json
+[ "$(key "$tmp/out" density)" = 8 ] || fail "the default density 8 not reported"
+cmp -s "$tmp/d1.obj" "$tmp/d8.obj" && fail "--density 8 gave the uniform tiles"
+
 # a model that needs cleaning first (unreferenced vertices), when the shared models are present
 if [ -n "${SRM_MODELS_DIR:-}" ] && [ -f "$SRM_MODELS_DIR/eight.off" ]; then
     expect 0 chartify "$SRM_MODELS_DIR/eight.off" --base 12 -o "$tmp/eight.obj" --json

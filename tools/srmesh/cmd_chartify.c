@@ -142,8 +142,8 @@ static void print_json(const args *a, const srm_clean_report *cr, const srm_mesh
     printf(",\n  \"vertices\": %zu,\n  \"faces\": %zu,\n", mesh->vertex_count, mesh->face_count);
     printf("  \"removed_unreferenced_vertices\": %zu,\n  \"flipped\": %s,\n",
            cr->removed_unreferenced_vertices, cr->flipped ? "true" : "false");
-    printf("  \"base_requested\": %u,\n  \"seed\": %llu,\n  \"normal_eps\": %.17g,\n",
-           a->opt.base_vertices, (unsigned long long)a->opt.seed, a->opt.normal_eps);
+    printf("  \"base_requested\": %u,\n  \"seed\": %llu,\n  \"normal_eps\": %.17g,\n  \"density\": %.17g,\n",
+           a->opt.base_vertices, (unsigned long long)a->opt.seed, a->opt.normal_eps, a->opt.density);
     printf("  \"base_vertices\": %u,\n  \"base_edges\": %u,\n  \"base_faces\": %u,\n",
            s->base_vertices, s->base_edges, s->base_faces);
     printf("  \"base_boundary_loops\": %u,\n  \"euler\": %ld,\n", s->base_boundary_loops, s->euler);
