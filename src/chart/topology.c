@@ -227,9 +227,11 @@ static uint32_t repair_site(const srm_topo *topo, const srm_edge_graph *g, const
         /* the middle of T's longest curve (a new tile there adds corners), or next to the seed
          * when T has no curve */
         uint32_t best = SRM_NONE;
-        for (uint32_t k = c->curve_first[T]; k < c->curve_end[T]; k++)
-            if (best == SRM_NONE || srm_tile_curve_length(c, k) > srm_tile_curve_length(c, best))
-                best = k;
+        double best_length = -1.0;
+        for (uint32_t k = c->curve_first[T]; k < c->curve_end[T]; k++) {
+            double length = srm_tile_curve_length(c, k);
+            if (length > best_length) best = k, best_length = length;
+        }
         if (best != SRM_NONE) {
             uint32_t v = middle_of_curve(c, is_seed, best);
             if (v != SRM_NONE) return v;
@@ -266,9 +268,12 @@ static srm_status check_mn(const srm_tiling *t, const double *p, const srm_tile_
     srm_status st = SRM_OK;
     for (uint32_t i = 0; i < n && st == SRM_OK;) {
         uint32_t j = i + 1, shortest = (uint32_t)keys[2 * i + 1];
+        const bool repeated = j < n && keys[2 * j] == keys[2 * i]; /* lengths only for MN */
+        double shortest_length = repeated ? srm_tile_curve_length(c, shortest) : 0.0;
         while (j < n && keys[2 * j] == keys[2 * i]) {
             uint32_t cj = (uint32_t)keys[2 * j + 1];
-            if (srm_tile_curve_length(c, cj) < srm_tile_curve_length(c, shortest)) shortest = cj;
+            double length = srm_tile_curve_length(c, cj);
+            if (length < shortest_length) shortest = cj, shortest_length = length;
             j++;
         }
         if (j - i > 1) {
