@@ -1,9 +1,12 @@
 /* Unfolding the resampled mesh (src/sample/unfold.c): on a plane, a grid whose vertices were
  * pushed across their neighbours (folded faces) is unfolded with every vertex still on the
- * plane and the boundary untouched; a fixed (base) vertex moves only when nothing else opens
- * its fold; a mesh without folds is left bit for bit as it was. */
+ * plane and the boundary untouched; so is a grid bent 90° over a crease, where moving a
+ * vertex to its neighbours' centroid does not open the fold; on a thin fin, where the input
+ * folds back on itself, the fin is not shaved; a fixed (base) vertex moves only when nothing
+ * else opens its fold; a mesh without folds is left bit for bit as it was. */
 #include "testutil.h"
 
+#include "core/bvh.h"
 #include "sample/unfold.h"
 
 #include <math.h>
@@ -75,6 +78,134 @@ static void test_unfolds_pushed_vertices(void **state)
         if (v < fixed || boundary) assert_memory_equal(p, q, 3 * sizeof *p);
     }
     free(before);
+    free(source);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
+/* The unit square bent down by 90° along x = 1/2: (s, y) goes to (s, y, 0) for s <= 1/2, else
+ * to (1/2, y, 1/2 - s); a convex crease in the middle. */
+static void bent_point(double s, double y, double p[3])
+{
+    p[0] = fmin(s, 0.5);
+    p[1] = y;
+    p[2] = s <= 0.5 ? 0.0 : 0.5 - s;
+}
+
+static void bend(srm_mesh *m)
+{
+    for (size_t v = 0; v < m->vertex_count; v++) {
+        double *p = m->positions + 3 * v;
+        bent_point(p[0], p[1], p);
+    }
+}
+
+/* The input face under each output vertex of the bent grid. */
+static void bent_sources(const srm_mesh *in, const srm_mesh *out, uint32_t *source)
+{
+    srm_mesh flat = *out;
+    flat.positions = malloc(3 * out->vertex_count * sizeof *flat.positions);
+    for (size_t v = 0; v < out->vertex_count; v++) {
+        const double *p = out->positions + 3 * v;
+        double *q = flat.positions + 3 * v;
+        q[0] = p[0] - p[2], q[1] = p[1], q[2] = 0.0; /* s = x - z on both sides */
+    }
+    sources(in, &flat, source);
+    free(flat.positions);
+}
+
+/* The crease vertex at row 5 pushed 1.9 columns onto the top: its two faces towards the crease
+ * fold. Moving it back to its neighbours' centroid's closest point is refused (seen from the
+ * faces around it, folded as they are, that crosses the crease: it would cut off the surface),
+ * and so are the patch relaxations; without the search around the vertex both folds stayed. */
+static void test_opens_fold_at_crease(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    grid(&in);
+    grid(&out);
+    bend(&in);
+    bend(&out);
+    const uint32_t pushed = 5 * (N + 1) + N / 2;
+    bent_point(0.5 - 1.9 / N, 5.0 / N, out.positions + 3 * (size_t)pushed);
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    bent_sources(&in, &out, source);
+    double *before = malloc(3 * out.vertex_count * sizeof *before);
+    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
+    srm_unfold_stats st;
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
+    srm_topo_free(&topo);
+    assert_true(st.folded_before >= 2);
+    assert_int_equal(st.folded_after, 0);
+    size_t flipped = 1;
+    SRM_ASSERT_OK(srm_count_flipped_faces(&out, &in, 1, &flipped, NULL, NULL));
+    assert_int_equal(flipped, 0);
+    for (size_t v = 0; v < out.vertex_count; v++) {
+        const double *p = out.positions + 3 * v, *q = before + 3 * v;
+        /* on the input: the top (z = 0, x <= 1/2) or the side (x = 1/2, z <= 0) */
+        const bool top = fabs(p[2]) < 1e-15 && p[0] <= 0.5 + 1e-15;
+        const bool side = fabs(p[0] - 0.5) < 1e-15 && p[2] <= 1e-15;
+        assert_true(top || side);
+        const double s = q[0] - q[2];
+        if (s == 0.0 || s == 1.0 || q[1] == 0.0 || q[1] == 1.0) assert_memory_equal(p, q, 3 * sizeof *p);
+    }
+    free(before);
+    free(source);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
+/* A fin on the grid: the vertices of column N/2, rows 3..N-3, raised to FIN_HEIGHT; its two
+ * sides meet at its ridge at about 143°. */
+#define FIN_HEIGHT 0.25
+static bool on_fin(int i, int j)
+{
+    return i == N / 2 && j >= 3 && j <= N - 3;
+}
+
+/* The output is the input itself, each vertex sampled from its closest input face: on the
+ * ridge that face is on one side, and the faces of the other side count as folded against it.
+ * Such a fold follows the input's; moving the ridge's vertices to open it (down the fin's
+ * side: the search around a vertex, where the input does not fold, would) would shave the fin. */
+static void test_keeps_fin(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    grid(&in);
+    for (int j = 0; j <= N; j++)
+        for (int i = 0; i <= N; i++)
+            if (on_fin(i, j)) in.positions[3 * (size_t)(j * (N + 1) + i) + 2] = FIN_HEIGHT;
+    SRM_ASSERT_OK(srm_mesh_init(&out, in.vertex_count, in.face_count));
+    memcpy(out.positions, in.positions, 3 * in.vertex_count * sizeof *in.positions);
+    memcpy(out.triangles, in.triangles, 3 * in.face_count * sizeof *in.triangles);
+    srm_bvh3 bvh;
+    SRM_ASSERT_OK(srm_bvh3_build(&bvh, in.positions, in.vertex_count, in.triangles, in.face_count, NULL, 0, NULL));
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    for (size_t v = 0; v < out.vertex_count; v++) {
+        srm_bvh3_hit hit;
+        assert_true(srm_bvh3_closest(&bvh, out.positions + 3 * v, INFINITY, &hit));
+        source[v] = hit.face;
+    }
+    srm_bvh3_free(&bvh);
+    srm_unfold_stats st;
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
+    srm_topo_free(&topo);
+    assert_true(st.folded_before > 0);
+    /* The ridge between the fin's ends keeps its height. The ends are corners, not folds of
+     * the input, and may move; cuts_off bounds how far along the normal: half the mean edge
+     * length around them (at most √2 / N on this grid), measured from where they were
+     * sampled. */
+    for (int j = 0; j <= N; j++)
+        for (int i = 0; i <= N; i++) {
+            if (!on_fin(i, j)) continue;
+            const double z = out.positions[3 * (size_t)(j * (N + 1) + i) + 2];
+            if (on_fin(i, j - 1) && on_fin(i, j + 1)) assert_true(z == FIN_HEIGHT);
+            else assert_true(z > FIN_HEIGHT - 0.5 * sqrt(2.0) / N);
+        }
     free(source);
     srm_mesh_free(&in);
     srm_mesh_free(&out);
@@ -169,6 +300,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_unfolds_pushed_vertices),
+        cmocka_unit_test(test_opens_fold_at_crease),
+        cmocka_unit_test(test_keeps_fin),
         cmocka_unit_test(test_no_fold_no_change),
         cmocka_unit_test(test_base_vertex_moves_only_as_last_resort),
     };

@@ -146,6 +146,130 @@ static bool relax_vertex(const srm_mesh *in, const srm_bvh3 *bvh, srm_mesh *out,
     return false;
 }
 
+/* Twice the smallest and the mean area of the faces around v. */
+static void star_areas(const srm_mesh *out, const adjacency *a, uint32_t v, double *min2, double *mean2)
+{
+    double lo = INFINITY, sum = 0.0;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++) {
+        double n[3];
+        srm_face_normal(out->positions, out->triangles + 3 * (size_t)a->face[i], n);
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        lo = fmin(lo, l), sum += l;
+    }
+    *min2 = lo;
+    *mean2 = a->start[v + 1] > a->start[v] ? sum / (a->start[v + 1] - a->start[v]) : 0.0;
+}
+
+/* The mean length of the edges from v to its neighbours (0 when it has none). */
+static double spoke_length(const srm_mesh *out, const adjacency *a, uint32_t v)
+{
+    double len = 0.0;
+    uint32_t spokes = 0;
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++)
+        for (int k = 0; k < 3; k++) {
+            const uint32_t w = out->triangles[3 * (size_t)a->face[i] + k];
+            if (w != v) len += srm_distance3(out->positions + 3 * (size_t)v, out->positions + 3 * (size_t)w), spokes++;
+        }
+    return spokes ? len / spokes : 0.0;
+}
+
+/* Two unit vectors spanning the plane of input face f; false when f is degenerate. */
+static bool face_plane(const srm_mesh *in, uint32_t f, double t1[3], double t2[3])
+{
+    double n[3];
+    srm_face_normal(in->positions, in->triangles + 3 * (size_t)f, n);
+    const double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(nl > 0.0)) return false;
+    for (int d = 0; d < 3; d++) n[d] /= nl;
+    /* n × (the coordinate axis least aligned with n, of x and y), then n × t1 */
+    const bool x_across = fabs(n[0]) < 0.6;
+    t1[0] = x_across ? 0.0 : -n[2], t1[1] = x_across ? n[2] : 0.0, t1[2] = x_across ? -n[1] : n[0];
+    const double tl = sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+    for (int d = 0; d < 3; d++) t1[d] /= tl;
+    t2[0] = n[1] * t1[2] - n[2] * t1[1], t2[1] = n[2] * t1[0] - n[0] * t1[2], t2[2] = n[0] * t1[1] - n[1] * t1[0];
+    return true;
+}
+
+/* Whether the input folds back on itself under v's star: a face v or a neighbour was sampled
+ * from meets a face across one of its edges at more than 120° (a flap, a spike's tip). There
+ * the output's fold follows the input's, and opening it would drop that part of the surface. */
+#define SEARCH_INPUT_FOLD_COS (-0.5)
+static bool input_folds_under(const srm_mesh *in, const srm_topo *in_topo, const srm_mesh *out,
+                              const uint32_t *source, const adjacency *a, uint32_t v)
+{
+    for (uint32_t i = a->start[v]; i < a->start[v + 1]; i++)
+        for (int k = 0; k < 3; k++) {
+            const uint32_t f = source[out->triangles[3 * (size_t)a->face[i] + k]];
+            if (f == SRM_NONE) continue;
+            double n[3];
+            srm_face_normal(in->positions, in->triangles + 3 * (size_t)f, n);
+            for (int e = 0; e < 3; e++) {
+                const uint32_t o = in_topo->twin[3 * f + (uint32_t)e];
+                if (o == SRM_NONE) continue;
+                double m[3];
+                srm_face_normal(in->positions, in->triangles + 3 * (size_t)srm_he_face(o), m);
+                const double nm = n[0] * m[0] + n[1] * m[1] + n[2] * m[2];
+                const double ll = sqrt((n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) * (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]));
+                /* convex: the far corner of the face across lies below f's plane */
+                const double *p = in->positions + 3 * (size_t)in_topo->tri[3 * f + (uint32_t)e];
+                const double *q = in->positions + 3 * (size_t)in_topo->tri[srm_he_prev(o)];
+                const double below = n[0] * (q[0] - p[0]) + n[1] * (q[1] - p[1]) + n[2] * (q[2] - p[2]);
+                if (ll > 0.0 && nm < SEARCH_INPUT_FOLD_COS * ll && below < 0.0) return true;
+            }
+        }
+    return false;
+}
+
+/* Where moving v to its neighbours' centroid does not open its folds (next to a crease of the
+ * input the centroid lies inside the solid, and its closest point of the surface may be on the
+ * crease's wrong side; at a tangle the centroid itself is on the wrong side), points around v
+ * are tried: rings in the plane of v's source face, SEARCH_RADII times the star's mean edge
+ * length away in SEARCH_DIRECTIONS directions, each projected onto the input. v goes to the
+ * one where its faces are folded least, when that is less than now, no face around v falls
+ * below SEARCH_MIN_AREA of their mean area (degenerate faces do not count as folded) and v does
+ * not cut off part of the surface (cuts_off); not where the input itself folds back
+ * (input_folds_under). At level 5 with the default options this leaves 5 of the horse's 34
+ * resampled folds (18 with the relaxations alone), 2 of the bunny's 21 (5) and 7 of
+ * max-planck's 217 (11); the search without that last rule opened max-planck's folds but
+ * shaved a flap of its input (max error 0.247 % → 0.345 %). */
+#define SEARCH_MIN_AREA 0.2
+#define SEARCH_DIRECTIONS 12
+static const double SEARCH_RADII[] = {0.15, 0.3, 0.5, 0.75};
+
+static bool search_vertex(const srm_mesh *in, const srm_topo *in_topo, const srm_bvh3 *bvh, srm_mesh *out,
+                          uint32_t *source, const adjacency *a, const double *sampled, uint32_t v)
+{
+    double *x = out->positions + 3 * (size_t)v, old[3], t1[3], t2[3];
+    const uint32_t old_source = source[v];
+    const double len = spoke_length(out, a, v);
+    if (old_source == SRM_NONE || !(len > 0.0) || !face_plane(in, old_source, t1, t2) ||
+        input_folds_under(in, in_topo, out, source, a, v))
+        return false;
+    memcpy(old, x, sizeof old);
+    double best = fold_depth(in, out, source, a, v), best_point[3];
+    uint32_t best_face = SRM_NONE;
+    for (size_t r = 0; r < sizeof SEARCH_RADII / sizeof *SEARCH_RADII; r++)
+        for (int j = 0; j < SEARCH_DIRECTIONS; j++) {
+            const double angle = 2.0 * 3.14159265358979323846 * j / SEARCH_DIRECTIONS;
+            const double c = SEARCH_RADII[r] * len * cos(angle), s = SEARCH_RADII[r] * len * sin(angle);
+            double q[3] = {old[0] + c * t1[0] + s * t2[0], old[1] + c * t1[1] + s * t2[1], old[2] + c * t1[2] + s * t2[2]};
+            srm_bvh3_hit hit;
+            if (!srm_bvh3_closest(bvh, q, INFINITY, &hit)) continue;
+            memcpy(x, hit.point, sizeof old);
+            source[v] = hit.face;
+            const double depth = fold_depth(in, out, source, a, v);
+            if (!(depth > best)) continue;
+            double min2, mean2;
+            star_areas(out, a, v, &min2, &mean2);
+            if (min2 < SEARCH_MIN_AREA * mean2 || cuts_off(out, a, v, sampled + 3 * (size_t)v)) continue;
+            best = depth, best_face = hit.face;
+            memcpy(best_point, hit.point, sizeof best_point);
+        }
+    memcpy(x, best_face == SRM_NONE ? old : best_point, sizeof old);
+    source[v] = best_face == SRM_NONE ? old_source : best_face;
+    return best_face != SRM_NONE;
+}
+
 /* Scratch of the patch relaxation. */
 typedef struct patch {
     uint32_t *mark, *face_mark, stamp; /* V, F */
@@ -285,6 +409,7 @@ static bool add_faces_around(face_list *l, uint32_t *stamp, uint32_t now, const 
 
 typedef struct unfold_state {
     const srm_mesh *in;
+    const srm_topo *in_topo;
     srm_mesh *out;
     uint32_t *source, fixed_count;
     double *sampled; /* 3 per output vertex: the positions as resampled */
@@ -310,7 +435,9 @@ static uint32_t unfold_round(unfold_state *u)
             uint32_t v = u->out->triangles[3 * (size_t)f + k];
             if (v < u->fixed_count) continue;
             mark_boundary(u->out, &u->a, v);
-            if (u->a.boundary[v] || !relax_vertex(u->in, &u->bvh, u->out, u->source, &u->a, u->sampled, v)) continue;
+            if (u->a.boundary[v]) continue;
+            if (!relax_vertex(u->in, &u->bvh, u->out, u->source, &u->a, u->sampled, v) &&
+                !search_vertex(u->in, u->in_topo, &u->bvh, u->out, u->source, &u->a, u->sampled, v)) continue;
             moved++;
             ok = add_faces_around(&u->touched, u->stamp, u->now, &u->a, v);
         }
@@ -414,6 +541,7 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
     unfold_state u;
     memset(&u, 0, sizeof u);
     u.in = in;
+    u.in_topo = in_topo;
     u.out = out;
     u.source = source;
     u.fixed_count = fixed_count;

@@ -6,7 +6,10 @@
  * triangles its vertices were sampled from (their normals), and repaired by moving its movable
  * vertices (not base vertices, not on the surface boundary) to the centroid of their output
  * neighbours and back onto the input surface (closest point), a move kept only when the faces
- * around get folded less deeply; then patches of 1–8 rings together; last, a one-ring patch
+ * around get folded less deeply; where that does not help (next to a sharp crease of the input,
+ * or in a tangle), the closest point of the input to one of 48 points around the vertex that
+ * leaves its faces folded least, except where the input itself folds back (a flap, whose fold
+ * the output's follows); then patches of 1–8 rings together; last, a one-ring patch
  * that may move base vertices too (a face at a sharp tip that holds one). Up to 20 rounds, and
  * none after 4 rounds in a row without fewer folds. The output stays on the input surface and
  * keeps its connectivity and hierarchy. */
