@@ -683,6 +683,12 @@ typedef struct srm_options {
                                 chords of the surface, the fit centres them on it. Lowers the
                                 RMS distance by about a fifth; the vertices then no longer lie
                                 exactly on the input: 0 */
+    double memory_limit;     /* bytes: a level whose output is estimated to need more (about 200
+                                bytes per output vertex, 420 with the fit, whole process) is
+                                refused right after the chartification with SRM_ERR_NOMEM and a
+                                message naming the highest level that fits; 0 = this machine's
+                                physical memory (the allocations would succeed and the pages
+                                would not): 0 */
 } srm_options;
 void srm_options_default(srm_options *opt);
 

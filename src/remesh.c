@@ -19,6 +19,7 @@
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 /* At most one base vertex per this many (used) input vertices; see stage_chartify. */
 #define SRM_VERTICES_PER_BASE_VERTEX 16
@@ -176,6 +177,8 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
         return srm_fail(err, SRM_ERR_INVALID, "anisotropy %g is out of range: it must lie in [0, 100]", opt->aniso);
     if (opt->threads < 0)
         return srm_fail(err, SRM_ERR_INVALID, "thread count %d is negative", opt->threads);
+    if (!(opt->memory_limit >= 0.0) || !isfinite(opt->memory_limit))
+        return srm_fail(err, SRM_ERR_INVALID, "memory limit %g is not a number of bytes >= 0", opt->memory_limit);
     srm_chart_params params = {opt->h, opt->delta0, opt->delta1};
     return srm_chart_params_check(&params, err);
 }
@@ -277,6 +280,61 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
     s->seconds.chartify = s->chart.seconds = srm_now() - t0;
     progress(p, "chartify", 1.0);
     return SRM_OK;
+}
+
+/* Peak memory of the whole process per output vertex: 195 bytes (bunny, levels 4 → 6: 58 → 194
+ * MB for 48K → 763K output vertices), 410 with the fit (69 → 362 MB); rounded up. */
+#define SRM_BYTES_PER_OUTPUT_VERTEX 200.0
+#define SRM_BYTES_PER_OUTPUT_VERTEX_FIT 420.0
+
+/* Vertices of the base refined `level` times: each edge gets 2^L − 1 new vertices, each face
+ * the (2^L − 1)(2^L − 2)/2 inside it. */
+static double output_vertex_count(const srm_topo *base, uint32_t level)
+{
+    const double n = ldexp(1.0, (int)level);
+    return base->vertex_count + base->edge_count * (n - 1.0) + base->face_count * (n - 1.0) * (n - 2.0) / 2.0;
+}
+
+static double physical_memory(void)
+{
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGESIZE)
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    return pages > 0 && size > 0 ? (double)pages * (double)size : 0.0;
+#else
+    return 0.0; /* unknown: not checked */
+#endif
+}
+
+static bool output_fits(const pipeline *p, uint32_t level, double memory)
+{
+    const double v = output_vertex_count(&p->base.topo, level), f = ldexp((double)p->base.topo.face_count, 2 * (int)level);
+    const double per_vertex = p->opt->fit ? SRM_BYTES_PER_OUTPUT_VERTEX_FIT : SRM_BYTES_PER_OUTPUT_VERTEX;
+    return v < (double)UINT32_MAX && f < (double)UINT32_MAX && !(memory > 0.0 && v * per_vertex > memory);
+}
+
+/* Refused before the parameterization, not after minutes of it: an output whose indices do
+ * not fit 32 bits, or whose estimated peak memory exceeds srm_options.memory_limit (by default
+ * this machine's memory: the allocations would succeed, the pages would not). */
+static srm_status check_output_size(const pipeline *p, srm_error *err)
+{
+    const double memory = p->opt->memory_limit > 0.0 ? p->opt->memory_limit : physical_memory();
+    const uint32_t level = p->opt->level;
+    if (output_fits(p, level, memory)) return SRM_OK;
+    uint32_t lower = level;
+    while (lower > 0 && !output_fits(p, lower, memory)) lower--;
+    const double v = output_vertex_count(&p->base.topo, level), f = ldexp((double)p->base.topo.face_count, 2 * (int)level);
+    const double per_vertex = p->opt->fit ? SRM_BYTES_PER_OUTPUT_VERTEX_FIT : SRM_BYTES_PER_OUTPUT_VERTEX;
+    char limit[64];
+    if (v < (double)UINT32_MAX && f < (double)UINT32_MAX)
+        snprintf(limit, sizeof limit, p->opt->memory_limit > 0.0 ? "the limit of %.3g GB" : "this machine's %.1f GB",
+                 memory / 1e9);
+    else
+        snprintf(limit, sizeof limit, "32-bit indices can number");
+    return srm_fail(err, SRM_ERR_NOMEM,
+                    "level %u on %u base faces would make %.0f faces and %.0f vertices (about %.3g GB of "
+                    "memory%s), more than %s; level %u fits",
+                    level, p->base.topo.face_count, f, v, v * per_vertex / 1e9, p->opt->fit ? " with the fit" : "",
+                    limit, lower);
 }
 
 static srm_status stage_parameterize(pipeline *p, srm_error *err)
@@ -437,6 +495,7 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     st = stage_input(&p, err);
     if (st == SRM_OK) st = stage_chartify(&p, err);
+    if (st == SRM_OK) st = check_output_size(&p, err);
     if (st == SRM_OK) st = stage_parameterize(&p, err);
     if (st == SRM_OK) st = stage_resample(&p, err);
     if (st == SRM_OK) st = finish(&p, err);

@@ -3,6 +3,7 @@
 #include "remesh_check.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static srm_result *remesh(const char *spec, uint32_t base, uint32_t level, srm_mesh *in)
@@ -134,6 +135,46 @@ static void test_rejects_bad_options(void **state)
     srm_mesh_free(&in);
 }
 
+/* A level whose output would not fit the memory limit is refused before the parameterization,
+ * naming the highest level that fits; that level runs, and the output's vertex count (the
+ * refinement's own) is the count the estimate used: V + E (2^L − 1) + F (2^L − 1)(2^L − 2)/2,
+ * at 200 bytes each, within the limit, while the next level's is not. */
+static void test_refuses_output_beyond_memory(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_procedural("@icosphere:3", &in, NULL));
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.chart.base_vertices = 20;
+    opt.level = 7;
+    opt.memory_limit = 2e6;
+    srm_result *r = NULL;
+    srm_error err;
+    srm_error_clear(&err);
+    assert_int_equal(srm_remesh(&in, &opt, &r, &err), SRM_ERR_NOMEM);
+    assert_null(r);
+    const char *fits = strstr(err.message, "; level ");
+    assert_non_null(strstr(err.message, "level 7 on "));
+    assert_non_null(fits);
+    unsigned level = 99;
+    assert_int_equal(sscanf(fits, "; level %u fits", &level), 1);
+    assert_true(level < 7);
+    opt.level = level;
+    SRM_ASSERT_OK(srm_remesh(&in, &opt, &r, &err));
+    const srm_remesh_stats *s = &r->stats;
+    const double n = (double)(1u << level), m = 2.0 * n;
+    const double v = s->base.vertices + s->base.edges * (n - 1) + s->base.faces * (n - 1) * (n - 2) / 2;
+    const double next = s->base.vertices + s->base.edges * (m - 1) + s->base.faces * (m - 1) * (m - 2) / 2;
+    assert_true(r->mesh.vertex_count == (size_t)v);
+    assert_true(v * 200 <= opt.memory_limit);
+    assert_true(next * 200 > opt.memory_limit);
+    srm_result_free(r);
+    opt.memory_limit = -1.0;
+    assert_int_equal(srm_remesh(&in, &opt, &r, NULL), SRM_ERR_INVALID);
+    srm_mesh_free(&in);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -147,6 +188,7 @@ int main(void)
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_rejects_non_manifold),
         cmocka_unit_test(test_rejects_bad_options),
+        cmocka_unit_test(test_refuses_output_beyond_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -145,6 +145,13 @@ expect 1 remesh "$tmp/nm.off" -o "$tmp/nm.obj"
 grep -qi "manifold" "$tmp/err" || fail "non-manifold input: message does not say why"
 [ -e "$tmp/nm.obj" ] && fail "a failed run wrote its output"
 
+# an output beyond the memory limit is refused at once, naming the level that fits
+expect 1 remesh @icosphere:3 -o "$tmp/big.obj" --base 20 --level 8 --memory 0.002
+grep -q "@icosphere:3: level 8 on .* more than the limit of 0.002 GB; level [0-9] fits" "$tmp/err" ||
+    fail "--memory: no clear refusal: $(cat "$tmp/err")"
+[ -e "$tmp/big.obj" ] && fail "a refused level wrote its output"
+expect 2 remesh @icosphere:3 -o "$tmp/big.obj" --memory -1
+
 if [ "$failures" -ne 0 ]; then
     echo "remesh CLI: $failures failure(s)"
     exit 1

@@ -27,6 +27,7 @@ typedef struct remesh_args {
     bool base_given, normal_eps_given;
     uint32_t final_base; /* --final-base: the base vertex count to end with, 0 = off */
     double handles; /* --remove-handles: radius relative to the bounding-box diagonal, 0 = off */
+    double memory_gb; /* --memory: the output's memory limit in GB, 0 = this machine's memory */
     int small_mode;              /* SMALL_ERROR, SMALL_DROP, SMALL_KEEP */
     srm_mesh small;              /* the components set aside (SMALL_KEEP writes them unchanged) */
     cli_component_split split;
@@ -85,6 +86,9 @@ static void usage(FILE *f)
         "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
         "  --seed S               random seed of the chartification (default %llu)\n"
         "  --threads T            worker threads, 0 = all cores (default %d)\n"
+        "  --memory GB            refuse a level whose output is estimated to need more memory\n"
+        "                         (about 200 bytes per output vertex, 420 with --fit), with\n"
+        "                         the highest level that fits (default: this machine's memory)\n"
         "  --weld                 first merge vertices with exactly equal positions (triangle\n"
         "                         soups, exports with split seams)\n"
         "  --remove-handles D     first remove the handles (tunnels) that fit in a geodesic\n"
@@ -152,6 +156,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
         {"--snap", 0, 1, &a->opt.snap},
         {"--snap-edges", 0, 1, &a->opt.snap_edges},
         {"--remove-handles", 0, 1, &a->handles},
+        {"--memory", 0, 1e9, &a->memory_gb},
     };
     const char *v;
     long n;
@@ -225,6 +230,7 @@ static int parse_args(int argc, char **argv, remesh_args *a)
     if (a->final_base && a->base_given)
         return cli_usage_error(CMD, "--final-base and --base exclude each other");
     if (a->final_base && !a->normal_eps_given) a->opt.chart.normal_eps = 0.0;
+    a->opt.memory_limit = a->memory_gb * 1e9;
     return 0;
 }
 
