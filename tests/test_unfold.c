@@ -46,6 +46,19 @@ static void sources(const srm_mesh *in, const srm_mesh *out, uint32_t *source)
     }
 }
 
+/* Runs the unfolding of out (sampled from the input faces `source`) over in; returns a copy of
+ * out's positions from before it (the caller frees it). */
+static double *unfold(const srm_mesh *in, srm_mesh *out, uint32_t *source, uint32_t fixed, srm_unfold_stats *st)
+{
+    double *before = malloc(3 * out->vertex_count * sizeof *before);
+    memcpy(before, out->positions, 3 * out->vertex_count * sizeof *before);
+    srm_topo topo;
+    SRM_ASSERT_OK(srm_topo_build(&topo, in->triangles, in->face_count, in->vertex_count, NULL));
+    SRM_ASSERT_OK(srm_unfold(in, &topo, out, source, fixed, st, NULL));
+    srm_topo_free(&topo);
+    return before;
+}
+
 static void test_unfolds_pushed_vertices(void **state)
 {
     (void)state;
@@ -58,13 +71,8 @@ static void test_unfolds_pushed_vertices(void **state)
     uint32_t *source = malloc(out.vertex_count * sizeof *source);
     sources(&in, &out, source);
     const uint32_t fixed = 5; /* the first vertices stand for base vertices (on the boundary) */
-    double *before = malloc(3 * out.vertex_count * sizeof *before);
-    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
-    srm_topo topo;
-    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
-    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, fixed, &st, NULL));
-    srm_topo_free(&topo);
+    double *before = unfold(&in, &out, source, fixed, &st);
     assert_true(st.folded_before >= 2);
     assert_int_equal(st.folded_after, 0);
     assert_true(st.moved > 0);
@@ -130,13 +138,8 @@ static void test_opens_fold_at_crease(void **state)
     bent_point(0.5 - 1.9 / N, 5.0 / N, out.positions + 3 * (size_t)pushed);
     uint32_t *source = malloc(out.vertex_count * sizeof *source);
     bent_sources(&in, &out, source);
-    double *before = malloc(3 * out.vertex_count * sizeof *before);
-    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
-    srm_topo topo;
-    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
-    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
-    srm_topo_free(&topo);
+    double *before = unfold(&in, &out, source, 0, &st);
     assert_true(st.folded_before >= 2);
     assert_int_equal(st.folded_after, 0);
     size_t flipped = 1;
@@ -190,10 +193,7 @@ static void test_keeps_fin(void **state)
     }
     srm_bvh3_free(&bvh);
     srm_unfold_stats st;
-    srm_topo topo;
-    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
-    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
-    srm_topo_free(&topo);
+    free(unfold(&in, &out, source, 0, &st));
     assert_true(st.folded_before > 0);
     /* The ridge between the fin's ends keeps its height. The ends are corners, not folds of
      * the input, and may move; cuts_off bounds how far along the normal: half the mean edge
@@ -223,13 +223,8 @@ static void test_no_fold_no_change(void **state)
     }
     uint32_t *source = malloc(out.vertex_count * sizeof *source);
     sources(&in, &out, source);
-    double *before = malloc(3 * out.vertex_count * sizeof *before);
-    memcpy(before, out.positions, 3 * out.vertex_count * sizeof *before);
     srm_unfold_stats st;
-    srm_topo topo;
-    SRM_ASSERT_OK(srm_topo_build(&topo, in.triangles, in.face_count, in.vertex_count, NULL));
-    SRM_ASSERT_OK(srm_unfold(&in, &topo, &out, source, 0, &st, NULL));
-    srm_topo_free(&topo);
+    double *before = unfold(&in, &out, source, 0, &st);
     assert_int_equal(st.folded_before, 0);
     assert_int_equal(st.moved, 0);
     assert_memory_equal(out.positions, before, 3 * out.vertex_count * sizeof *before);
