@@ -704,7 +704,8 @@ typedef struct srm_remesh_stats {
     struct {
         uint32_t level, vertices, faces, irregular_vertices;
         uint32_t folded_faces_resampled; /* faces facing against the input triangles their
-                                          * vertices were sampled from, after resampling */
+                                          * vertices were sampled from, or of zero area, after
+                                          * resampling and snapping */
         uint32_t folded_faces;           /* ... after unfolding (sample/unfold.c) */
         uint32_t unfolded_vertices;      /* vertex moves of the unfolding */
         uint32_t snapped_vertices;       /* output vertices moved onto an input vertex */

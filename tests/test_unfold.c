@@ -7,6 +7,7 @@
 #include "testutil.h"
 
 #include "core/bvh.h"
+#include "core/validate.h"
 #include "sample/unfold.h"
 
 #include <math.h>
@@ -211,6 +212,30 @@ static void test_keeps_fin(void **state)
     srm_mesh_free(&out);
 }
 
+/* Two samples on one point (samples no chart covered fall back onto the nearest chart boundary):
+ * the faces they share have zero area, no normal to be folded by, and would stay degenerate in
+ * the output; they are repaired like folds. */
+static void test_separates_coincident_samples(void **state)
+{
+    (void)state;
+    srm_mesh in, out;
+    grid(&in);
+    grid(&out);
+    const uint32_t v = 5 * (N + 1) + 5, w = v + 1;
+    memcpy(out.positions + 3 * (size_t)v, out.positions + 3 * (size_t)w, 3 * sizeof(double));
+    uint32_t *source = malloc(out.vertex_count * sizeof *source);
+    sources(&in, &out, source);
+    srm_unfold_stats st;
+    free(unfold(&in, &out, source, 0, &st));
+    assert_true(st.folded_before >= 2);
+    assert_int_equal(st.folded_after, 0);
+    for (size_t f = 0; f < out.face_count; f++) assert_false(srm_face_has_zero_area(out.positions, out.triangles + 3 * f));
+    for (size_t u = 0; u < out.vertex_count; u++) assert_true(fabs(out.positions[3 * u + 2]) < 1e-15);
+    free(source);
+    srm_mesh_free(&in);
+    srm_mesh_free(&out);
+}
+
 static void test_no_fold_no_change(void **state)
 {
     (void)state;
@@ -297,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_unfolds_pushed_vertices),
         cmocka_unit_test(test_opens_fold_at_crease),
         cmocka_unit_test(test_keeps_fin),
+        cmocka_unit_test(test_separates_coincident_samples),
         cmocka_unit_test(test_no_fold_no_change),
         cmocka_unit_test(test_base_vertex_moves_only_as_last_resort),
     };

@@ -16,11 +16,15 @@
 #define SRM_UNFOLD_PATCH_RINGS 8
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
- * source triangles: f is folded when it is negative (a degenerate face, or one without
- * sources, gives 0 and does not count). */
+ * source triangles: f is folded when it is negative (one without sources gives 0 and does not
+ * count). A face of zero area (srm_face_has_zero_area: two samples on one point, three on one
+ * line, where samples no chart covered fell back onto the nearest chart boundary) has no
+ * normal; it counts as a fold of depth 1, so that its vertices are moved apart like a fold's. */
 static double agreement(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)
 {
-    return srm_face_agreement(out->positions, out->triangles + 3 * f, in, source);
+    const uint32_t *t = out->triangles + 3 * f;
+    if (srm_face_has_zero_area(out->positions, t)) return -1.0;
+    return srm_face_agreement(out->positions, t, in, source);
 }
 
 static bool folded(const srm_mesh *in, const srm_mesh *out, const uint32_t *source, size_t f)

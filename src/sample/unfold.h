@@ -3,7 +3,8 @@
  * that form a proper triangle in the domain can land almost on a line on the surface, on
  * different input triangles, and the output triangle then faces against the input: a few
  * faces in 10^4 on real models, at every level. Such a face is detected from the input
- * triangles its vertices were sampled from (their normals), and repaired by moving its movable
+ * triangles its vertices were sampled from (their normals); a face of zero area counts as one.
+ * It is repaired by moving its movable
  * vertices (not base vertices, not on the surface boundary) to the centroid of their output
  * neighbours and back onto the input surface (closest point), a move kept only when the faces
  * around get folded less deeply; where that does not help (next to a sharp crease of the input,
@@ -20,7 +21,8 @@
 #include "core/topo.h"
 
 typedef struct srm_unfold_stats {
-    uint32_t folded_before; /* output faces facing against their source triangles */
+    uint32_t folded_before; /* output faces facing against their source triangles, or of zero
+                             * area */
     uint32_t folded_after;
     uint32_t moved;         /* vertex moves kept */
     uint32_t rounds;
