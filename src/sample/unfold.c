@@ -14,6 +14,11 @@
  * 8 such moves each left its 21 folds as they were, 0.4 s). */
 #define SRM_UNFOLD_STALL 4
 #define SRM_UNFOLD_PATCH_RINGS 8
+/* A patch folded deeper than this (about as many faces turned right over) is a cluster: see
+ * unfold_round. 8, 16, 32, 64: a thin torus (@torus:1,0.01, level 3) 11, 19, 45, 56 s (55 s
+ * without); max-planck level 5 with seeds 1 and 2 leaves 7 and 40, 7 and 35, 7 and 34, 7
+ * and 34 folds (7 and 34 without). */
+#define SRM_UNFOLD_CLUSTER 16.0
 
 /* The sum of the cosines between output face f's normal and the normals of its vertices'
  * source triangles: f is folded when it is negative (one without sources gives 0 and does not
@@ -281,6 +286,7 @@ typedef struct patch {
     double *saved;                     /* 3 per patch vertex */
     uint32_t *saved_source;
     srm_bvh3_hit *hit;
+    double depth; /* patch_depth before the last relaxation */
 } patch;
 
 static void patch_free(patch *p)
@@ -347,7 +353,7 @@ static bool relax_patch(patch *p, const srm_mesh *in, const srm_bvh3 *bvh, srm_m
                         adjacency *a, const double *sampled, uint32_t fixed_count, size_t f, uint32_t rings)
 {
     patch_collect(p, out, a, f, rings);
-    const double before = patch_depth(p, in, out, source);
+    const double before = p->depth = patch_depth(p, in, out, source);
     for (uint32_t i = 0; i < p->nv; i++) {
         memcpy(p->saved + 3 * (size_t)i, out->positions + 3 * (size_t)p->vertex[i], 3 * sizeof(double));
         p->saved_source[i] = source[p->vertex[i]];
@@ -422,6 +428,7 @@ typedef struct unfold_state {
     patch pt;
     face_list folds, touched;
     uint32_t *stamp, now; /* F */
+    uint32_t *patched, round; /* F: the last round whose patches covered each face */
 } unfold_state;
 
 /* One round over the folded faces: single vertex moves, else patches; the faces around every
@@ -446,15 +453,24 @@ static uint32_t unfold_round(unfold_state *u)
             ok = add_faces_around(&u->touched, u->stamp, u->now, &u->a, v);
         }
     }
-    /* where single moves did not open the fold, patches of 1 to SRM_UNFOLD_PATCH_RINGS rings */
+    /* where single moves did not open the fold, patches of 1 to SRM_UNFOLD_PATCH_RINGS rings;
+     * a fold inside a patch that failed this round, folded deeper than SRM_UNFOLD_CLUSTER,
+     * waits for the next round (in a cluster of thousands of folds, on a surface the
+     * parameterization could not lay out, every fold's patches would otherwise relax the same
+     * faces again: 45 s of a thin torus's 48 at level 3) */
+    u->round++;
     for (uint32_t i = 0; i < u->folds.count && ok; i++) {
         const uint32_t f = u->folds.face[i];
+        if (u->patched[f] == u->round) continue;
         /* the last try may move base vertices too: a face at a sharp tip that holds one */
         for (uint32_t rings = 1; rings <= SRM_UNFOLD_PATCH_RINGS + 1 && folded(u->in, u->out, u->source, f); rings++) {
             const bool last = rings > SRM_UNFOLD_PATCH_RINGS;
             if (!relax_patch(&u->pt, u->in, &u->bvh, u->out, u->source, &u->a, u->sampled, last ? 0 : u->fixed_count, f,
-                             last ? 1 : rings))
+                             last ? 1 : rings)) {
+                if (u->pt.depth < -SRM_UNFOLD_CLUSTER)
+                    for (uint32_t j = 0; j < u->pt.nf; j++) u->patched[u->pt.face[j]] = u->round;
                 continue;
+            }
             moved++;
             for (uint32_t j = 0; j < u->pt.nf && ok; j++) ok = list_add(&u->touched, u->stamp, u->now, u->pt.face[j]);
         }
@@ -550,9 +566,10 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
     u.source = source;
     u.fixed_count = fixed_count;
     u.stamp = srm_calloc(out->face_count + 1, sizeof *u.stamp);
+    u.patched = srm_calloc(out->face_count + 1, sizeof *u.patched);
     u.sampled = srm_alloc_array(out->vertex_count + 1, 3 * sizeof *u.sampled);
     if (u.sampled) memcpy(u.sampled, out->positions, 3 * out->vertex_count * sizeof *u.sampled);
-    bool ok = u.stamp && u.sampled && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
+    bool ok = u.stamp && u.patched && u.sampled && adjacency_build(out, &u.a) && patch_init(&u.pt, out);
     srm_status st = ok ? SRM_OK : SRM_ERR_NOMEM;
     u.now = 1;
     for (size_t f = 0; st == SRM_OK && f < out->face_count; f++)
@@ -580,6 +597,7 @@ srm_status srm_unfold(const srm_mesh *in, const srm_topo *in_topo, srm_mesh *out
     srm_free(u.folds.face);
     srm_free(u.touched.face);
     srm_free(u.stamp);
+    srm_free(u.patched);
     srm_free(u.sampled);
     if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "out of memory unfolding the output mesh");
     return st;
