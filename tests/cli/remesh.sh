@@ -145,6 +145,24 @@ expect 1 remesh "$tmp/nm.off" -o "$tmp/nm.obj"
 grep -qi "manifold" "$tmp/err" || fail "non-manifold input: message does not say why"
 [ -e "$tmp/nm.obj" ] && fail "a failed run wrote its output"
 
+# outputs are checked before the run: two of them one file, an unknown mesh format, --save-tiles
+# not PLY, a level file that is a directory; none is written
+expect 2 remesh @icosphere:3 -o "$tmp/same.obj" --level 1 --stats "$tmp/../$(basename "$tmp")/same.obj"
+grep -q "two outputs are the same file" "$tmp/err" || fail "-o and --stats on one file: not refused"
+expect 1 remesh @icosphere:3 -o "$tmp/fmt.obj" --level 1 --save-base "$tmp/b.xyz"
+grep -q "unknown mesh format" "$tmp/err" || fail "--save-base .xyz: no clear refusal"
+expect 1 remesh @icosphere:3 -o "$tmp/fmt.obj" --level 1 --save-tiles "$tmp/t.obj"
+mkdir "$tmp/lv.1.obj"
+expect 1 remesh @icosphere:3 -o "$tmp/lv.obj" --level 1 --all-levels
+grep -q "lv.1.obj: cannot write the output: it is a directory" "$tmp/err" || fail "--all-levels: a level file that is a directory: not refused"
+ls "$tmp" | grep -q -e "^fmt" -e "^lv.obj" -e "^lv.0" && fail "a refused run wrote outputs: $(ls "$tmp")"
+# a write that fails late (the tiles file over the size limit; SIGXFSZ ignored, so that the write
+# returns EFBIG) takes the outputs written before it
+(trap '' XFSZ; ulimit -f 200; "$bin" remesh @icosphere:6 -o "$tmp/late.obj" --base 20 --level 0 --save-tiles "$tmp/late.ply" -q) 2>"$tmp/err"
+[ $? -ne 0 ] || fail "a write over the file size limit succeeded"
+[ -e "$tmp/late.obj" ] && fail "a late write failure left the earlier output"
+[ -e "$tmp/late.ply" ] && fail "a late write failure left a partial file"
+
 # an output beyond the memory limit is refused at once, naming the level that fits
 expect 1 remesh @icosphere:3 -o "$tmp/big.obj" --base 20 --level 8 --memory 0.002
 grep -q "@icosphere:3: level 8 on .* more than the limit of 0.002 GB; level [0-9] fits" "$tmp/err" ||

@@ -21,6 +21,9 @@ static const char *const CMD = "remesh";
 enum { SMALL_ERROR = 0, SMALL_DROP, SMALL_KEEP };
 static const char *const SMALL_MODE_NAMES[] = {"error", "drop", "keep"};
 
+/* the files one run may write (-o, its level files, --save-base, --save-tiles, --stats) */
+enum { MAX_OUTPUTS = SRM_MAX_LEVELS + 5, PATH_SIZE = 4096 };
+
 typedef struct remesh_args {
     const char *input, *output, *save_base, *save_tiles, *stats;
     bool all_levels, quiet, json, weld;
@@ -32,6 +35,8 @@ typedef struct remesh_args {
     srm_mesh small;              /* the components set aside (SMALL_KEEP writes them unchanged) */
     cli_component_split split;
     srm_options opt;
+    char written[MAX_OUTPUTS][PATH_SIZE]; /* the files written so far, removed if one fails */
+    unsigned written_count;
 } remesh_args;
 
 static void usage(FILE *f)
@@ -364,18 +369,26 @@ static void level_path(const char *out, uint32_t level, char *buf, size_t size)
     snprintf(buf, size, "%.*s.%u%s", (int)(dot - out), out, level, dot);
 }
 
-/* Writes m, followed by the small components set aside when they are kept. */
-static srm_status write_output(const remesh_args *a, const char *path, const srm_mesh *m, srm_error *err)
+/* Notes a file this run wrote (st == SRM_OK), to be removed if a later one fails. */
+static srm_status wrote(remesh_args *a, const char *path, srm_status st)
 {
-    if (a->small_mode != SMALL_KEEP || a->small.face_count == 0) return srm_write_mesh(path, m, NULL, err);
+    if (st == SRM_OK && a->written_count < MAX_OUTPUTS)
+        snprintf(a->written[a->written_count++], PATH_SIZE, "%s", path);
+    return st;
+}
+
+/* Writes m, followed by the small components set aside when they are kept. */
+static srm_status write_output(remesh_args *a, const char *path, const srm_mesh *m, srm_error *err)
+{
+    if (a->small_mode != SMALL_KEEP || a->small.face_count == 0) return wrote(a, path, srm_write_mesh(path, m, NULL, err));
     srm_mesh joined;
     srm_status st = cli_join_meshes(m, &a->small, &joined, err);
-    if (st == SRM_OK) st = srm_write_mesh(path, &joined, NULL, err);
+    if (st == SRM_OK) st = wrote(a, path, srm_write_mesh(path, &joined, NULL, err));
     srm_mesh_free(&joined);
     return st;
 }
 
-static srm_status write_levels(const remesh_args *a, const srm_result *r, srm_error *err)
+static srm_status write_levels(remesh_args *a, const srm_result *r, srm_error *err)
 {
     srm_status st = write_output(a, a->output, &r->mesh, err);
     for (uint32_t l = 0; st == SRM_OK && a->all_levels && l <= r->level; l++) {
@@ -412,11 +425,69 @@ static bool output_writable(const char *path)
     return true;
 }
 
-static bool outputs_writable(const remesh_args *a)
+/* A mesh output needs an extension that names a format. */
+static bool mesh_format_known(const char *option, const char *path)
 {
-    return output_writable(a->output) && output_writable(a->save_base) && output_writable(a->save_tiles) &&
-           output_writable(a->stats);
+    if (!path || srm_format_from_path(path) != SRM_FORMAT_AUTO) return true;
+    cli_error(CMD, "%s: %s: unknown mesh format (the extension must be .obj, .off, .ply or .stl)", path, option);
+    return false;
 }
+
+/* Every file the run writes: -o, its level files under --all-levels, --save-base, --save-tiles,
+ * --stats. Returns how many were put in paths (each at most PATH_SIZE characters). */
+static unsigned list_outputs(const remesh_args *a, char paths[MAX_OUTPUTS][PATH_SIZE])
+{
+    unsigned n = 0;
+    const char *single[4] = {a->output, a->save_base, a->save_tiles, a->stats};
+    for (int k = 0; k < 4; k++)
+        if (single[k]) snprintf(paths[n++], PATH_SIZE, "%s", single[k]);
+    for (uint32_t l = 0; a->all_levels && l <= a->opt.level; l++) level_path(a->output, l, paths[n++], PATH_SIZE);
+    return n;
+}
+
+/* Two outputs may not be one file: the later would overwrite the earlier (--stats naming the
+ * -o file left the statistics where the mesh should be). Compared by their name and their
+ * directory's device and inode, so that "x.obj" and "./d/../x.obj" are seen to be one. */
+static bool same_file(const char *p, const char *q)
+{
+    const char *sp = strrchr(p, '/'), *sq = strrchr(q, '/');
+    if (strcmp(sp ? sp + 1 : p, sq ? sq + 1 : q)) return false;
+    char dp[PATH_SIZE], dq[PATH_SIZE];
+    snprintf(dp, sizeof dp, "%.*s", sp ? (int)(sp - p) + 1 : 1, sp ? p : ".");
+    snprintf(dq, sizeof dq, "%.*s", sq ? (int)(sq - q) + 1 : 1, sq ? q : ".");
+    struct stat a, b;
+    if (stat(dp, &a) != 0 || stat(dq, &b) != 0) return !strcmp(dp, dq);
+    return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+static bool outputs_distinct(char paths[MAX_OUTPUTS][PATH_SIZE], unsigned n)
+{
+    for (unsigned i = 0; i < n; i++)
+        for (unsigned j = i + 1; j < n; j++)
+            if (same_file(paths[i], paths[j])) {
+                cli_usage_error(CMD, "two outputs are the same file: '%s' and '%s'", paths[i], paths[j]);
+                return false;
+            }
+    return true;
+}
+
+/* All checked before the (long) remesh, so that a late failure is only an I/O error. */
+static int check_outputs(const remesh_args *a)
+{
+    static char paths[MAX_OUTPUTS][PATH_SIZE];
+    const unsigned n = list_outputs(a, paths);
+    if (!outputs_distinct(paths, n)) return EXIT_USAGE;
+    if (!mesh_format_known("-o", a->output) || !mesh_format_known("--save-base", a->save_base))
+        return EXIT_FAILURE_INPUT;
+    if (a->save_tiles && srm_format_from_path(a->save_tiles) != SRM_FORMAT_PLY) {
+        cli_error(CMD, "%s: --save-tiles writes PLY (per-vertex colours): the name must end in .ply", a->save_tiles);
+        return EXIT_FAILURE_INPUT;
+    }
+    for (unsigned i = 0; i < n; i++)
+        if (!output_writable(paths[i])) return EXIT_FAILURE_INPUT;
+    return 0;
+}
+
 
 /* --small-components drop|keep: the mesh keeps its large components, the rest goes aside. */
 static int set_aside_small_components(remesh_args *a, srm_mesh *mesh)
@@ -548,7 +619,7 @@ int cmd_remesh(int argc, char **argv)
     int r = parse_args(argc, argv, &a);
     if (r) return r < 0 ? EXIT_OK : r;
     if (!a.quiet && cli_stderr_is_tty()) a.opt.progress = show_progress;
-    if (!outputs_writable(&a)) return EXIT_FAILURE_INPUT;
+    if ((r = check_outputs(&a))) return r;
     double t0 = srm_now();
     srm_mesh mesh;
     if ((r = load_input(&a, &mesh))) return r;
@@ -570,10 +641,11 @@ int cmd_remesh(int argc, char **argv)
     }
     double t1 = srm_now();
     st = write_levels(&a, res, &err);
-    if (st == SRM_OK && a.save_base) st = srm_write_mesh(a.save_base, &res->base, NULL, &err);
-    if (st == SRM_OK && a.save_tiles) st = cli_write_tiles(a.save_tiles, &mesh, &res->base, res->tile_of_vertex, &err);
+    if (st == SRM_OK && a.save_base) st = wrote(&a, a.save_base, srm_write_mesh(a.save_base, &res->base, NULL, &err));
+    if (st == SRM_OK && a.save_tiles)
+        st = wrote(&a, a.save_tiles, cli_write_tiles(a.save_tiles, &mesh, &res->base, res->tile_of_vertex, &err));
     double write_s = srm_now() - t1, total_s = srm_now() - t0;
-    if (st == SRM_OK && a.stats) st = write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err);
+    if (st == SRM_OK && a.stats) st = wrote(&a, a.stats, write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err));
     if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
     if (st == SRM_OK && !a.quiet && res->stats.chart.initial_seeds < a.opt.chart.base_vertices)
         cli_error(CMD,
@@ -589,7 +661,13 @@ int cmd_remesh(int argc, char **argv)
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);
-    if (st != SRM_OK) cli_report(CMD, st, &err);
+    if (st != SRM_OK) {
+        cli_report(CMD, st, &err);
+        /* no partial set of outputs: the files this run wrote go (each was written to a
+         * temporary and renamed, so none is half written; files it did not reach are as they
+         * were) */
+        for (unsigned k = 0; k < a.written_count; k++) unlink(a.written[k]);
+    }
     srm_result_free(res);
     srm_mesh_free(&mesh);
     srm_mesh_free(&a.small);
