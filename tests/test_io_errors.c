@@ -236,6 +236,9 @@ static void index_out_of_range(void **state)
                         "vertex index 3 out of range (the file has 3 vertices", 6);
     expect_text_failure("n.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", SRM_ERR_PARSE,
                         "vertex index -1 out of range", 6);
+    /* a face count too low: the face after it is data the header does not declare */
+    expect_text_failure("more.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n# the last\n3 1 3 2\n",
+                        SRM_ERR_PARSE, "data after the 1 faces the header declares", 9);
     expect_text_failure("i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n", SRM_ERR_PARSE,
                         "vertex index 4 out of range (the file has 3 vertices)", 5);
     expect_text_failure("r.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", SRM_ERR_PARSE,

@@ -441,6 +441,18 @@ static void stl_ascii_welded(void **state)
     assert_int_equal(rep.binary, 0);
 }
 
+/* upper-case keywords throughout, "SOLID" included: still ASCII, not a binary header */
+static void stl_ascii_upper_case(void **state)
+{
+    (void)state;
+    SRM_ASSERT_OK(read_text("a.stl", "SOLID UP\nFACET NORMAL 0 0 1\nOUTER LOOP\n"
+                                     "VERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX 1 1 0\nENDLOOP\nENDFACET\nENDSOLID UP\n"));
+    assert_int_equal(mesh.vertex_count, 3);
+    assert_int_equal(mesh.face_count, 1);
+    assert_int_equal(rep.binary, 0);
+    assert_pos(2, 1, 1, 0);
+}
+
 static void put_f32(unsigned char *p, float f)
 {
     memcpy(p, &f, 4); /* little-endian host */
@@ -539,6 +551,7 @@ int main(void)
         cmocka_unit_test_teardown(ply_float_colors_and_st, teardown),
         cmocka_unit_test_teardown(ply_point_cloud_without_faces, teardown),
         cmocka_unit_test_teardown(stl_ascii_welded, teardown),
+        cmocka_unit_test_teardown(stl_ascii_upper_case, teardown),
         cmocka_unit_test_teardown(stl_binary_detected_by_size, teardown),
         cmocka_unit_test_teardown(format_from_path_and_sniffing, teardown),
         cmocka_unit_test_teardown(load_mesh_procedural_and_file, teardown),

@@ -3,7 +3,7 @@
  * polygons "n i1 .. in [face colour ...]". '#' starts a comment. Polygons are fan-triangulated;
  * per-vertex colours (COFF, integers 0..255 or floats 0..1) and texture coordinates (STOFF) are
  * read; normals and per-face colours are ignored. Records are line-based: values after the
- * expected ones on the same line are ignored. */
+ * expected ones on the same line are ignored; records after the declared faces are an error. */
 #include "io.h"
 
 #include <stdarg.h>
@@ -219,8 +219,15 @@ static srm_status parse(off_reader *r)
     if (r->h.st && !(r->texcoords = srm_calloc(nv ? nv : 1, 2 * sizeof(double))))
         return SRM_ERR_NOMEM;
     if (r->h.color && !(r->colors = srm_calloc(nv ? nv : 1, 3))) return SRM_ERR_NOMEM;
-    if ((st = parse_vertices(r)) != SRM_OK) return st;
-    return parse_faces(r);
+    if ((st = parse_vertices(r)) != SRM_OK || (st = parse_faces(r)) != SRM_OK) return st;
+    /* more records than the header counts: a header written before the last faces were added
+     * (reading on would only guess); the rest would be dropped without a word */
+    srm_text_skip_space(&r->t, '#');
+    if (r->t.p < r->t.end)
+        return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->t.name, r->t.line,
+                                "data after the %lld faces the header declares (is its face count too low?)",
+                                (long long)r->h.faces);
+    return SRM_OK;
 }
 
 srm_status srm_read_off(const char *data, size_t size, const char *name, srm_mesh *mesh,

@@ -257,7 +257,9 @@ static bool looks_ascii(const char *data, size_t size)
 {
     size_t i = 0;
     while (i < size && srm_is_space(data[i])) i++;
-    if (size - i < 5 || memcmp(data + i, "solid", 5) != 0) return false;
+    if (size - i < 5) return false;
+    for (int k = 0; k < 5; k++) /* keywords in any case, as the ASCII parser reads them */
+        if ((data[i + k] | 0x20) != "solid"[k]) return false;
     return memchr(data, 0, size) == NULL; /* binary headers may say "solid" too */
 }
 

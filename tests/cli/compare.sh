@@ -47,6 +47,10 @@ expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --samples many
 expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --threads
 expect 1 compare "$tmp/square.off" "$tmp/missing.off"
 grep -q "missing.off" "$tmp/err" || fail "compare: the error does not name the missing file"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\n' >"$tmp/nofaces.obj"
+expect 1 compare "$tmp/square.off" "$tmp/nofaces.obj"
+grep -q "mesh B has no faces (A: .*square.off, B: .*nofaces.obj)" "$tmp/err" ||
+    fail "compare: a mesh without faces is not named: $(cat "$tmp/err")"
 
 # ---- constant offset: every distance is 0.5 ----
 expect 0 compare "$tmp/square.off" "$tmp/lifted.off" --json --samples 5000

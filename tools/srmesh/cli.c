@@ -62,7 +62,8 @@ bool cli_parse_double(const char *text, double *out)
     char *end;
     errno = 0;
     double v = strtod(text, &end);
-    if (errno || end == text || *end || !isfinite(v)) return false;
+    /* ERANGE on underflow (1e-320, a denormal or 0) still gives the nearest value: accepted */
+    if ((errno && !(errno == ERANGE && fabs(v) < 1.0)) || end == text || *end || !isfinite(v)) return false;
     *out = v;
     return true;
 }

@@ -148,7 +148,8 @@ int cmd_compare(int argc, char **argv)
     srm_mesh_free(&mesh[0]);
     srm_mesh_free(&mesh[1]);
     if (st != SRM_OK) {
-        cli_report(CMD, st, &err);
+        /* the library names the meshes "mesh A" and "mesh B": say which files they are */
+        cli_error(CMD, "%s (A: %s, B: %s)", err.message[0] ? err.message : srm_status_str(st), paths[0], paths[1]);
         return EXIT_FAILURE_INPUT;
     }
     if (json)
