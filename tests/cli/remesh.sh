@@ -164,6 +164,12 @@ ls "$tmp" | grep -q -e "^fmt" -e "^lv.obj" -e "^lv.0" && fail "a refused run wro
 [ -e "$tmp/late.obj" ] && fail "a late write failure left the earlier output"
 [ -e "$tmp/late.ply" ] && fail "a late write failure left a partial file"
 
+# a result far from the input says so: a cylinder far thinner than long folds a third of its
+# faces (the real test models leave at most 1 in 4·10⁴)
+expect 0 remesh @cylinder:0.003 -o "$tmp/cyl.obj" --level 2
+grep -q "warning: @cylinder:0.003: [0-9]* of [0-9]* output faces (.* %) are folded against the input" "$tmp/err" ||
+    fail "a mostly folded output is not warned about: $(cat "$tmp/err")"
+
 # an output beyond the memory limit is refused at once, naming the level that fits
 expect 1 remesh @icosphere:3 -o "$tmp/big.obj" --base 20 --level 8 --memory 0.002
 grep -q "@icosphere:3: level 8 on .* more than the limit of 0.002 GB; level [0-9] fits" "$tmp/err" ||

@@ -613,6 +613,24 @@ static int remove_handles(const remesh_args *a, srm_mesh *mesh)
     return 0;
 }
 
+/* Output faces left folded against the input, above which the run warns: the repairs leave at
+ * most 1 in 4·10⁴ on the real test models, thousands in 10⁴ where the parameterization could
+ * not lay the surface out (a tube far thinner than its length, a model stretched 20 times). */
+#define FOLDED_WARNING_SHARE 1e-3
+
+/* Warnings on a result that exists but may not be what the user wants. */
+static void warn_quality(const remesh_args *a, const srm_remesh_stats *s)
+{
+    if (!s->chart.converged)
+        cli_error(CMD, "warning: %s: chartification: %s", a->input, s->chart.reason);
+    if (s->output.faces && s->output.folded_faces > FOLDED_WARNING_SHARE * s->output.faces)
+        cli_error(CMD,
+                  "warning: %s: %u of %u output faces (%.2g %%) are folded against the input: the "
+                  "parameterization could not lay this surface out well (a thin tube, strong "
+                  "stretching); more base vertices (--base) may help",
+                  a->input, s->output.folded_faces, s->output.faces, 100.0 * s->output.folded_faces / s->output.faces);
+}
+
 int cmd_remesh(int argc, char **argv)
 {
     remesh_args a;
@@ -658,6 +676,7 @@ int cmd_remesh(int argc, char **argv)
                   "(%u round%s, %u edge midpoints added; the surface is unchanged)", a.input,
                   a.opt.chart.min_tile_vertices, res->stats.chart.refine_rounds,
                   res->stats.chart.refine_rounds == 1 ? "" : "s", res->stats.chart.refined_vertices);
+    if (st == SRM_OK && !a.quiet) warn_quality(&a, &res->stats);
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);
