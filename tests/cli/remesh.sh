@@ -145,6 +145,12 @@ printf 'OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 
 expect 1 remesh "$tmp/nm.off" -o "$tmp/nm.obj"
 grep -qi "manifold" "$tmp/err" || fail "non-manifold input: message does not say why"
 [ -e "$tmp/nm.obj" ] && fail "a failed run wrote its output"
+# ... in the file's numbering, though the remesher numbers the cleaned mesh (unused vertex 0
+# dropped: its edge 0-1 is the file's 1-2)
+printf 'v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 2 3 4\nf 3 2 5\nf 2 3 6\n' >"$tmp/nm2.obj"
+expect 1 remesh "$tmp/nm2.obj" -o "$tmp/nm2.off"
+grep -q "in the file's numbering (from 0; add 1 for the OBJ's numbering): edge 1-2" "$tmp/err" ||
+    fail "non-manifold input: the edge is not named in the file's numbering: $(cat "$tmp/err")"
 
 # outputs are checked before the run: two of them one file, an unknown mesh format, --save-tiles
 # not PLY, a level file that is a directory; none is written

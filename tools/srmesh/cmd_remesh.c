@@ -613,6 +613,52 @@ static int remove_handles(const remesh_args *a, srm_mesh *mesh)
     return 0;
 }
 
+/* The file's index of each vertex of the cleaned mesh: cleaning (without --weld) keeps the
+ * vertices some face uses, in order. NULL when the file cannot be read again. */
+static uint32_t *file_vertex_numbers(const remesh_args *a, size_t cleaned_count)
+{
+    srm_mesh raw;
+    if (a->weld || a->input[0] == '@' || srm_load_mesh(a->input, &raw, NULL, NULL) != SRM_OK) return NULL;
+    uint8_t *used = calloc(raw.vertex_count + 1, 1);
+    uint32_t *number = malloc((cleaned_count + 1) * sizeof *number);
+    size_t n = 0;
+    if (used && number) {
+        for (size_t k = 0; k < 3 * raw.face_count; k++)
+            if (raw.triangles[k] < raw.vertex_count) used[raw.triangles[k]] = 1;
+        for (size_t v = 0; v < raw.vertex_count && n < cleaned_count; v++)
+            if (used[v]) number[n++] = (uint32_t)v;
+    }
+    free(used);
+    srm_mesh_free(&raw);
+    if (n != cleaned_count) {
+        free(number);
+        return NULL;
+    }
+    return number;
+}
+
+/* After a topology error: the remesher's indices are those of the cleaned mesh (unused vertices
+ * and repeated faces dropped), not the file's; its defect is named again in the file's own
+ * numbering (0-based, as `srmesh info`). */
+static void name_defect_in_file(const remesh_args *a, const srm_mesh *cleaned)
+{
+    srm_mesh_report r;
+    if (srm_mesh_analyze(cleaned, &r, NULL) != SRM_OK) return;
+    uint32_t *number = file_vertex_numbers(a, cleaned->vertex_count);
+    const char *obj = srm_format_from_path(a->input) == SRM_FORMAT_OBJ ? "; add 1 for the OBJ's numbering" : "";
+    if (number && r.non_manifold_edge_count)
+        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u-%u", a->input, obj,
+                  number[r.example_non_manifold_edge[0]], number[r.example_non_manifold_edge[1]]);
+    else if (number && r.inconsistent_edge_count)
+        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u->%u", a->input, obj,
+                  number[r.example_inconsistent_edge[0]], number[r.example_inconsistent_edge[1]]);
+    else if (number && r.non_manifold_vertex_count)
+        cli_error(CMD, "%s: in the file's numbering (from 0%s): vertex %u", a->input, obj,
+                  number[r.example_non_manifold_vertex]);
+    free(number);
+    srm_mesh_report_free(&r);
+}
+
 /* Output faces left folded against the input, above which the run warns: the repairs leave at
  * most 1 in 4·10⁴ on the real test models, thousands in 10⁴ where the parameterization could
  * not lay the surface out (a tube far thinner than its length, a model stretched 20 times). */
@@ -653,6 +699,7 @@ int cmd_remesh(int argc, char **argv)
         cli_error(CMD, "%s: %s%s", a.input, err.message[0] ? err.message : srm_status_str(st),
                   a.small_mode == SMALL_ERROR && strstr(err.message, "component")
                       ? " (--small-components drop|keep sets small components aside)" : "");
+        if (st == SRM_ERR_TOPOLOGY) name_defect_in_file(&a, &mesh);
         srm_mesh_free(&mesh);
         srm_mesh_free(&a.small);
         return EXIT_FAILURE_INPUT;
