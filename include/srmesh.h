@@ -733,6 +733,10 @@ typedef struct srm_remesh_stats {
                                   fit, over the input's bounding-box diagonal */
         double offset_rms_rel, offset_max_rel; /* the offsets, over that diagonal */
     } fit;
+    uint32_t coarse_rounds; /* a one-component input with fewer vertices than a base mesh needs
+                             * (a tetrahedron, a cube) is split 1-to-4 at its edge midpoints this
+                             * many times first (the surface is unchanged); last, to keep the
+                             * offsets of the fields above */
 } srm_remesh_stats;
 
 typedef struct srm_result {

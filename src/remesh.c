@@ -7,6 +7,7 @@
 #include "base/base.h"
 #include "chart/chart.h"
 #include "core/core.h"
+#include "core/split.h"
 #include "core/topo.h"
 #include "param/param.h"
 #include "sample/fit.h"
@@ -185,6 +186,21 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
 
 /* A base mesh needs at least 3 tiles per component (a triangle), each of at least
  * min_tile_vertices vertices: smaller components cannot be remeshed at all. */
+static size_t vertices_needed(const srm_chart_options *chart)
+{
+    return 3 * (size_t)(chart->min_tile_vertices ? chart->min_tile_vertices : 1);
+}
+
+/* A closed mesh of one component below vertices_needed (a tetrahedron, an octahedron, a cube of
+ * 12 triangles) is not refused: stage_input splits it uniformly first. An open one stays refused:
+ * its few boundary corners would be cut (the output's boundary runs between base vertices, and
+ * a single split triangle came out with its corners an eighth of its legs short). */
+static bool coarse_but_refinable(const srm_mesh_report *rep, const srm_chart_options *chart)
+{
+    return rep->component_count == 1 && rep->components[0].vertex_count < vertices_needed(chart) &&
+           !rep->coincident_vertex_count && rep->boundary_loop_count == 0;
+}
+
 static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_options *chart, srm_error *err)
 {
     if (rep->nonfinite_vertex_count)
@@ -198,7 +214,8 @@ static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_o
         return srm_fail(err, SRM_ERR_INVALID,
                         "cannot remesh: the bounding-box diagonal %g is outside [%g, %g]; rescale the mesh",
                         rep->bbox_diagonal, SRM_REMESH_MIN_SIZE, SRM_REMESH_MAX_SIZE);
-    const size_t need = 3 * (size_t)(chart->min_tile_vertices ? chart->min_tile_vertices : 1);
+    const size_t need = vertices_needed(chart);
+    if (coarse_but_refinable(rep, chart)) return SRM_OK;
     for (size_t c = 0; c < rep->component_count; c++) {
         const srm_component_report *k = &rep->components[c];
         if (k->vertex_count >= need) continue;
@@ -216,6 +233,29 @@ static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_o
                         "subdivide the input%s%s",
                         what, k->vertex_count, k->face_count, chart->min_tile_vertices, need,
                         rep->component_count > 1 ? " or remove that component" : "", soup);
+    }
+    return SRM_OK;
+}
+
+/* Splits every face of the (normalized) input 1-to-4 at its edge midpoints until it has `need`
+ * vertices: a tetrahedron's 4 become 10, then 34. The new vertices come after the caller's, as
+ * those of the local refinement do (chart/squeezed.c). */
+static srm_status refine_coarse_input(pipeline *p, size_t need, srm_error *err)
+{
+    while (p->work.vertex_count < need) {
+        uint8_t *all = srm_alloc_array(p->topo.face_count, 1);
+        if (!all) return srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the input");
+        memset(all, 1, p->topo.face_count);
+        srm_mesh finer;
+        srm_status st = srm_split_marked_faces(&p->topo, p->work.positions, NULL, all, NULL, &finer, NULL, NULL, err);
+        srm_free(all);
+        if (st != SRM_OK) return st;
+        srm_mesh_free(&p->work);
+        p->work = finer;
+        srm_topo_free(&p->topo);
+        if ((st = srm_topo_build(&p->topo, p->work.triangles, p->work.face_count, p->work.vertex_count, err)) != SRM_OK)
+            return st;
+        p->result->stats.coarse_rounds++;
     }
     return SRM_OK;
 }
@@ -242,6 +282,8 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     else
         st = check_remeshable(&rep, &p->opt->chart, err);
     if (st == SRM_OK) st = normalize_input(p, &rep, err);
+    if (st == SRM_OK && coarse_but_refinable(&rep, &p->opt->chart))
+        st = refine_coarse_input(p, vertices_needed(&p->opt->chart), err);
     srm_mesh_report_free(&rep);
     if (st != SRM_OK) return st;
     if (p->opt->aniso == 0.0) {
@@ -264,7 +306,8 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
      * care here: the NZ/MB/SC/MN repairs add them. */
     srm_chart_options chart = p->opt->chart;
     chart.density = p->opt->density;
-    const uint32_t cap = (uint32_t)(s->input.vertices / SRM_VERTICES_PER_BASE_VERTEX);
+    const size_t used = s->coarse_rounds ? p->work.vertex_count : s->input.vertices; /* all used once split */
+    const uint32_t cap = (uint32_t)(used / SRM_VERTICES_PER_BASE_VERTEX);
     if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
     srm_status st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, &chart, &p->tiling, &s->chart, err);
     if (st == SRM_OK) st = srm_base_build(p->in, &p->topo, &p->tiling, &p->base, err);

@@ -101,6 +101,49 @@ static void test_deterministic(void **state)
     srm_mesh_free(&in2);
 }
 
+/* A closed mesh too coarse for a base mesh (a regular tetrahedron: 4 vertices, a base needs 12)
+ * is split 1-to-4 twice (4 -> 10 -> 34 vertices) and remeshed: the invariants hold, every
+ * output vertex lies on the tetrahedron (on the plane of one of its faces, inside the
+ * circumsphere), and each of its four corners is within an eighth of an edge of the output. */
+static void test_remeshes_tetrahedron(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_mesh_init(&in, 4, 4));
+    const double c[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+    const uint32_t t[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+    memcpy(in.positions, c, sizeof c);
+    memcpy(in.triangles, t, sizeof t);
+    srm_options opt;
+    srm_options_default(&opt);
+    opt.level = 2;
+    srm_result *r = NULL;
+    SRM_ASSERT_OK(srm_remesh(&in, &opt, &r, NULL));
+    assert_int_equal(r->stats.coarse_rounds, 2);
+    check_remesh_invariants(&in, r);
+    for (size_t v = 0; v < r->mesh.vertex_count; v++) {
+        const double *p = r->mesh.positions + 3 * v;
+        /* the face opposite corner c_k lies on the plane c_k . x = -1 (c_j . c_k = -1, j != k) */
+        double best = INFINITY;
+        for (int k = 0; k < 4; k++) {
+            const double *o = c + 3 * (size_t)k;
+            best = fmin(best, fabs(o[0] * p[0] + o[1] * p[1] + o[2] * p[2] + 1.0));
+        }
+        assert_true(best < 1e-9);
+        assert_true(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 3.0 + 1e-9);
+    }
+    for (int k = 0; k < 4; k++) {
+        double near = INFINITY;
+        for (size_t v = 0; v < r->mesh.vertex_count; v++) {
+            const double *p = r->mesh.positions + 3 * v, *q = c + 3 * k;
+            near = fmin(near, sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
+        }
+        assert_true(near < sqrt(8.0) / 8);
+    }
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 static void test_rejects_non_manifold(void **state)
 {
     (void)state;
@@ -186,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_sphere_stays_on_sphere),
         cmocka_unit_test(test_anisotropic),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_remeshes_tetrahedron),
         cmocka_unit_test(test_rejects_non_manifold),
         cmocka_unit_test(test_rejects_bad_options),
         cmocka_unit_test(test_refuses_output_beyond_memory),

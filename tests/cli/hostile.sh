@@ -377,12 +377,13 @@ v = [l.split()[1:4] for l in open(sys.argv[2]) if l.startswith("v ")][int(m.grou
 assert all(abs(float(a) - float(b)) <= 1e-5 for a, b in zip(m.groups()[1:], v)), (m.groups(), v)
 PY
 rm -rf "${out:?}"/*
-# too coarse for any base mesh: at least 3 tiles of 4 vertices per component
-remesh_error tetra.off "too coarse"
+# too coarse for a base mesh (at least 3 tiles of 4 vertices): one closed component is split
+# 1-to-4 first and remeshed (a tetrahedron, a cube); an open one or several are refused
+remesh_ok tetra.off "4 vertices are too few for a base mesh; the input was split 1-to-4 2 times first" 1 0
+remesh_ok cube_quads.obj "8 vertices are too few for a base mesh" 1 0
 remesh_error single.obj "only 3 vertices"
 remesh_error single.stl "only 3 vertices"
-remesh_error cube_quads.obj "too coarse"
-remesh_error index_relative.obj "too coarse"
+remesh_ok index_relative.obj "4 vertices are too few for a base mesh" 1 0 # the tetrahedron by relative indices
 remesh_error small_component.obj "component 1 has only 4 vertices.*--small-components"
 remesh_error no_faces.obj "no faces"
 remesh_error zero_area.off "no area"

@@ -315,8 +315,8 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
     fprintf(f, "  \"base\": {\"vertices\": %u, \"edges\": %u, \"faces\": %u},\n", s->base.vertices,
             s->base.edges, s->base.faces);
     fprintf(f, "  \"chart\": {\"initial_seeds\": %u, \"iterations\": %u, \"converged\": %s, "
-               "\"refine_rounds\": %u, \"refined_vertices\": %u, \"seeds_added\": {",
-            s->chart.initial_seeds, s->chart.iterations, s->chart.converged ? "true" : "false",
+               "\"coarse_rounds\": %u, \"refine_rounds\": %u, \"refined_vertices\": %u, \"seeds_added\": {",
+            s->chart.initial_seeds, s->chart.iterations, s->chart.converged ? "true" : "false", s->coarse_rounds,
             s->chart.refine_rounds, s->chart.refined_vertices);
     for (int c = 0; c < SRM_CHART_CONDITIONS; c++)
         fprintf(f, "%s\"%s\": %u", c ? ", " : "", srm_chart_condition_name((srm_chart_condition)c),
@@ -718,6 +718,10 @@ int cmd_remesh(int argc, char **argv)
                   "(at most one per 16 input vertices)",
                   a.input, a.final_base ? "--final-base" : "--base", a.opt.chart.base_vertices,
                   res->stats.input.vertices, res->stats.chart.initial_seeds);
+    if (st == SRM_OK && !a.quiet && res->stats.coarse_rounds)
+        cli_error(CMD, "%s: %zu vertices are too few for a base mesh; the input was split 1-to-4 %u time%s first "
+                  "(the surface is unchanged)", a.input, res->stats.input.vertices, res->stats.coarse_rounds,
+                  res->stats.coarse_rounds == 1 ? "" : "s");
     if (st == SRM_OK && !a.quiet && res->stats.chart.refine_rounds)
         cli_error(CMD, "%s: the topology squeezed tiles below %u vertices; the input was refined there "
                   "(%u round%s, %u edge midpoints added; the surface is unchanged)", a.input,
