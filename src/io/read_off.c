@@ -105,8 +105,8 @@ static srm_status parse_counts(off_reader *r)
     if (need > have) {
         return srm_io_fail_line(r->err, SRM_ERR_PARSE, t->name, header_line,
                                 "header declares %lld vertices and %lld faces, which need at "
-                                "least %llu bytes, but only %llu bytes follow (truncated file "
-                                "or wrong header)",
+                                "least %llu bytes, but only %llu bytes follow its line (truncated "
+                                "file, wrong header, or records not on lines of their own)",
                                 (long long)r->h.vertices, (long long)r->h.faces,
                                 (unsigned long long)need, (unsigned long long)(have - 1));
     }
