@@ -185,7 +185,8 @@ static srm_status check_options(const srm_options *opt, srm_error *err)
 }
 
 /* A base mesh needs at least 3 tiles per component (a triangle), each of at least
- * min_tile_vertices vertices: smaller components cannot be remeshed at all. */
+ * min_tile_vertices vertices: smaller components are refused (check_remeshable), but for a
+ * closed mesh of one component (coarse_but_refinable). */
 static size_t vertices_needed(const srm_chart_options *chart)
 {
     return 3 * (size_t)(chart->min_tile_vertices ? chart->min_tile_vertices : 1);
