@@ -613,18 +613,25 @@ static int remove_handles(const remesh_args *a, srm_mesh *mesh)
     return 0;
 }
 
-/* The file's index of each vertex of the cleaned mesh: cleaning (without --weld) keeps the
- * vertices some face uses, in order. NULL when the file cannot be read again. */
+/* The file's index of each vertex of the cleaned mesh: cleaning keeps the vertices some proper
+ * face (no repeated index) uses, in order. NULL when the file cannot be read again, or when
+ * --weld, --small-components drop|keep or --remove-handles renumbered it further. */
 static uint32_t *file_vertex_numbers(const remesh_args *a, size_t cleaned_count)
 {
     srm_mesh raw;
-    if (a->weld || a->input[0] == '@' || srm_load_mesh(a->input, &raw, NULL, NULL) != SRM_OK) return NULL;
+    if (a->weld || a->small_mode != SMALL_ERROR || a->handles > 0 || a->input[0] == '@' ||
+        srm_load_mesh(a->input, &raw, NULL, NULL) != SRM_OK)
+        return NULL;
     uint8_t *used = calloc(raw.vertex_count + 1, 1);
     uint32_t *number = malloc((cleaned_count + 1) * sizeof *number);
     size_t n = 0;
     if (used && number) {
-        for (size_t k = 0; k < 3 * raw.face_count; k++)
-            if (raw.triangles[k] < raw.vertex_count) used[raw.triangles[k]] = 1;
+        for (size_t f = 0; f < raw.face_count; f++) {
+            const uint32_t *t = raw.triangles + 3 * f;
+            if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue; /* dropped before cleaning */
+            for (int k = 0; k < 3; k++)
+                if (t[k] < raw.vertex_count) used[t[k]] = 1;
+        }
         for (size_t v = 0; v < raw.vertex_count && n < cleaned_count; v++)
             if (used[v]) number[n++] = (uint32_t)v;
     }
