@@ -12,6 +12,9 @@ expect 2 remesh @icosphere:3
 expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --level 99
 expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --base zero
 expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --nosuch
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --delta0 0 # the blending radii: 0 < delta0 < delta1 < 1
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --delta1 1
+expect 2 remesh @icosphere:3 -o "$tmp/x.obj" --delta0 0.8 --delta1 0.7
 expect 0 remesh @icosphere:3 -o "$tmp/x.obj" --level 1 --normal-eps 1e-310 -q # a denormal is a number
 expect 0 remesh --help
 grep -q -- "--all-levels" "$tmp/out" || fail "--help does not list --all-levels"

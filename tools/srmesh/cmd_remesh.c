@@ -230,8 +230,9 @@ static int parse_args(int argc, char **argv, remesh_args *a)
     }
     if (!a->input) return cli_usage_error(CMD, "no input mesh given");
     if (!a->output) return cli_usage_error(CMD, "no output file given (-o OUT)");
-    if (!(a->opt.delta0 < a->opt.delta1))
-        return cli_usage_error(CMD, "--delta0 (%g) must be smaller than --delta1 (%g)", a->opt.delta0, a->opt.delta1);
+    if (!(a->opt.delta0 > 0.0 && a->opt.delta0 < a->opt.delta1 && a->opt.delta1 < 1.0)) /* the library's rule */
+        return cli_usage_error(CMD, "--delta0 (%g) and --delta1 (%g) must satisfy 0 < delta0 < delta1 < 1",
+                               a->opt.delta0, a->opt.delta1);
     if (a->final_base && a->base_given)
         return cli_usage_error(CMD, "--final-base and --base exclude each other");
     if (a->final_base && !a->normal_eps_given) a->opt.chart.normal_eps = 0.0;
