@@ -349,11 +349,25 @@ static double physical_memory(void)
 #endif
 }
 
-static bool output_fits(const pipeline *p, uint32_t level, double memory)
+/* The output of one level: its counts, its estimated peak memory, whether 32-bit indices hold it. */
+typedef struct output_size {
+    double vertices, faces, bytes;
+    bool indexable;
+} output_size;
+
+static output_size output_size_at(const pipeline *p, uint32_t level)
 {
-    const double v = output_vertex_count(&p->base.topo, level), f = ldexp((double)p->base.topo.face_count, 2 * (int)level);
-    const double per_vertex = p->opt->fit ? SRM_BYTES_PER_OUTPUT_VERTEX_FIT : SRM_BYTES_PER_OUTPUT_VERTEX;
-    return v < (double)UINT32_MAX && f < (double)UINT32_MAX && !(memory > 0.0 && v * per_vertex > memory);
+    output_size o;
+    o.vertices = output_vertex_count(&p->base.topo, level);
+    o.faces = ldexp((double)p->base.topo.face_count, 2 * (int)level);
+    o.bytes = o.vertices * (p->opt->fit ? SRM_BYTES_PER_OUTPUT_VERTEX_FIT : SRM_BYTES_PER_OUTPUT_VERTEX);
+    o.indexable = o.vertices < (double)UINT32_MAX && o.faces < (double)UINT32_MAX;
+    return o;
+}
+
+static bool output_fits(const output_size *o, double memory)
+{
+    return o->indexable && !(memory > 0.0 && o->bytes > memory);
 }
 
 /* Refused before the parameterization, not after minutes of it: an output whose indices do
@@ -363,13 +377,15 @@ static srm_status check_output_size(const pipeline *p, srm_error *err)
 {
     const double memory = p->opt->memory_limit > 0.0 ? p->opt->memory_limit : physical_memory();
     const uint32_t level = p->opt->level;
-    if (output_fits(p, level, memory)) return SRM_OK;
+    const output_size o = output_size_at(p, level);
+    if (output_fits(&o, memory)) return SRM_OK;
     uint32_t lower = level;
-    while (lower > 0 && !output_fits(p, lower, memory)) lower--;
-    const double v = output_vertex_count(&p->base.topo, level), f = ldexp((double)p->base.topo.face_count, 2 * (int)level);
-    const double per_vertex = p->opt->fit ? SRM_BYTES_PER_OUTPUT_VERTEX_FIT : SRM_BYTES_PER_OUTPUT_VERTEX;
+    while (lower > 0) {
+        const output_size q = output_size_at(p, --lower);
+        if (output_fits(&q, memory)) break;
+    }
     char limit[64];
-    if (v < (double)UINT32_MAX && f < (double)UINT32_MAX)
+    if (o.indexable)
         snprintf(limit, sizeof limit, p->opt->memory_limit > 0.0 ? "the limit of %.3g GB" : "this machine's %.1f GB",
                  memory / 1e9);
     else
@@ -377,7 +393,7 @@ static srm_status check_output_size(const pipeline *p, srm_error *err)
     return srm_fail(err, SRM_ERR_NOMEM,
                     "level %u on %u base faces would make %.0f faces and %.0f vertices (about %.3g GB of "
                     "memory%s), more than %s; level %u fits",
-                    level, p->base.topo.face_count, f, v, v * per_vertex / 1e9, p->opt->fit ? " with the fit" : "",
+                    level, p->base.topo.face_count, o.faces, o.vertices, o.bytes / 1e9, p->opt->fit ? " with the fit" : "",
                     limit, lower);
 }
 
