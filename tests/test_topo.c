@@ -92,9 +92,10 @@ static void test_rejects_bad_topology(void **state)
     const uint32_t nonmanifold[] = {0, 1, 2, 1, 0, 3, 0, 1, 4}; /* edge 0-1 in three faces */
     assert_int_equal(srm_topo_build(&t, nonmanifold, 3, 5, &err), SRM_ERR_TOPOLOGY);
     assert_non_null(strstr(err.message, "non-manifold edge"));
-    const uint32_t flipped[] = {0, 1, 2, 0, 1, 3}; /* both use 0→1 */
-    assert_int_equal(srm_topo_build(&t, flipped, 2, 4, &err), SRM_ERR_TOPOLOGY);
+    const uint32_t flipped[] = {4, 5, 6, 0, 1, 2, 4, 6, 7, 0, 1, 3}; /* faces 1 and 3 use 0→1 */
+    assert_int_equal(srm_topo_build(&t, flipped, 4, 8, &err), SRM_ERR_TOPOLOGY);
     assert_non_null(strstr(err.message, "orientation"));
+    assert_non_null(strstr(err.message, "faces 1 and 3")); /* both named, in the input's numbers */
     const uint32_t pinched[] = {0, 1, 2, 0, 3, 4}; /* two fans meet at vertex 0 */
     assert_int_equal(srm_topo_build(&t, pinched, 2, 5, &err), SRM_ERR_TOPOLOGY);
     assert_non_null(strstr(err.message, "pinched"));

@@ -55,9 +55,12 @@ static srm_status link_twins(srm_topo *t, const uint32_t *start, const uint32_t 
     const uint32_t nh = 3 * t->face_count;
     for (uint32_t h = 0; h < nh; h++) {
         uint32_t a = t->tri[h], b = t->tri[srm_he_next(h)];
-        uint32_t same = 0, twin = SRM_NONE, twins = 0;
+        uint32_t same = 0, twin = SRM_NONE, twins = 0, other = SRM_NONE;
         for (uint32_t i = start[a]; i < start[a + 1]; i++)
-            if (t->tri[srm_he_next(list[i])] == b) same++;
+            if (t->tri[srm_he_next(list[i])] == b) {
+                same++;
+                if (list[i] != h) other = list[i];
+            }
         for (uint32_t i = start[b]; i < start[b + 1]; i++)
             if (t->tri[srm_he_next(list[i])] == a) {
                 twin = list[i];
@@ -66,7 +69,7 @@ static srm_status link_twins(srm_topo *t, const uint32_t *start, const uint32_t 
         if (same + twins > 2)
             return srm_fail(err, SRM_ERR_TOPOLOGY, "edge (%u, %u) is shared by %u faces (non-manifold edge)", a, b, same + twins);
         if (same > 1)
-            return srm_fail(err, SRM_ERR_TOPOLOGY, "edge (%u, %u) is used in the same direction by faces %u and another face (inconsistent orientation)", a, b, h / 3);
+            return srm_fail(err, SRM_ERR_TOPOLOGY, "edge (%u, %u) is used in the same direction by faces %u and %u (inconsistent orientation)", a, b, h / 3, other / 3);
         t->twin[h] = twin;
     }
     return SRM_OK;

@@ -152,8 +152,14 @@ grep -qi "manifold" "$tmp/err" || fail "non-manifold input: message does not say
 # dropped: its edge 0-1 is the file's 1-2)
 printf 'v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 2 3 4\nf 3 2 5\nf 2 3 6\n' >"$tmp/nm2.obj"
 expect 1 remesh "$tmp/nm2.obj" -o "$tmp/nm2.off"
-grep -q "in the file's numbering (from 0; add 1 for the OBJ's numbering): edge 1-2" "$tmp/err" ||
+grep -q "in the file's numbering (from 0; add 1 for the OBJ's numbering): edge 1-2 (faces 0, 1, 2)" "$tmp/err" ||
     fail "non-manifold input: the edge is not named in the file's numbering: $(cat "$tmp/err")"
+# an octahedron whose file face 6 is flipped against face 2, behind a dropped face (0, repeating
+# a vertex) and an unused vertex (0): the cleaned mesh calls them faces 1 and 5, edge 2->1
+printf 'v 0 0 0\nv 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\nf 2 2 3\nf 2 4 6\nf 4 3 6\nf 3 5 6\nf 5 2 6\nf 4 2 7\nf 3 7 4\nf 5 3 7\nf 2 5 7\n' >"$tmp/flip.obj"
+expect 1 remesh "$tmp/flip.obj" -o "$tmp/flip.off"
+grep -q "edge 3->2 (faces 2, 6)" "$tmp/err" ||
+    fail "inconsistent input: the edge and its faces are not named in the file's numbering: $(cat "$tmp/err")"
 
 # outputs are checked before the run: two of them one file, an unknown mesh format, --save-tiles
 # not PLY, a level file that is a directory; none is written

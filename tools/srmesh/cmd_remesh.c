@@ -615,34 +615,49 @@ static int remove_handles(const remesh_args *a, srm_mesh *mesh)
 }
 
 /* The file's index of each vertex of the cleaned mesh: cleaning keeps the vertices some proper
- * face (no repeated index) uses, in order. NULL when the file cannot be read again, or when
- * --weld, --small-components drop|keep or --remove-handles renumbered it further. */
-static uint32_t *file_vertex_numbers(const remesh_args *a, size_t cleaned_count)
+ * face (no repeated index) uses, in order. NULL when --weld, --small-components drop|keep or
+ * --remove-handles renumbered it further. */
+static uint32_t *file_vertex_numbers(const remesh_args *a, const srm_mesh *raw, size_t cleaned_count)
 {
-    srm_mesh raw;
-    if (a->weld || a->small_mode != SMALL_ERROR || a->handles > 0 || a->input[0] == '@' ||
-        srm_load_mesh(a->input, &raw, NULL, NULL) != SRM_OK)
-        return NULL;
-    uint8_t *used = calloc(raw.vertex_count + 1, 1);
+    if (a->weld || a->small_mode != SMALL_ERROR || a->handles > 0) return NULL;
+    uint8_t *used = calloc(raw->vertex_count + 1, 1);
     uint32_t *number = malloc((cleaned_count + 1) * sizeof *number);
     size_t n = 0;
     if (used && number) {
-        for (size_t f = 0; f < raw.face_count; f++) {
-            const uint32_t *t = raw.triangles + 3 * f;
+        for (size_t f = 0; f < raw->face_count; f++) {
+            const uint32_t *t = raw->triangles + 3 * f;
             if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue; /* dropped before cleaning */
             for (int k = 0; k < 3; k++)
-                if (t[k] < raw.vertex_count) used[t[k]] = 1;
+                if (t[k] < raw->vertex_count) used[t[k]] = 1;
         }
-        for (size_t v = 0; v < raw.vertex_count && n < cleaned_count; v++)
+        for (size_t v = 0; v < raw->vertex_count && n < cleaned_count; v++)
             if (used[v]) number[n++] = (uint32_t)v;
     }
     free(used);
-    srm_mesh_free(&raw);
     if (n != cleaned_count) {
         free(number);
         return NULL;
     }
     return number;
+}
+
+/* Appends to out the file's faces (at most 3) that hold the edge a-b, in the direction a->b
+ * only when directed: cleaning drops and renumbers faces, so they are found by their vertices. */
+static void faces_with_edge(const srm_mesh *raw, uint32_t a, uint32_t b, bool directed, char *out, size_t size)
+{
+    size_t len = strlen(out);
+    int found = 0;
+    for (size_t f = 0; f < raw->face_count && found < 3; f++) {
+        const uint32_t *t = raw->triangles + 3 * f;
+        bool hit = false;
+        for (int k = 0; k < 3; k++) {
+            uint32_t u = t[k], v = t[(k + 1) % 3];
+            hit = hit || (u == a && v == b) || (!directed && u == b && v == a);
+        }
+        if (hit && len < size)
+            len += (size_t)snprintf(out + len, size - len, "%s%zu", found++ ? ", " : " (faces ", f);
+    }
+    if (found && len < size) snprintf(out + len, size - len, ")");
 }
 
 /* After a topology error: the remesher's indices are those of the cleaned mesh (unused vertices
@@ -651,20 +666,30 @@ static uint32_t *file_vertex_numbers(const remesh_args *a, size_t cleaned_count)
 static void name_defect_in_file(const remesh_args *a, const srm_mesh *cleaned)
 {
     srm_mesh_report r;
-    if (srm_mesh_analyze(cleaned, &r, NULL) != SRM_OK) return;
-    uint32_t *number = file_vertex_numbers(a, cleaned->vertex_count);
+    srm_mesh raw;
+    if (a->input[0] == '@' || srm_load_mesh(a->input, &raw, NULL, NULL) != SRM_OK) return;
+    if (srm_mesh_analyze(cleaned, &r, NULL) != SRM_OK) {
+        srm_mesh_free(&raw);
+        return;
+    }
+    uint32_t *number = file_vertex_numbers(a, &raw, cleaned->vertex_count);
     const char *obj = srm_format_from_path(a->input) == SRM_FORMAT_OBJ ? "; add 1 for the OBJ's numbering" : "";
-    if (number && r.non_manifold_edge_count)
-        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u-%u", a->input, obj,
-                  number[r.example_non_manifold_edge[0]], number[r.example_non_manifold_edge[1]]);
-    else if (number && r.inconsistent_edge_count)
-        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u->%u", a->input, obj,
-                  number[r.example_inconsistent_edge[0]], number[r.example_inconsistent_edge[1]]);
-    else if (number && r.non_manifold_vertex_count)
+    char faces[128] = "";
+    if (number && r.non_manifold_edge_count) {
+        uint32_t u = number[r.example_non_manifold_edge[0]], v = number[r.example_non_manifold_edge[1]];
+        faces_with_edge(&raw, u, v, false, faces, sizeof faces);
+        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u-%u%s", a->input, obj, u, v, faces);
+    } else if (number && r.inconsistent_edge_count) {
+        uint32_t u = number[r.example_inconsistent_edge[0]], v = number[r.example_inconsistent_edge[1]];
+        faces_with_edge(&raw, u, v, true, faces, sizeof faces);
+        cli_error(CMD, "%s: in the file's numbering (from 0%s): edge %u->%u%s", a->input, obj, u, v, faces);
+    } else if (number && r.non_manifold_vertex_count) {
         cli_error(CMD, "%s: in the file's numbering (from 0%s): vertex %u", a->input, obj,
                   number[r.example_non_manifold_vertex]);
+    }
     free(number);
     srm_mesh_report_free(&r);
+    srm_mesh_free(&raw);
 }
 
 /* Output faces left folded against the input, above which the run warns: the repairs leave at
