@@ -227,6 +227,32 @@ static void header_counts_beyond_file_size(void **state)
     assert_true(largest_request < 4096);
 }
 
+/* ascii PLY: a stray value, a missing one and a count too low are named on their own line, not
+ * where the misaligned records run out */
+static void ply_records_end_with_their_lines(void **state)
+{
+    (void)state;
+#define PLY_HEAD "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n" \
+                 "property float z\nelement face %s\nproperty list uchar int vertex_indices\nend_header\n"
+    char ply[512];
+    snprintf(ply, sizeof ply, PLY_HEAD "0 0 0\n1 0 0 7\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n", "2");
+    expect_text_failure("stray.ply", ply, SRM_ERR_PARSE, "'7' after the last value of 'vertex' element 1", 11);
+    snprintf(ply, sizeof ply, PLY_HEAD "0.0 0.0 0.0\n1.0 0.0\n0.0 1.0 0.0\n0.0 0.0 1.0\n3 0 2 1\n3 0 1 3\n", "2");
+    expect_text_failure("missing.ply", ply, SRM_ERR_PARSE,
+                        "'vertex' element 1 has too few values on this line (the header declares 3 "
+                        "properties; it ran onto line 12", 11);
+    snprintf(ply, sizeof ply, PLY_HEAD "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n", "1");
+    expect_text_failure("low.ply", ply, SRM_ERR_PARSE, "data after the 1 'face' elements the header declares", 15);
+    /* a record may still run over several lines */
+    snprintf(ply, sizeof ply, PLY_HEAD "0 0\n0\n1 0 0\n0 1 0\n0 0 1\n3 0 2\n1\n3 0 1 3\n\n", "2");
+    srm_test_write_file(srm_test_tmpfile("split.ply"), ply, strlen(ply));
+    SRM_ASSERT_OK(srm_read_mesh(srm_test_tmpfile("split.ply"), &mesh, NULL, NULL));
+    assert_int_equal(mesh.face_count, 2);
+    assert_int_equal(mesh.triangles[2], 1);
+    srm_mesh_free(&mesh);
+#undef PLY_HEAD
+}
+
 /* ------------------------------------------------------------------------ indices */
 
 static void index_out_of_range(void **state)
@@ -432,6 +458,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(truncated_binary, setup, teardown),
         cmocka_unit_test_setup_teardown(header_counts_beyond_file_size, setup, teardown),
         cmocka_unit_test_setup_teardown(index_out_of_range, setup, teardown),
+        cmocka_unit_test_setup_teardown(ply_records_end_with_their_lines, setup, teardown),
         cmocka_unit_test_setup_teardown(non_numeric_and_non_finite, setup, teardown),
         cmocka_unit_test_setup_teardown(faces_with_fewer_than_three_vertices, setup, teardown),
         cmocka_unit_test_setup_teardown(unsupported_ply_features, setup, teardown),

@@ -575,6 +575,29 @@ static srm_status ascii_list(ply_reader *r, srm_text *t, const ply_element *e,
     return srm_builder_add_polygon(&r->b, r->b.poly, (size_t)n, r->report);
 }
 
+/* A record may run over several lines, but none ends inside a line: every writer puts one per
+ * line, so a value left on the line is a stray token or a property the header does not declare,
+ * or the record began on an earlier line that misses a value; reading on would misalign every
+ * later record and name the wrong line. */
+static srm_status ascii_record_end(ply_reader *r, srm_text *t, const ply_element *e, uint64_t i,
+                                   long first_line)
+{
+    srm_text_skip_blank(t);
+    if (srm_text_at_eol(t, 0)) return SRM_OK;
+    char tok[64];
+    const char *plural = e->prop_count == 1 ? "y" : "ies";
+    srm_io_token_text(t->p, t->end, tok, sizeof tok);
+    if (first_line != t->line)
+        return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, first_line,
+                                "'%s' element %llu has too few values on this line (the header "
+                                "declares %zu propert%s; it ran onto line %ld, leaving '%s' there)",
+                                e->name, (unsigned long long)i, e->prop_count, plural, t->line, tok);
+    return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, t->line,
+                            "'%s' after the last value of '%s' element %llu (the header declares "
+                            "%zu propert%s; one record per line)",
+                            tok, e->name, (unsigned long long)i, e->prop_count, plural);
+}
+
 static srm_status ascii_element(ply_reader *r, srm_text *t, const ply_element *e)
 {
     if (e->prop_count == 0) return SRM_OK;
@@ -582,6 +605,8 @@ static srm_status ascii_element(ply_reader *r, srm_text *t, const ply_element *e
     color_types(e, ctype);
     for (uint64_t i = 0; i < e->count; i++) {
         vertex_values vv = {{0}};
+        srm_text_skip_space(t, 0);
+        long first_line = t->line;
         for (size_t k = 0; k < e->prop_count; k++) {
             const ply_property *p = &e->props[k];
             srm_status st;
@@ -598,6 +623,8 @@ static srm_status ascii_element(ply_reader *r, srm_text *t, const ply_element *e
             if ((st = srm_text_double(t, 0, what, &vv.v[p->role], r->err)) != SRM_OK) return st;
         }
         if (e->kind == KIND_VERTEX) store_vertex(r, &vv, ctype);
+        srm_status st = ascii_record_end(r, t, e, i, first_line);
+        if (st != SRM_OK) return st;
     }
     return SRM_OK;
 }
@@ -611,6 +638,15 @@ static srm_status parse_ascii(ply_reader *r)
     for (size_t i = 0; i < r->element_count; i++) {
         srm_status st = ascii_element(r, &t, &r->elements[i]);
         if (st != SRM_OK) return st;
+    }
+    /* as in OFF: a count one too low would drop the last records silently */
+    srm_text_skip_space(&t, 0);
+    if (t.p < t.end) {
+        const ply_element *last = &r->elements[r->element_count - 1];
+        return srm_io_fail_line(r->err, SRM_ERR_PARSE, r->name, t.line,
+                                "data after the %llu '%s' elements the header declares (is its "
+                                "count too low?)",
+                                (unsigned long long)last->count, last->name);
     }
     return SRM_OK;
 }
