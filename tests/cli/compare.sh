@@ -44,6 +44,7 @@ expect 2 compare "$tmp/square.off"
 expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --bogus
 expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --samples 0
 expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --samples many
+expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --samples 1000000001 # hours of sampling: refused
 expect 2 compare "$tmp/square.off" "$tmp/lifted.off" --threads
 expect 1 compare "$tmp/square.off" "$tmp/missing.off"
 grep -q "missing.off" "$tmp/err" || fail "compare: the error does not name the missing file"

@@ -19,7 +19,7 @@ static void usage(FILE *f)
             "psnr = 20 log10(diag / rms). The two-sided values are the larger of the two\n"
             "directions. Results are identical for a seed whatever the thread count.\n\n"
             "options:\n"
-            "  --samples N   samples per direction (default 10 x the larger face count)\n"
+            "  --samples N   samples per direction (default 10 x the larger face count, at most 10^9)\n"
             "  --seed S      sampling seed (default 1)\n"
             "  --threads T   threads (default: all processors)\n"
             "  --json        print the result as JSON: top-level keys are the two-sided values,\n"
@@ -99,7 +99,11 @@ static int parse_args(int argc, char **argv, const char **paths, srm_distance_op
         } else if (!strcmp(a, "--samples") || !strcmp(a, "--seed") || !strcmp(a, "--threads")) {
             if (i + 1 >= argc) return cli_usage_error(CMD, "%s needs a value", a);
             const char *val = argv[++i];
-            long max = !strcmp(a, "--threads") ? 1024 : 0x7fffffffffffffffL;
+            /* --samples: 10⁹ per direction take about 10 minutes on 2 cores (4 µs per sample
+             * and thread); more would run for hours and say nothing new, the sampling error
+             * of the RMS being about 1/√N */
+            long max = !strcmp(a, "--threads") ? 1024 : !strcmp(a, "--samples") ? 1000000000L
+                                                                                 : 0x7fffffffffffffffL;
             long min = !strcmp(a, "--seed") ? 0 : 1;
             if (!cli_parse_long(val, min, max, &v))
                 return cli_usage_error(CMD, "%s: '%s' is not an integer in [%ld, %ld]", a, val, min,
