@@ -737,6 +737,9 @@ typedef struct srm_remesh_stats {
                              * (a tetrahedron, a cube) is split 1-to-4 at its edge midpoints this
                              * many times first (the surface is unchanged); last, to keep the
                              * offsets of the fields above */
+    uint32_t ears_split;    /* boundary vertices of a single input face ("ears"), whose face
+                             * would have no area in the charts, halved first by splitting the
+                             * face across from each (the surface is unchanged) */
 } srm_remesh_stats;
 
 typedef struct srm_result {

@@ -261,6 +261,43 @@ static srm_status refine_coarse_input(pipeline *p, size_t need, srm_error *err)
     return SRM_OK;
 }
 
+/* An ear, a boundary vertex with a single face, has the three corners of that face on one run
+ * of the surface boundary; the initial parameterization lays a boundary run on a straight line
+ * (param/init.c), so the ear's face has no area in any chart and no sample lands on it: the
+ * output cuts it off (a flat sheet's corner came out one grid step short, its output face there
+ * of zero area). The face across the ear's inner edge is split 1-to-4, which halves the ear
+ * across that edge: the ear vertex gets two faces and the new midpoint is an interior vertex.
+ * The surface does not change; the new vertices come after the caller's. */
+static srm_status split_ears(pipeline *p, srm_error *err)
+{
+    const srm_topo *t = &p->topo;
+    uint8_t *mark = srm_calloc((size_t)t->face_count + 1, 1);
+    if (!mark) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's ears");
+    uint32_t ears = 0;
+    for (uint32_t v = 0; v < t->vertex_count; v++) {
+        uint32_t h = t->out[v];
+        if (h == SRM_NONE || t->twin[h] != SRM_NONE || srm_topo_ccw(t, h) != SRM_NONE) continue;
+        uint32_t inner = t->twin[srm_he_next(h)]; /* across the edge opposite v */
+        if (inner == SRM_NONE) continue;           /* a lone triangle: no face to split */
+        mark[srm_he_face(inner)] = 1;
+        ears++;
+    }
+    srm_status st = SRM_OK;
+    if (ears) {
+        srm_mesh finer;
+        st = srm_split_marked_faces(&p->topo, p->work.positions, NULL, mark, NULL, &finer, NULL, NULL, err);
+        if (st == SRM_OK) {
+            srm_mesh_free(&p->work);
+            p->work = finer;
+            srm_topo_free(&p->topo);
+            st = srm_topo_build(&p->topo, p->work.triangles, p->work.face_count, p->work.vertex_count, err);
+        }
+    }
+    srm_free(mark);
+    p->result->stats.ears_split = ears;
+    return st;
+}
+
 static srm_status stage_input(pipeline *p, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -285,6 +322,7 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     if (st == SRM_OK) st = normalize_input(p, &rep, err);
     if (st == SRM_OK && coarse_but_refinable(&rep, &p->opt->chart))
         st = refine_coarse_input(p, vertices_needed(&p->opt->chart), err);
+    if (st == SRM_OK) st = split_ears(p, err);
     srm_mesh_report_free(&rep);
     if (st != SRM_OK) return st;
     if (p->opt->aniso == 0.0) {

@@ -81,7 +81,13 @@ static srm_chart_check first_check(const srm_mesh *m, const uint32_t *seeds, uin
     srm_chart_vertex_areas(&topo, m->positions, va);
     for (uint32_t v = 0; v < t.vertex_count; v++)
         area += va[v];
+    double *turn = malloc(m->vertex_count * sizeof *turn), *corner = malloc(m->vertex_count * sizeof *corner);
+    srm_chart_boundary_turns(&topo, m->positions, turn, corner);
+    k.boundary_turn = turn;
     SRM_ASSERT_OK(srm_chart_check_run(&topo, &g, m->positions, &t, &c, eps, area, is_seed, &k));
+    k.boundary_turn = NULL;
+    free(turn);
+    free(corner);
     free(va);
     free(is_seed);
     srm_tile_curves_free(&c);
@@ -284,6 +290,35 @@ static void test_repair_sphere_three_lunes(void **state)
     srm_chart_check_free(&k);
     srm_chart_stats st = tile_from(&m, seeds, 3, 0);
     assert_true(st.tiles >= 4);
+    srm_mesh_free(&m);
+}
+
+/* A boundary tile whose neighbours meet behind it has one corner: its base vertex would have a
+ * single base face, flat where the boundary is straight (a zero-area output face at the
+ * finest level). Seeds: B on the bottom side of a square, A and C above it to its left and right,
+ * whose tiles meet above B's (their own seeds off the boundary fail EB). */
+static void test_repair_flat_corner(void **state)
+{
+    (void)state;
+    srm_mesh m;
+    tcu_load("@square:60", &m);
+    uint32_t seeds[3] = {closest_vertex(&m, 0.4, 0.12, 0), closest_vertex(&m, 0.5, 0, 0),
+                         closest_vertex(&m, 0.6, 0.12, 0)};
+    srm_chart_check k = first_check(&m, seeds, 3, 0);
+    assert_int_equal(k.failures[SRM_CHART_EB], 2);
+    assert_int_equal(k.failures[SRM_CHART_SC], 1); /* tile 1, B's */
+    bool b_failed = false;
+    for (uint32_t i = 0; i < k.failed_tile_count; i++) b_failed |= k.failed_tile[i] == 1;
+    assert_true(b_failed);
+    srm_chart_check_free(&k);
+    /* B moved onto a corner of the square, the same tile passes: a sheet's corner takes one face */
+    seeds[0] = closest_vertex(&m, 0.8, 0.05, 0);
+    seeds[1] = closest_vertex(&m, 1, 0, 0);
+    seeds[2] = closest_vertex(&m, 0.95, 0.2, 0);
+    k = first_check(&m, seeds, 3, 0);
+    assert_int_equal(k.failures[SRM_CHART_EB], 2);
+    assert_int_equal(k.failures[SRM_CHART_SC], 0);
+    srm_chart_check_free(&k);
     srm_mesh_free(&m);
 }
 
@@ -577,6 +612,7 @@ int main(void)
         cmocka_unit_test(test_repair_disk_interior_seeds),
         cmocka_unit_test(test_repair_sphere_two_seeds),
         cmocka_unit_test(test_repair_sphere_three_lunes),
+        cmocka_unit_test(test_repair_flat_corner),
         cmocka_unit_test(test_repair_mn),
         cmocka_unit_test(test_repair_normal),
         cmocka_unit_test(test_iteration_cap),

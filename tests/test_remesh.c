@@ -51,6 +51,39 @@ static void test_cylinder(void **state)
     check_model("@cylinder", 30, 3);
 }
 
+/* A flat square sheet is reproduced exactly: every output vertex on the square, the output's
+ * area that of the square (a corner cut off by one input edge would miss 1/2N² = 3.5e-4), its
+ * four corners output vertices, no face of zero area. Two of the corners are ears (one input
+ * face each): split first, they would otherwise have no area in any chart. */
+static void test_square_keeps_corners(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    srm_result *r = remesh("@square:38", 40, 3, &in);
+    check_remesh_invariants(&in, r);
+    assert_int_equal(r->stats.ears_split, 2);
+    const srm_mesh *out = &r->mesh;
+    double area = 0.0;
+    for (size_t f = 0; f < out->face_count; f++) {
+        const uint32_t *t = out->triangles + 3 * f;
+        const double *a = out->positions + 3 * (size_t)t[0], *b = out->positions + 3 * (size_t)t[1],
+                     *c = out->positions + 3 * (size_t)t[2];
+        double twice = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        assert_true(twice > 1e-12); /* facing +z like the input, none of zero area */
+        area += 0.5 * twice;
+    }
+    assert_true(fabs(area - 1.0) < 1e-9);
+    int corners = 0;
+    for (size_t v = 0; v < out->vertex_count; v++) {
+        const double *x = out->positions + 3 * v;
+        assert_true(fabs(x[2]) < 1e-12 && x[0] > -1e-12 && x[0] < 1 + 1e-12 && x[1] > -1e-12 && x[1] < 1 + 1e-12);
+        corners += (fabs(x[0]) < 1e-12 || fabs(x[0] - 1) < 1e-12) && (fabs(x[1]) < 1e-12 || fabs(x[1] - 1) < 1e-12);
+    }
+    assert_int_equal(corners, 4);
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 /* Every level-4 vertex of a remeshed fine icosphere lies within 1e-3 of the unit sphere (the
  * input's flat triangles of @icosphere:5 sag by at most ~3e-4). */
 static void test_sphere_stays_on_sphere(void **state)
@@ -225,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_torus),
         cmocka_unit_test(test_genus2),
         cmocka_unit_test(test_disk),
+        cmocka_unit_test(test_square_keeps_corners),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),
         cmocka_unit_test(test_anisotropic),

@@ -4,6 +4,9 @@
 
 #include "core/topo.h"
 
+#include <math.h>
+#include <stdbool.h>
+
 /* Octahedron: 6 vertices, 8 faces, closed, outward. */
 static const uint32_t octa[] = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
 
@@ -105,10 +108,46 @@ static void test_rejects_bad_topology(void **state)
     assert_int_equal(srm_topo_build(&t, repeated, 1, 3, &err), SRM_ERR_TOPOLOGY);
 }
 
+/* The boundary turn (π minus the face angles' sum) against its values on a square sheet: π/2 at
+ * the four corners (two of them ears, with one face), 0 along the sides and inside; the corners
+ * are the only ones. A 48-gon disk turns by 2π/48 at every boundary vertex: no corner. */
+static void test_boundary_turns(void **state)
+{
+    (void)state;
+    const double pi = 3.14159265358979323846;
+    srm_mesh m;
+    SRM_ASSERT_OK(srm_procedural("@square:6", &m, NULL));
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    for (uint32_t v = 0; v < t.vertex_count; v++) {
+        const double *x = m.positions + 3 * (size_t)v;
+        bool corner = (x[0] == 0.0 || x[0] == 1.0) && (x[1] == 0.0 || x[1] == 1.0);
+        double want = corner ? pi / 2 : 0.0;
+        assert_true(fabs(srm_topo_boundary_turn(&t, m.positions, v) - want) < 1e-12);
+        assert_true(fabs(srm_topo_boundary_corner(&t, m.positions, v) - want) < 1e-12);
+    }
+    assert_int_equal(srm_topo_face_degree(&t, 6), 1); /* (1, 0): an ear */
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+    SRM_ASSERT_OK(srm_procedural("@disk:8", &m, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    uint32_t boundary = 0;
+    for (uint32_t v = 0; v < t.vertex_count; v++) {
+        if (!srm_topo_is_boundary_vertex(&t, v)) continue;
+        boundary++;
+        assert_true(fabs(srm_topo_boundary_turn(&t, m.positions, v) - 2 * pi / 48) < 1e-9);
+        assert_true(srm_topo_boundary_corner(&t, m.positions, v) == 0.0);
+    }
+    assert_int_equal(boundary, 48);
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_octahedron_closed),
+        cmocka_unit_test(test_boundary_turns),
         cmocka_unit_test(test_open_fan_boundary),
         cmocka_unit_test(test_components),
         cmocka_unit_test(test_rejects_bad_topology),

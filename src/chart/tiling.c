@@ -64,6 +64,7 @@ typedef struct driver {
     srm_edge_graph graph;
     srm_flood_heap heap;
     double *varea;
+    double *turn, *corner; /* srm_chart_boundary_turns */
     double total_area;
     uint32_t *seeds, seed_count, seed_capacity;
     uint32_t *valid_seeds, valid_count, *valid_label;
@@ -80,6 +81,8 @@ static void driver_free(driver *d)
     srm_edge_graph_free(&d->graph);
     srm_flood_heap_free(&d->heap);
     srm_free(d->varea);
+    srm_free(d->turn);
+    srm_free(d->corner);
     srm_free(d->seeds);
     srm_free(d->valid_seeds);
     srm_free(d->valid_label);
@@ -167,7 +170,7 @@ static srm_status round_once(driver *d, const srm_chart_options *opt, uint32_t i
     if (valid && (st = save_valid(d, iteration)) != SRM_OK) return st;
     uint32_t old = d->seed_count;
     for (uint32_t i = 0; i < old; i++) d->is_seed[d->seeds[i]] = 0;
-    uint32_t moved = srm_chart_lloyd(d->topo, d->p, d->varea, &d->tiling, d->seeds);
+    uint32_t moved = srm_chart_lloyd(d->topo, d->p, d->varea, d->corner, &d->tiling, d->seeds);
     for (uint32_t i = 0; i < old; i++) d->is_seed[d->seeds[i]] = 1;
     /* a seed moved onto a vertex chosen for a new seed keeps it; drop that new seed */
     uint32_t kept = 0;
@@ -220,10 +223,14 @@ static srm_status setup(driver *d, const srm_topo *topo, const double *p, const 
     d->tiling.tile_vertex = srm_alloc_array(nv + 1, sizeof *d->tiling.tile_vertex);
     d->varea = srm_alloc_array(nv + 1, sizeof *d->varea);
     d->is_seed = srm_calloc(nv + 1, 1);
+    d->turn = srm_alloc_array(nv + 1, sizeof *d->turn);
+    d->corner = srm_alloc_array(nv + 1, sizeof *d->corner);
     if (!d->tiling.label || !d->tiling.dist || !d->tiling.tile_vertex || !d->varea || !d->is_seed ||
-        srm_edge_graph_build(topo, p, &d->graph) != SRM_OK)
+        !d->turn || !d->corner || srm_edge_graph_build(topo, p, &d->graph) != SRM_OK)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory setting up chartification");
     srm_chart_vertex_areas(topo, p, d->varea);
+    srm_chart_boundary_turns(topo, p, d->turn, d->corner);
+    d->check.boundary_turn = d->turn;
     for (uint32_t v = 0; v < nv; v++) d->total_area += d->varea[v];
     if (!(d->total_area > 0) || !isfinite(d->total_area))
         return srm_fail(err, SRM_ERR_INVALID, "cannot chartify: the mesh has no area (or a non-finite coordinate)");

@@ -317,6 +317,53 @@ static uint32_t counted_vertices(const srm_tiling *t, uint32_t T, uint32_t origi
     return lo - first;
 }
 
+void srm_chart_boundary_turns(const srm_topo *topo, const double *p, double *turn, double *corner)
+{
+    for (uint32_t v = 0; v < topo->vertex_count; v++) {
+        turn[v] = srm_topo_boundary_turn(topo, p, v);
+        corner[v] = srm_topo_is_boundary_vertex(topo, v) ? srm_topo_boundary_corner(topo, p, v) : 0.0;
+    }
+}
+
+/* Above this interior angle (π − turn) at its seed, a boundary tile with a single corner fails: its base
+ * vertex would have one base face, whose corner there follows the surface boundary's two edges
+ * at the seed, so that at the finest level the face next to the base vertex gets that angle — a
+ * sliver on a gently curved boundary, a zero-area face on a straight one (a flat sheet), and a
+ * face folded over the outside at a notch. 135° keeps a sheet's square corners. */
+#define SRM_CHART_FLAT_MIN_VERTICES 8
+#define SRM_CHART_FLAT_CORNER (0.75 * 3.14159265358979323846)
+
+/* Boundary tiles with one corner where the boundary is not a corner (SC, geometric): one new
+ * seed in the middle of the tile's longer curve gives the tile a second corner. Small tiles are
+ * exempt like the normal condition's. */
+static srm_status check_flat_corners(const srm_topo *topo, const srm_edge_graph *g, const double *p,
+                                     const srm_tiling *t, const srm_tile_curves *c, uint8_t *failed,
+                                     uint8_t *is_seed, srm_chart_check *k)
+{
+    srm_status st = SRM_OK;
+    for (uint32_t T = 0; T < t->tile_count && st == SRM_OK; T++) {
+        if (!k->boundary_turn || failed[T] || c->runs[T] != 1 || c->corners[T] != 1) continue;
+        if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_FLAT_MIN_VERTICES) continue;
+        double angle = 3.14159265358979323846 - k->boundary_turn[t->seed[T]];
+        if (!(angle > SRM_CHART_FLAT_CORNER)) continue;
+        failed[T] = 1;
+        k->failures[SRM_CHART_SC]++;
+        char what[200];
+        snprintf(what, sizeof what,
+                 "has one corner, and the surface boundary at its seed is no corner (interior "
+                 "angle %.0f degrees): its base vertex would have a single flat face (SC)",
+                 angle * 180.0 / 3.14159265358979323846);
+        describe(k, t, p, T, what);
+        note_failed(k, T);
+        uint32_t v = repair_site(topo, g, t, c, is_seed, T, SRM_CHART_FAIL_SC);
+        if (v == SRM_NONE)
+            k->unrepairable++;
+        else
+            st = add_seed(k, is_seed, v, SRM_CHART_SC);
+    }
+    return st;
+}
+
 srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, const double *p,
                                const srm_tiling *t, const srm_tile_curves *c, double normal_eps,
                                double total_area, uint8_t *is_seed, srm_chart_check *k)
@@ -354,6 +401,7 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
             st = add_seed(k, is_seed, v, (srm_chart_condition)f);
     }
     if (st == SRM_OK) st = check_mn(t, p, c, is_seed, k);
+    if (st == SRM_OK) st = check_flat_corners(topo, g, p, t, c, failed, is_seed, k);
     /* with the criterion off the errors are not needed (a tenth of a round on the horse) */
     if (st == SRM_OK && normal_eps > 0)
         st = srm_chart_normal_error(topo, p, t->label, nt, total_area, nerr);

@@ -291,6 +291,31 @@ static srm_status build_disk(const double *p, srm_mesh *m, srm_error *err)
     return SRM_OK;
 }
 
+/* The unit square [0, 1]² in z = 0 facing +z, N × N cells each split along the diagonal from
+ * (x, y) to (x + 1, y + 1): the corners (1, 0) and (0, 1) are "ears", boundary vertices of a
+ * single face, as in many CAD exports and height fields. */
+static srm_status build_square(const double *p, srm_mesh *m, srm_error *err)
+{
+    const uint32_t n = (uint32_t)p[0], row = n + 1;
+    srm_status st = alloc_model(m, (size_t)row * row, 2 * (size_t)n * n, err);
+    if (st != SRM_OK) return st;
+    for (uint32_t j = 0; j <= n; j++)
+        for (uint32_t i = 0; i <= n; i++) {
+            double *x = m->positions + 3 * ((size_t)j * row + i);
+            x[0] = (double)i / n;
+            x[1] = (double)j / n;
+            x[2] = 0;
+        }
+    for (uint32_t j = 0; j < n; j++)
+        for (uint32_t i = 0; i < n; i++) {
+            uint32_t a = j * row + i, b = a + 1, c = b + row, d = a + row;
+            uint32_t *t = m->triangles + 6 * ((size_t)j * n + i);
+            put_tri(t, a, b, c);
+            put_tri(t + 3, a, c, d);
+        }
+    return SRM_OK;
+}
+
 static srm_status build_genus(const double *p, srm_mesh *m, srm_error *err)
 {
     return srm_procedural_genus((long)p[0], (long)p[1], m, err);
@@ -309,6 +334,7 @@ static const model_spec models[] = {
      build_torus},
     {"genus", 2, {{"G", 2, 0, 32, true}, {"LEVELS", 3, 0, 6, true}}, build_genus},
     {"disk", 1, {{"RINGS", 40, 1, 1000, true}}, build_disk},
+    {"square", 1, {{"N", 100, 1, 4096, true}}, build_square},
     {"cylinder",
      3,
      {{"HEIGHT", 2, 1e-6, 1e6, false}, {"NU", 96, 3, 4096, true}, {"NV", 36, 2, 4096, true}},
@@ -334,6 +360,9 @@ const char *srm_procedural_help(void)
            "default 3)\n"
            "  @disk[:RINGS]                planar unit disk facing +z, RINGS hexagonal rings "
            "(default 40)\n"
+           "  @square[:N]                  planar unit square facing +z, N x N cells split along "
+           "one\n"
+           "                               diagonal (default 100)\n"
            "  @cylinder[:HEIGHT,NU,NV]     open tube of radius 1 along z (default height 2, NU 96 "
            "around,\n"
            "                               NV 36 rings)\n"

@@ -4,6 +4,7 @@
  * is pinched. Both are reported, never repaired here (that is validation's job). */
 #include "topo.h"
 
+#include <math.h>
 #include <string.h>
 
 void srm_topo_free(srm_topo *topo)
@@ -250,4 +251,29 @@ srm_status srm_topo_face_components(const srm_topo *t, uint32_t **label_out, uin
     *label_out = label;
     *count = c;
     return SRM_OK;
+}
+
+double srm_topo_boundary_turn(const srm_topo *t, const double *x, uint32_t v)
+{
+    if (!srm_topo_is_boundary_vertex(t, v)) return 0.0;
+    double sum = 0.0;
+    for (uint32_t h = t->out[v]; h != SRM_NONE; h = srm_topo_ccw(t, h)) {
+        const double *o = x + 3 * (size_t)v, *a = x + 3 * (size_t)srm_he_dst(t, h),
+                     *b = x + 3 * (size_t)t->tri[srm_he_prev(h)];
+        double u[3] = {a[0] - o[0], a[1] - o[1], a[2] - o[2]}, w[3] = {b[0] - o[0], b[1] - o[1], b[2] - o[2]};
+        double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        sum += atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+    }
+    return 3.14159265358979323846 - sum;
+}
+
+double srm_topo_boundary_corner(const srm_topo *t, const double *x, uint32_t v)
+{
+    double turn = fabs(srm_topo_boundary_turn(t, x, v));
+    if (!(turn >= 0.25 * 3.14159265358979323846)) return 0.0;
+    uint32_t next = srm_he_dst(t, t->out[v]), prev = SRM_NONE;
+    for (uint32_t h = t->out[v]; h != SRM_NONE; h = srm_topo_ccw(t, h)) prev = t->tri[srm_he_prev(h)];
+    bool sharper = fabs(srm_topo_boundary_turn(t, x, next)) < 0.5 * turn &&
+                   fabs(srm_topo_boundary_turn(t, x, prev)) < 0.5 * turn;
+    return sharper ? turn : 0.0;
 }

@@ -66,6 +66,14 @@ uint32_t srm_topo_ring(const srm_topo *t, uint32_t v, uint32_t *ring, uint32_t c
 srm_status srm_topo_boundary_loops(const srm_topo *t, uint32_t **loop_start, uint32_t **he,
                                    uint32_t *loop_count);
 
+/* The turn of the surface boundary at v: π minus the sum of v's face angles (0 on a straight
+ * stretch of the boundary and at an interior vertex, > 0 at a convex corner, < 0 at a notch). */
+double srm_topo_boundary_turn(const srm_topo *t, const double *x, uint32_t v);
+/* |turn| where v is a corner of the surface boundary, else 0: a turn of at least π/4 with less
+ * than half of it at either boundary neighbour, so that a boundary that bends evenly, or zigzags
+ * (a scan's holes), has no corners, and a sheet's corners are ones. */
+double srm_topo_boundary_corner(const srm_topo *t, const double *x, uint32_t v);
+
 /* Component label (0..count-1) of every face, by face adjacency. Caller frees. */
 srm_status srm_topo_face_components(const srm_topo *t, uint32_t **label, uint32_t *count);
 

@@ -253,10 +253,20 @@ static void place_run(init_work *w, const uint32_t *lv, uint32_t n, uint32_t i0,
     }
     midpoint3(w->x, lv[(i0 + k - 1) % n], q, cur);
     len += srm_distance3(prev, cur);
+    /* A seed on a corner of the surface boundary (chart/lloyd.c puts it there) goes to b, each
+     * side of it by arclength onto its own base edge, so that the output's base vertex is the
+     * corner and the corner is kept; elsewhere the run's middle goes to b, which spreads the
+     * samples evenly (pinning every seed folded output faces next to off-centre seeds). */
+    uint32_t seed = w->tiling->seed[b];
+    bool corner = w->tiling->label[seed] == b && srm_topo_boundary_corner(w->topo, w->x, seed) > 0.0;
+    double at = corner ? w->rho[2 * (size_t)seed] : -1.0;
     for (uint32_t j = 0; j < k; j++) {
         uint32_t v = lv[(i0 + j) % n];
-        double sigma = len > 0.0 ? w->rho[2 * (size_t)v] / len : (j + 0.5) / k;
-        double xb = sigma - 0.5; /* base arclength from b along the boundary: c(e) at ±½ */
+        double s = w->rho[2 * (size_t)v], xb; /* base arclength from b along the boundary: c(e) at ±½ */
+        if (at > 0.0 && at < len)
+            xb = s <= at ? 0.5 * (s / at - 1.0) : 0.5 * (s - at) / (len - at);
+        else
+            xb = (len > 0.0 ? s / len : (j + 0.5) / k) - 0.5;
         double mag = pow(fabs(xb), expo);
         w->rho[2 * (size_t)v] = xb < 0.0 ? -mag : mag;
         w->rho[2 * (size_t)v + 1] = 0.0;

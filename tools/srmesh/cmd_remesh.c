@@ -301,8 +301,8 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             s->input.vertices, s->input.faces, s->input.components);
     if (s->input.genus >= 0) fprintf(f, "%ld", s->input.genus);
     else fputs("null", f);
-    fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"bbox_diagonal\": ", s->input.euler,
-            s->input.boundary_loops);
+    fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"ears_split\": %u, \"bbox_diagonal\": ",
+            s->input.euler, s->input.boundary_loops, s->ears_split);
     json_real(f, s->input.bbox_diagonal);
     fprintf(f,
             "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
