@@ -52,14 +52,15 @@ static void test_cylinder(void **state)
 }
 
 /* A flat square sheet is reproduced exactly: every output vertex on the square, the output's
- * area that of the square (a corner cut off by one input edge would miss 1/2N² = 3.5e-4), its
+ * area that of the square (a corner cut off by one input edge would miss 1/2N² = 5e-5), its
  * four corners output vertices, no face of zero area. Two of the corners are ears (one input
- * face each): split first, they would otherwise have no area in any chart. */
+ * face each): split first, they would otherwise have no area in any chart; and the corner
+ * tiles are small enough to be pruned, but their seeds stay. */
 static void test_square_keeps_corners(void **state)
 {
     (void)state;
     srm_mesh in;
-    srm_result *r = remesh("@square:38", 40, 3, &in);
+    srm_result *r = remesh("@square:100", 40, 2, &in); /* its corner tiles are small */
     check_remesh_invariants(&in, r);
     assert_int_equal(r->stats.ears_split, 2);
     const srm_mesh *out = &r->mesh;

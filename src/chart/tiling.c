@@ -407,8 +407,9 @@ static srm_status prune_small_tiles(driver *d, const srm_chart_options *opt, srm
         memcpy(keyed, size, nt * sizeof *size);
         qsort(keyed, nt, sizeof *keyed, compare_u32);
         const double limit = SRM_CHART_SMALL_TILE_FRACTION * keyed[nt / 2];
-        for (uint32_t T = 0; T < nt; T++) /* (size, seed vertex) pairs of the small tiles */
-            if (size[T] < limit) {
+        for (uint32_t T = 0; T < nt; T++) /* (size, seed vertex) pairs of the small tiles, but a
+                                           * seed on a corner of the boundary stays (lloyd.c) */
+            if (size[T] < limit && !(d->corner[d->tiling.seed[T]] > 0.0)) {
                 keyed[2 * small] = size[T];
                 keyed[2 * small + 1] = d->tiling.seed[T];
                 small++;

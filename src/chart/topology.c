@@ -330,12 +330,13 @@ void srm_chart_boundary_turns(const srm_topo *topo, const double *p, double *tur
  * at the seed, so that at the finest level the face next to the base vertex gets that angle — a
  * sliver on a gently curved boundary, a zero-area face on a straight one (a flat sheet), and a
  * face folded over the outside at a notch. 135° keeps a sheet's square corners. */
-#define SRM_CHART_FLAT_MIN_VERTICES 8
 #define SRM_CHART_FLAT_CORNER (0.75 * 3.14159265358979323846)
 
 /* Boundary tiles with one corner where the boundary is not a corner (SC, geometric): one new
- * seed in the middle of the tile's longer curve gives the tile a second corner. Small tiles are
- * exempt like the normal condition's. */
+ * seed in the middle of the tile's longer curve gives the tile a second corner. Tiles below the
+ * normal condition's 32 vertices are exempt: with 8, the repairs cascaded on a face scan
+ * stretched 20 times into boundary tiles one edge apart, three of whose seeds made a base face
+ * on a straight line. */
 static srm_status check_flat_corners(const srm_topo *topo, const srm_edge_graph *g, const double *p,
                                      const srm_tiling *t, const srm_tile_curves *c, uint8_t *failed,
                                      uint8_t *is_seed, srm_chart_check *k)
@@ -343,7 +344,7 @@ static srm_status check_flat_corners(const srm_topo *topo, const srm_edge_graph 
     srm_status st = SRM_OK;
     for (uint32_t T = 0; T < t->tile_count && st == SRM_OK; T++) {
         if (!k->boundary_turn || failed[T] || c->runs[T] != 1 || c->corners[T] != 1) continue;
-        if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_FLAT_MIN_VERTICES) continue;
+        if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_NORMAL_MIN_VERTICES) continue;
         double angle = 3.14159265358979323846 - k->boundary_turn[t->seed[T]];
         if (!(angle > SRM_CHART_FLAT_CORNER)) continue;
         failed[T] = 1;
