@@ -267,7 +267,12 @@ static srm_status refine_coarse_input(pipeline *p, size_t need, srm_error *err)
  * output cuts it off (a flat sheet's corner came out one grid step short, its output face there
  * of zero area). The face across the ear's inner edge is split 1-to-4, which halves the ear
  * across that edge: the ear vertex gets two faces and the new midpoint is an interior vertex.
- * The surface does not change; the new vertices come after the caller's. */
+ * The surface does not change; the new vertices come after the caller's. An ear narrower than
+ * SRM_EAR_MIN_ANGLE is a spike (a scan's sliver on a hole), its tip within about a sample
+ * spacing of its base: kept, the output folded around it (one folded face at each of the
+ * bunny's two, of 43° and 24°, on every seed), so it stays cut off by the chord as before. */
+#define SRM_EAR_MIN_ANGLE (0.25 * 3.14159265358979323846)
+
 static srm_status split_ears(pipeline *p, srm_error *err)
 {
     const srm_topo *t = &p->topo;
@@ -279,6 +284,8 @@ static srm_status split_ears(pipeline *p, srm_error *err)
         if (h == SRM_NONE || t->twin[h] != SRM_NONE || srm_topo_ccw(t, h) != SRM_NONE) continue;
         uint32_t inner = t->twin[srm_he_next(h)]; /* across the edge opposite v */
         if (inner == SRM_NONE) continue;           /* a lone triangle: no face to split */
+        if (!(SRM_EAR_MIN_ANGLE <= 3.14159265358979323846 - srm_topo_boundary_turn(t, p->work.positions, v)))
+            continue;
         mark[srm_he_face(inner)] = 1;
         ears++;
     }

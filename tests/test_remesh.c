@@ -85,6 +85,22 @@ static void test_square_keeps_corners(void **state)
     srm_mesh_free(&in);
 }
 
+/* An ear narrower than 45° is a spike, left to be cut off; a sheet's 90° corner is split. The
+ * square's ear at (1, 0) is pulled out along its diagonal until it is 23° wide. */
+static void test_narrow_ear_not_split(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_procedural("@square:20", &in, NULL));
+    double *ear = in.positions + 3 * 20; /* vertex (1, 0) */
+    assert_true(ear[0] == 1.0 && ear[1] == 0.0);
+    ear[0] = 1.1, ear[1] = -0.1;
+    srm_result *r = remesh_or_fail(&in, 20, 1, "@square:20 with a spike");
+    assert_int_equal(r->stats.ears_split, 1); /* the other ear, (0, 1) */
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 /* Every level-4 vertex of a remeshed fine icosphere lies within 1e-3 of the unit sphere (the
  * input's flat triangles of @icosphere:5 sag by at most ~3e-4). */
 static void test_sphere_stays_on_sphere(void **state)
@@ -260,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_genus2),
         cmocka_unit_test(test_disk),
         cmocka_unit_test(test_square_keeps_corners),
+        cmocka_unit_test(test_narrow_ear_not_split),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),
         cmocka_unit_test(test_anisotropic),
