@@ -325,11 +325,30 @@ void srm_chart_boundary_turns(const srm_topo *topo, const double *p, double *tur
     }
 }
 
-/* Above this interior angle (π − turn) at its seed, a boundary tile with a single corner fails: its base
- * vertex would have one base face, whose corner there follows the surface boundary's two edges
- * at the seed, so that at the finest level the face next to the base vertex gets that angle — a
- * sliver on a gently curved boundary, a zero-area face on a straight one (a flat sheet), and a
- * face folded over the outside at a notch. 135° keeps a sheet's square corners. */
+/* Records tile T's failure of condition f (what: the sentence for the message) and adds the
+ * condition's repair seed. */
+static srm_status record_failure(const srm_topo *topo, const srm_edge_graph *g, const double *p,
+                                 const srm_tiling *t, const srm_tile_curves *c, uint8_t *failed,
+                                 uint8_t *is_seed, srm_chart_check *k, uint32_t T,
+                                 srm_chart_failure f, const char *what)
+{
+    failed[T] = 1;
+    k->failures[f]++;
+    describe(k, t, p, T, what);
+    note_failed(k, T);
+    uint32_t v = repair_site(topo, g, t, c, is_seed, T, f);
+    if (v == SRM_NONE) {
+        k->unrepairable++;
+        return SRM_OK;
+    }
+    return add_seed(k, is_seed, v, (srm_chart_condition)f);
+}
+
+/* Above this interior angle (π − turn) at its seed, a boundary tile with a single corner fails:
+ * its base vertex would have one base face, whose corner there follows the surface boundary's
+ * two edges at the seed, so that at the finest level the face next to the base vertex gets that
+ * angle — a sliver on a gently curved boundary, a zero-area face on a straight one (a flat
+ * sheet), and a face folded over the outside at a notch. 135° keeps a sheet's square corners. */
 #define SRM_CHART_FLAT_CORNER (0.75 * 3.14159265358979323846)
 
 /* Boundary tiles with one corner where the boundary is not a corner (SC, geometric): one new
@@ -347,20 +366,12 @@ static srm_status check_flat_corners(const srm_topo *topo, const srm_edge_graph 
         if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_NORMAL_MIN_VERTICES) continue;
         double angle = 3.14159265358979323846 - k->boundary_turn[t->seed[T]];
         if (!(angle > SRM_CHART_FLAT_CORNER)) continue;
-        failed[T] = 1;
-        k->failures[SRM_CHART_SC]++;
         char what[200];
         snprintf(what, sizeof what,
                  "has one corner, and the surface boundary at its seed is no corner (interior "
                  "angle %.0f degrees): its base vertex would have a single flat face (SC)",
                  angle * 180.0 / 3.14159265358979323846);
-        describe(k, t, p, T, what);
-        note_failed(k, T);
-        uint32_t v = repair_site(topo, g, t, c, is_seed, T, SRM_CHART_FAIL_SC);
-        if (v == SRM_NONE)
-            k->unrepairable++;
-        else
-            st = add_seed(k, is_seed, v, SRM_CHART_SC);
+        st = record_failure(topo, g, p, t, c, failed, is_seed, k, T, SRM_CHART_FAIL_SC, what);
     }
     return st;
 }
@@ -390,16 +401,7 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g, co
     for (uint32_t T = 0; T < nt && st == SRM_OK; T++) {
         char what[200];
         srm_chart_failure f = tile_failure(topo, t, c, touches, chi, T, what, sizeof what);
-        if (f == SRM_CHART_FAIL_NONE) continue;
-        failed[T] = 1;
-        k->failures[f]++;
-        describe(k, t, p, T, what);
-        note_failed(k, T);
-        uint32_t v = repair_site(topo, g, t, c, is_seed, T, f);
-        if (v == SRM_NONE)
-            k->unrepairable++;
-        else
-            st = add_seed(k, is_seed, v, (srm_chart_condition)f);
+        if (f != SRM_CHART_FAIL_NONE) st = record_failure(topo, g, p, t, c, failed, is_seed, k, T, f, what);
     }
     if (st == SRM_OK) st = check_mn(t, p, c, is_seed, k);
     if (st == SRM_OK) st = check_flat_corners(topo, g, p, t, c, failed, is_seed, k);
