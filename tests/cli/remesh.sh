@@ -184,6 +184,9 @@ ls "$tmp" | grep -q -e "^fmt" -e "^lv.obj" -e "^lv.0" && fail "a refused run wro
 expect 0 remesh @cylinder:0.003 -o "$tmp/cyl.obj" --level 2
 grep -q "warning: @cylinder:0.003: [0-9]* of [0-9]* output faces (.* %) are folded against the input" "$tmp/err" ||
     fail "a mostly folded output is not warned about: $(cat "$tmp/err")"
+# ... and why: its 0.065-long faces on a band 0.003 high, against tiles about 0.025 across
+grep -q "[0-9]* input faces have an edge longer than half a tile (tiles about 0.0[0-9]* across)" "$tmp/err" ||
+    fail "the fold warning does not name the long input faces: $(cat "$tmp/err")"
 
 # an output beyond the memory limit is refused at once, naming the level that fits
 expect 1 remesh @icosphere:3 -o "$tmp/big.obj" --base 20 --level 8 --memory 0.002

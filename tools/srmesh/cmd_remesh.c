@@ -694,20 +694,60 @@ static void name_defect_in_file(const remesh_args *a, const srm_mesh *cleaned)
 
 /* Output faces left folded against the input, above which the run warns: the repairs leave at
  * most 1 in 4·10⁴ on the real test models, thousands in 10⁴ where the parameterization could
- * not lay the surface out (a tube far thinner than its length, a model stretched 20 times). */
+ * not lay the surface out (a tube far thinner than its length, a model stretched 20 times: both
+ * have input triangles longer than a tile). */
 #define FOLDED_WARNING_SHARE 1e-3
 
+/* The input faces with an edge longer than half the tile size √(area / base vertices), and
+ * that size. A chart holds the input triangles whose corners all map into its star, so a
+ * triangle about as long as a tile lies in none and the samples over it fold: a tube of 40 × 1
+ * tessellated in strips of 1.18 × 0.065 folds 5 % at about 164 base vertices (tiles 1.2 across),
+ * 34 faces at 70 and 1 at 50. */
+static size_t faces_longer_than_tiles(const srm_mesh *m, uint32_t base_vertices, double *tile)
+{
+    double area = 0.0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        const uint32_t *t = m->triangles + 3 * f;
+        const double *p = m->positions + 3 * (size_t)t[0], *q = m->positions + 3 * (size_t)t[1],
+                     *r = m->positions + 3 * (size_t)t[2];
+        double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    *tile = base_vertices ? sqrt(area / base_vertices) : 0.0;
+    size_t n = 0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        const uint32_t *t = m->triangles + 3 * f;
+        bool is_long = false;
+        for (int k = 0; k < 3 && !is_long; k++) {
+            const double *p = m->positions + 3 * (size_t)t[k], *q = m->positions + 3 * (size_t)t[(k + 1) % 3];
+            double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+            is_long = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) > 0.5 * *tile;
+        }
+        n += is_long;
+    }
+    return n;
+}
+
 /* Warnings on a result that exists but may not be what the user wants. */
-static void warn_quality(const remesh_args *a, const srm_remesh_stats *s)
+static void warn_quality(const remesh_args *a, const srm_mesh *mesh, const srm_remesh_stats *s)
 {
     if (!s->chart.converged)
         cli_error(CMD, "warning: %s: chartification: %s", a->input, s->chart.reason);
-    if (s->output.faces && s->output.folded_faces > FOLDED_WARNING_SHARE * s->output.faces)
-        cli_error(CMD,
-                  "warning: %s: %u of %u output faces (%.2g %%) are folded against the input: the "
-                  "parameterization could not lay this surface out well (a thin tube, strong "
-                  "stretching); more base vertices (--base) may help",
-                  a->input, s->output.folded_faces, s->output.faces, 100.0 * s->output.folded_faces / s->output.faces);
+    if (!(s->output.faces && s->output.folded_faces > FOLDED_WARNING_SHARE * s->output.faces)) return;
+    double tile = 0.0;
+    size_t long_faces = faces_longer_than_tiles(mesh, s->base.vertices, &tile);
+    char why[240];
+    if (long_faces)
+        snprintf(why, sizeof why,
+                 "%zu input faces have an edge longer than half a tile (tiles about %.3g across), "
+                 "which the charts hold poorly: fewer base vertices (--base) or a finer input help",
+                 long_faces, tile);
+    else
+        snprintf(why, sizeof why, "the parameterization could not lay this surface out well");
+    cli_error(CMD, "warning: %s: %u of %u output faces (%.2g %%) are folded against the input: %s",
+              a->input, s->output.folded_faces, s->output.faces,
+              100.0 * s->output.folded_faces / s->output.faces, why);
 }
 
 int cmd_remesh(int argc, char **argv)
@@ -760,7 +800,7 @@ int cmd_remesh(int argc, char **argv)
                   "(%u round%s, %u edge midpoints added; the surface is unchanged)", a.input,
                   a.opt.chart.min_tile_vertices, res->stats.chart.refine_rounds,
                   res->stats.chart.refine_rounds == 1 ? "" : "s", res->stats.chart.refined_vertices);
-    if (st == SRM_OK && !a.quiet) warn_quality(&a, &res->stats);
+    if (st == SRM_OK && !a.quiet) warn_quality(&a, &mesh, &res->stats);
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);
