@@ -238,6 +238,19 @@ static srm_status check_remeshable(const srm_mesh_report *rep, const srm_chart_o
     return SRM_OK;
 }
 
+/* Replaces the (normalized) input by its split at the marked faces (srm_split_marked_faces: the
+ * surface does not change, the new vertices come after the caller's) and rebuilds its topology. */
+static srm_status split_input(pipeline *p, const uint8_t *marked, srm_error *err)
+{
+    srm_mesh finer;
+    srm_status st = srm_split_marked_faces(&p->topo, p->work.positions, NULL, marked, NULL, &finer, NULL, NULL, err);
+    if (st != SRM_OK) return st;
+    srm_mesh_free(&p->work);
+    p->work = finer;
+    srm_topo_free(&p->topo);
+    return srm_topo_build(&p->topo, p->work.triangles, p->work.face_count, p->work.vertex_count, err);
+}
+
 /* Splits every face of the (normalized) input 1-to-4 at its edge midpoints until it has `need`
  * vertices: a tetrahedron's 4 become 10, then 34. The new vertices come after the caller's, as
  * those of the local refinement do (chart/squeezed.c). */
@@ -247,15 +260,9 @@ static srm_status refine_coarse_input(pipeline *p, size_t need, srm_error *err)
         uint8_t *all = srm_alloc_array(p->topo.face_count, 1);
         if (!all) return srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the input");
         memset(all, 1, p->topo.face_count);
-        srm_mesh finer;
-        srm_status st = srm_split_marked_faces(&p->topo, p->work.positions, NULL, all, NULL, &finer, NULL, NULL, err);
+        srm_status st = split_input(p, all, err);
         srm_free(all);
         if (st != SRM_OK) return st;
-        srm_mesh_free(&p->work);
-        p->work = finer;
-        srm_topo_free(&p->topo);
-        if ((st = srm_topo_build(&p->topo, p->work.triangles, p->work.face_count, p->work.vertex_count, err)) != SRM_OK)
-            return st;
         p->result->stats.coarse_rounds++;
     }
     return SRM_OK;
@@ -289,17 +296,7 @@ static srm_status split_ears(pipeline *p, srm_error *err)
         mark[srm_he_face(inner)] = 1;
         ears++;
     }
-    srm_status st = SRM_OK;
-    if (ears) {
-        srm_mesh finer;
-        st = srm_split_marked_faces(&p->topo, p->work.positions, NULL, mark, NULL, &finer, NULL, NULL, err);
-        if (st == SRM_OK) {
-            srm_mesh_free(&p->work);
-            p->work = finer;
-            srm_topo_free(&p->topo);
-            st = srm_topo_build(&p->topo, p->work.triangles, p->work.face_count, p->work.vertex_count, err);
-        }
-    }
+    srm_status st = ears ? split_input(p, mark, err) : SRM_OK;
     srm_free(mark);
     p->result->stats.ears_split = ears;
     return st;

@@ -81,13 +81,7 @@ static srm_chart_check first_check(const srm_mesh *m, const uint32_t *seeds, uin
     srm_chart_vertex_areas(&topo, m->positions, va);
     for (uint32_t v = 0; v < t.vertex_count; v++)
         area += va[v];
-    double *turn = malloc(m->vertex_count * sizeof *turn), *corner = malloc(m->vertex_count * sizeof *corner);
-    srm_chart_boundary_turns(&topo, m->positions, turn, corner);
-    k.boundary_turn = turn;
     SRM_ASSERT_OK(srm_chart_check_run(&topo, &g, m->positions, &t, &c, eps, area, is_seed, &k));
-    k.boundary_turn = NULL;
-    free(turn);
-    free(corner);
     free(va);
     free(is_seed);
     srm_tile_curves_free(&c);

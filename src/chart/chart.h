@@ -158,9 +158,6 @@ typedef struct srm_chart_check {
     uint32_t original_vertices; /* set by the caller: vertices from this index on are midpoints
                                  * of a local refinement, which do not count towards the size
                                  * that exempts a tile from the normal condition (0: all count) */
-    const double *boundary_turn; /* set by the caller: srm_chart_boundary_turns' turn (V), for
-                                  * the flat-corner check of one-corner boundary tiles (NULL:
-                                  * not checked) */
     char first_failure[512]; /* a sentence describing the first failure */
     double max_normal_error; /* max over tiles, on the unit-area mesh (0 when normal_eps is 0:
                               * not computed) */
@@ -175,9 +172,6 @@ srm_status srm_chart_check_run(const srm_topo *topo, const srm_edge_graph *g,
                                const double *positions, const srm_tiling *t,
                                const srm_tile_curves *c, double normal_eps, double total_area,
                                uint8_t *is_seed, srm_chart_check *k);
-
-/* Per vertex: turn[v] = srm_topo_boundary_turn, corner[v] = srm_topo_boundary_corner. */
-void srm_chart_boundary_turns(const srm_topo *topo, const double *p, double *turn, double *corner);
 
 /* Per-tile L2,1 normal error ∫|n − n̄|² dσ (face normals, n̄ the normalized area-weighted mean;
  * each face gives a third of its area to each corner's tile), divided by total_area so that it
@@ -203,7 +197,7 @@ void srm_chart_vertex_areas(const srm_topo *topo, const double *positions, doubl
 /* Moves each seed to the tile vertex closest to the tile's area-weighted 3D centroid (for a tile
  * touching the surface boundary, the closest boundary vertex of the tile, so that EB keeps
  * holding, or the tile's sharpest boundary corner where it holds one: corner is
- * srm_chart_boundary_turns' output, nullable). Returns the number of seeds that moved. */
+ * srm_topo_boundary_corner per vertex, nullable). Returns the number of seeds that moved. */
 uint32_t srm_chart_lloyd(const srm_topo *topo, const double *positions, const double *vertex_area,
                          const double *corner, const srm_tiling *t, uint32_t *seeds);
 

@@ -64,7 +64,7 @@ typedef struct driver {
     srm_edge_graph graph;
     srm_flood_heap heap;
     double *varea;
-    double *turn, *corner; /* srm_chart_boundary_turns */
+    double *corner; /* srm_topo_boundary_corner per vertex (lloyd.c, the pruning) */
     double total_area;
     uint32_t *seeds, seed_count, seed_capacity;
     uint32_t *valid_seeds, valid_count, *valid_label;
@@ -81,7 +81,6 @@ static void driver_free(driver *d)
     srm_edge_graph_free(&d->graph);
     srm_flood_heap_free(&d->heap);
     srm_free(d->varea);
-    srm_free(d->turn);
     srm_free(d->corner);
     srm_free(d->seeds);
     srm_free(d->valid_seeds);
@@ -223,14 +222,12 @@ static srm_status setup(driver *d, const srm_topo *topo, const double *p, const 
     d->tiling.tile_vertex = srm_alloc_array(nv + 1, sizeof *d->tiling.tile_vertex);
     d->varea = srm_alloc_array(nv + 1, sizeof *d->varea);
     d->is_seed = srm_calloc(nv + 1, 1);
-    d->turn = srm_alloc_array(nv + 1, sizeof *d->turn);
     d->corner = srm_alloc_array(nv + 1, sizeof *d->corner);
     if (!d->tiling.label || !d->tiling.dist || !d->tiling.tile_vertex || !d->varea || !d->is_seed ||
-        !d->turn || !d->corner || srm_edge_graph_build(topo, p, &d->graph) != SRM_OK)
+        !d->corner || srm_edge_graph_build(topo, p, &d->graph) != SRM_OK)
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory setting up chartification");
     srm_chart_vertex_areas(topo, p, d->varea);
-    srm_chart_boundary_turns(topo, p, d->turn, d->corner);
-    d->check.boundary_turn = d->turn;
+    for (uint32_t v = 0; v < nv; v++) d->corner[v] = srm_topo_boundary_corner(topo, p, v);
     for (uint32_t v = 0; v < nv; v++) d->total_area += d->varea[v];
     if (!(d->total_area > 0) || !isfinite(d->total_area))
         return srm_fail(err, SRM_ERR_INVALID, "cannot chartify: the mesh has no area (or a non-finite coordinate)");

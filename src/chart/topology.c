@@ -317,14 +317,6 @@ static uint32_t counted_vertices(const srm_tiling *t, uint32_t T, uint32_t origi
     return lo - first;
 }
 
-void srm_chart_boundary_turns(const srm_topo *topo, const double *p, double *turn, double *corner)
-{
-    for (uint32_t v = 0; v < topo->vertex_count; v++) {
-        turn[v] = srm_topo_boundary_turn(topo, p, v);
-        corner[v] = srm_topo_is_boundary_vertex(topo, v) ? srm_topo_boundary_corner(topo, p, v) : 0.0;
-    }
-}
-
 /* Records tile T's failure of condition f (what: the sentence for the message) and adds the
  * condition's repair seed. */
 static srm_status record_failure(const srm_topo *topo, const srm_edge_graph *g, const double *p,
@@ -362,9 +354,9 @@ static srm_status check_flat_corners(const srm_topo *topo, const srm_edge_graph 
 {
     srm_status st = SRM_OK;
     for (uint32_t T = 0; T < t->tile_count && st == SRM_OK; T++) {
-        if (!k->boundary_turn || failed[T] || c->runs[T] != 1 || c->corners[T] != 1) continue;
+        if (failed[T] || c->runs[T] != 1 || c->corners[T] != 1) continue;
         if (counted_vertices(t, T, k->original_vertices) < SRM_CHART_NORMAL_MIN_VERTICES) continue;
-        double angle = 3.14159265358979323846 - k->boundary_turn[t->seed[T]];
+        double angle = 3.14159265358979323846 - srm_topo_boundary_turn(topo, p, t->seed[T]);
         if (!(angle > SRM_CHART_FLAT_CORNER)) continue;
         char what[200];
         snprintf(what, sizeof what,

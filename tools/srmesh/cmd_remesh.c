@@ -4,6 +4,7 @@
 
 #include "components.h"
 #include "core/atomic.h"
+#include "core/validate.h"
 
 #include <errno.h>
 #include <math.h>
@@ -707,11 +708,8 @@ static size_t faces_longer_than_tiles(const srm_mesh *m, uint32_t base_vertices,
 {
     double area = 0.0;
     for (size_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = m->triangles + 3 * f;
-        const double *p = m->positions + 3 * (size_t)t[0], *q = m->positions + 3 * (size_t)t[1],
-                     *r = m->positions + 3 * (size_t)t[2];
-        double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        double n[3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
         area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     }
     *tile = base_vertices ? sqrt(area / base_vertices) : 0.0;
@@ -719,11 +717,8 @@ static size_t faces_longer_than_tiles(const srm_mesh *m, uint32_t base_vertices,
     for (size_t f = 0; f < m->face_count; f++) {
         const uint32_t *t = m->triangles + 3 * f;
         bool is_long = false;
-        for (int k = 0; k < 3 && !is_long; k++) {
-            const double *p = m->positions + 3 * (size_t)t[k], *q = m->positions + 3 * (size_t)t[(k + 1) % 3];
-            double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-            is_long = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) > 0.5 * *tile;
-        }
+        for (int k = 0; k < 3; k++)
+            is_long |= srm_distance3(m->positions + 3 * (size_t)t[k], m->positions + 3 * (size_t)t[(k + 1) % 3]) > 0.5 * *tile;
         n += is_long;
     }
     return n;
