@@ -143,11 +143,44 @@ static void test_boundary_turns(void **state)
     srm_mesh_free(&m);
 }
 
+/* The angle sum at a vertex: 4 · 60° = 4π/3 at each vertex of the octahedron (closed fans),
+ * 5 · 60° at the icosahedron's, 2π at the interior vertices of a flat square sheet and π/2 at
+ * its corners; a vertex of no face has none. */
+static void test_angle_sums(void **state)
+{
+    (void)state;
+    const double pi = 3.14159265358979323846;
+    const double ox[] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 5, 5, 5};
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, octa, 8, 7, NULL)); /* vertex 6 is unused */
+    for (uint32_t v = 0; v < 6; v++) assert_true(fabs(srm_topo_angle_sum(&t, ox, v) - 4 * pi / 3) < 1e-12);
+    assert_true(srm_topo_angle_sum(&t, ox, 6) == 0.0);
+    srm_topo_free(&t);
+    srm_mesh m;
+    SRM_ASSERT_OK(srm_procedural("@icosphere:0", &m, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    for (uint32_t v = 0; v < t.vertex_count; v++)
+        assert_true(fabs(srm_topo_angle_sum(&t, m.positions, v) - 5 * pi / 3) < 1e-12);
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+    SRM_ASSERT_OK(srm_procedural("@square:6", &m, NULL));
+    SRM_ASSERT_OK(srm_topo_build(&t, m.triangles, m.face_count, m.vertex_count, NULL));
+    for (uint32_t v = 0; v < t.vertex_count; v++) {
+        const double *x = m.positions + 3 * (size_t)v;
+        const bool side_x = x[0] == 0.0 || x[0] == 1.0, side_y = x[1] == 0.0 || x[1] == 1.0;
+        const double want = side_x && side_y ? pi / 2 : side_x || side_y ? pi : 2 * pi;
+        assert_true(fabs(srm_topo_angle_sum(&t, m.positions, v) - want) < 1e-12);
+    }
+    srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_octahedron_closed),
         cmocka_unit_test(test_boundary_turns),
+        cmocka_unit_test(test_angle_sums),
         cmocka_unit_test(test_open_fan_boundary),
         cmocka_unit_test(test_components),
         cmocka_unit_test(test_rejects_bad_topology),

@@ -53,10 +53,46 @@ static void midpoint(const double *x, uint32_t a, uint32_t b, double *m)
         m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
 }
 
+static double squared_distance(const double *x, uint32_t a, uint32_t b)
+{
+    double s = 0.0;
+    for (unsigned d = 0; d < 3; d++) {
+        const double t = x[3 * (size_t)a + d] - x[3 * (size_t)b + d];
+        s += t * t;
+    }
+    return s;
+}
+
+/* Face f with two split edges (only srm_split_edges makes these): the corner between them is
+ * cut off at the two midpoints, and the quadrilateral left is split along its shorter diagonal,
+ * which is then at most as long as the longer of the face's own edges. */
+static void split_two_edges(const srm_topo *t, const double *x, uint32_t f, const uint8_t *split,
+                            const uint32_t *mid, uint32_t *tri, size_t *next)
+{
+    const uint32_t *c = t->tri + 3 * (size_t)f, *e = t->edge_of + 3 * (size_t)f;
+    unsigned j = !split[e[0]] ? 0 : !split[e[1]] ? 1 : 2; /* the edge kept, corner j to j + 1 */
+    const uint32_t a = c[j], b = c[(j + 1) % 3], o = c[(j + 2) % 3];
+    const uint32_t mb = mid[e[(j + 1) % 3]], ma = mid[e[(j + 2) % 3]]; /* on b-o and o-a */
+    uint32_t *own = tri + 3 * (size_t)f, *more = tri + 3 * *next;
+    const uint32_t corner[3] = {ma, mb, o};
+    memcpy(own, corner, sizeof corner);
+    if (squared_distance(x, a, mb) <= squared_distance(x, b, ma)) {
+        const uint32_t p1[3] = {a, b, mb}, p2[3] = {a, mb, ma};
+        memcpy(more, p1, sizeof p1);
+        memcpy(more + 3, p2, sizeof p2);
+    } else {
+        const uint32_t p1[3] = {a, b, ma}, p2[3] = {b, mb, ma};
+        memcpy(more, p1, sizeof p1);
+        memcpy(more + 3, p2, sizeof p2);
+    }
+    *next += 2;
+}
+
 /* Writes the pieces of face f: the first over f's own slot, the others at *next; flags the
  * pieces of a halving in halved_out (nullable). */
-static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, const uint32_t *mid,
-                       const uint8_t *halved, uint32_t *tri, uint8_t *halved_out, size_t *next)
+static void split_face(const srm_topo *t, const double *x, uint32_t f, const uint8_t *split,
+                       const uint32_t *mid, const uint8_t *halved, uint32_t *tri,
+                       uint8_t *halved_out, size_t *next)
 {
     const uint32_t *c = t->tri + 3 * (size_t)f, *e = t->edge_of + 3 * (size_t)f;
     uint32_t *own = tri + 3 * (size_t)f;
@@ -79,6 +115,10 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
         *next += 3;
         return;
     }
+    if (n == 2) {
+        split_two_edges(t, x, f, split, mid, tri, next);
+        return;
+    }
     unsigned j = split[e[0]] ? 0 : split[e[1]] ? 1 : 2; /* n == 1: halve across edge j */
     const uint32_t a = c[j], b = c[(j + 1) % 3], o = c[(j + 2) % 3], m = mid[e[j]];
     const uint32_t pieces[2][3] = {{a, m, o}, {m, b, o}};
@@ -88,22 +128,16 @@ static void split_face(const srm_topo *t, uint32_t f, const uint8_t *split, cons
     *next += 1;
 }
 
-srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
-                                  const double *shape, const uint8_t *marked, const uint8_t *halved,
-                                  srm_mesh *out, double **shape_out, uint8_t **halved_out,
-                                  srm_error *err)
+/* Splits the edges flagged in `split` at their midpoints, each face by the template for its
+ * number of split edges; see srm_split_marked_faces for the layout. */
+static srm_status split_at_edges(const srm_topo *topo, const double *positions,
+                                 const double *shape, const uint8_t *split, const uint8_t *halved,
+                                 srm_mesh *out, double **shape_out, uint8_t **halved_out,
+                                 srm_error *err)
 {
-    memset(out, 0, sizeof *out);
-    if (shape_out) *shape_out = NULL;
-    if (halved_out) *halved_out = NULL;
     const uint32_t nv = topo->vertex_count, nf = topo->face_count, ne = topo->edge_count;
-    uint8_t *split = srm_calloc((size_t)ne + 1, 1);
     uint32_t *mid = srm_alloc_array((size_t)ne + 1, sizeof *mid);
-    uint32_t *stack = srm_alloc_array(2 * (size_t)ne + nf + 1, sizeof *stack);
-    if (!split || !mid || !stack) goto nomem;
-    mark_edges(topo, marked, halved, split, stack);
-    srm_free(stack);
-    stack = NULL;
+    if (!mid) goto nomem;
     size_t mids = 0, faces = nf;
     for (uint32_t e = 0; e < ne; e++)
         mid[e] = split[e] ? nv + (uint32_t)mids++ : SRM_NONE;
@@ -112,7 +146,6 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
         faces += n == 3 ? 3 : n;
     }
     if ((size_t)nv + mids >= SRM_NONE || faces >= SRM_NONE / 3) {
-        srm_free(split);
         srm_free(mid);
         return srm_fail(err, SRM_ERR_INVALID,
                         "refining the mesh would exceed 2^32 vertices or faces");
@@ -132,15 +165,12 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
     }
     size_t next = nf;
     for (uint32_t f = 0; f < nf; f++)
-        split_face(topo, f, split, mid, halved, out->triangles, halved_out ? *halved_out : NULL,
-                   &next);
-    srm_free(split);
+        split_face(topo, out->positions, f, split, mid, halved, out->triangles,
+                   halved_out ? *halved_out : NULL, &next);
     srm_free(mid);
     return SRM_OK;
 nomem:
-    srm_free(split);
     srm_free(mid);
-    srm_free(stack);
     srm_mesh_free(out);
     if (shape_out) {
         srm_free(*shape_out);
@@ -151,4 +181,36 @@ nomem:
         *halved_out = NULL;
     }
     return srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the mesh");
+}
+
+srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
+                                  const double *shape, const uint8_t *marked, const uint8_t *halved,
+                                  srm_mesh *out, double **shape_out, uint8_t **halved_out,
+                                  srm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (shape_out) *shape_out = NULL;
+    if (halved_out) *halved_out = NULL;
+    const uint32_t nf = topo->face_count, ne = topo->edge_count;
+    uint8_t *split = srm_calloc((size_t)ne + 1, 1);
+    uint32_t *stack = srm_alloc_array(2 * (size_t)ne + nf + 1, sizeof *stack);
+    srm_status st;
+    if (!split || !stack) {
+        st = srm_fail(err, SRM_ERR_NOMEM, "out of memory refining the mesh");
+    } else {
+        mark_edges(topo, marked, halved, split, stack);
+        srm_free(stack);
+        stack = NULL;
+        st = split_at_edges(topo, positions, shape, split, halved, out, shape_out, halved_out, err);
+    }
+    srm_free(split);
+    srm_free(stack);
+    return st;
+}
+
+srm_status srm_split_marked_edges(const srm_topo *topo, const double *positions,
+                                  const uint8_t *split, srm_mesh *out, srm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    return split_at_edges(topo, positions, NULL, split, NULL, out, NULL, NULL, err);
 }

@@ -22,4 +22,15 @@ srm_status srm_split_marked_faces(const srm_topo *topo, const double *positions,
                                   const uint8_t *marked, const uint8_t *halved, srm_mesh *out,
                                   double **shape_out, uint8_t **halved_out, srm_error *err);
 
+/* Splits the edges flagged in `split` (topo->edge_count entries) at their midpoints, in one
+ * pass: a face with one such edge is halved across it, one with two has the corner between
+ * them cut off and the rest split along the shorter diagonal, one with three is split 1-to-4.
+ * No new edge is longer than the longest edge of its face, and where the split edges are those
+ * longer than some limit L, the longest edge still above L shortens by at least 13 % (the
+ * shorter diagonal d of a face with edges a ≤ L and b, c split: d² ≤ (4a² + b² + c²) / 8), so
+ * repeated passes bring every edge under L: a needle triangle as long as a chart becomes a row
+ * of shorter ones, not 4 needles. `out` as above. */
+srm_status srm_split_marked_edges(const srm_topo *topo, const double *positions,
+                                  const uint8_t *split, srm_mesh *out, srm_error *err);
+
 #endif

@@ -253,18 +253,26 @@ srm_status srm_topo_face_components(const srm_topo *t, uint32_t **label_out, uin
     return SRM_OK;
 }
 
-double srm_topo_boundary_turn(const srm_topo *t, const double *x, uint32_t v)
+double srm_topo_angle_sum(const srm_topo *t, const double *x, uint32_t v)
 {
-    if (!srm_topo_is_boundary_vertex(t, v)) return 0.0;
     double sum = 0.0;
-    for (uint32_t h = t->out[v]; h != SRM_NONE; h = srm_topo_ccw(t, h)) {
+    const uint32_t first = t->out[v];
+    for (uint32_t h = first; h != SRM_NONE;) {
         const double *o = x + 3 * (size_t)v, *a = x + 3 * (size_t)srm_he_dst(t, h),
                      *b = x + 3 * (size_t)t->tri[srm_he_prev(h)];
         double u[3] = {a[0] - o[0], a[1] - o[1], a[2] - o[2]}, w[3] = {b[0] - o[0], b[1] - o[1], b[2] - o[2]};
         double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
         sum += atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+        h = srm_topo_ccw(t, h);
+        if (h == first) break;
     }
-    return 3.14159265358979323846 - sum;
+    return sum;
+}
+
+double srm_topo_boundary_turn(const srm_topo *t, const double *x, uint32_t v)
+{
+    if (!srm_topo_is_boundary_vertex(t, v)) return 0.0;
+    return 3.14159265358979323846 - srm_topo_angle_sum(t, x, v);
 }
 
 double srm_topo_boundary_corner(const srm_topo *t, const double *x, uint32_t v)

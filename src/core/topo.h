@@ -66,6 +66,9 @@ uint32_t srm_topo_ring(const srm_topo *t, uint32_t v, uint32_t *ring, uint32_t c
 srm_status srm_topo_boundary_loops(const srm_topo *t, uint32_t **loop_start, uint32_t **he,
                                    uint32_t *loop_count);
 
+/* The sum of the angles of v's faces at v (2π at a flat interior vertex, π on a straight
+ * stretch of the boundary, small at the tip of a spike; 0 at an unused vertex). */
+double srm_topo_angle_sum(const srm_topo *t, const double *x, uint32_t v);
 /* The turn of the surface boundary at v: π minus the sum of v's face angles (0 on a straight
  * stretch of the boundary and at an interior vertex, > 0 at a convex corner, < 0 at a notch). */
 double srm_topo_boundary_turn(const srm_topo *t, const double *x, uint32_t v);
