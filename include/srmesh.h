@@ -689,6 +689,15 @@ typedef struct srm_options {
                                 message naming the highest level that fits; 0 = this machine's
                                 physical memory (the allocations would succeed and the pages
                                 would not): 0 */
+    uint32_t final_base;     /* nonzero: end with about this many base vertices instead. The
+                                initial seed count (chart.base_vertices is ignored) is searched
+                                by srm_chartify_seeds_for on the input as the pipeline prepares
+                                it (long edges split for tiles of this count, exaggerated by
+                                aniso), at most SRM_CHART_COUNT_TRIES chartifications; where the
+                                search cannot chartify (tiles the refining chartification
+                                handles), the run starts from this count. The repairs and the
+                                normal condition add tiles: set chart.normal_eps to 0 for a
+                                count that follows the target closely: 0 */
 } srm_options;
 void srm_options_default(srm_options *opt);
 
@@ -724,6 +733,7 @@ typedef struct srm_remesh_stats {
          * after); of resample: the snapping onto input vertices and edges */
         double edge_regions, vertex_regions, untangle, snap;
         double fit; /* part of resample: the fit (srm_options.fit) */
+        double final_base_search; /* part of chartify: the search of srm_options.final_base */
     } seconds;
     struct {                   /* the fit (srm_options.fit; all 0 when it is off) */
         uint32_t moved;        /* output vertices given an offset */
@@ -740,6 +750,16 @@ typedef struct srm_remesh_stats {
     uint32_t ears_split;    /* boundary vertices of a single input face ("ears"), whose face
                              * would have no area in the charts, halved first by splitting the
                              * face across from each (the surface is unchanged) */
+    /* A chart holds an input triangle only if all its corners map into it: the input edges
+     * longer than long_edge_limit (0.35 of the tile size √(area / chart.base_vertices), in the
+     * input's units) are split at their midpoints first, the halves too while longer, the
+     * surface unchanged: long_edges_split in all. Not those at a spike's tip (face angles
+     * summing to under 45°), and none when that would grow the input more than 10 times:
+     * then long_edges_kept counts them. */
+    uint32_t long_edges_split, long_edges_kept;
+    double long_edge_limit;
+    uint32_t final_base_seeds; /* the initial seed count the srm_options.final_base search found
+                                * (0: no search, or it could not chartify) */
 } srm_remesh_stats;
 
 typedef struct srm_result {

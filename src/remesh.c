@@ -9,6 +9,7 @@
 #include "core/core.h"
 #include "core/split.h"
 #include "core/topo.h"
+#include "core/validate.h"
 #include "param/param.h"
 #include "sample/fit.h"
 #include "sample/refine.h"
@@ -302,6 +303,129 @@ static srm_status split_ears(pipeline *p, srm_error *err)
     return st;
 }
 
+/* A chart (the star of a base vertex) holds the input triangles whose three corners map into
+ * it; a needle as long as a tile lies in none, and the output folds over it (a tube of 40 x 1
+ * in strips 1.18 long folded 5 % of its faces at tiles 1.2 across; strips 0.4 long, none).
+ * Every edge longer than this share of the tile size expected from the requested base count,
+ * √(area / base vertices), is split at its midpoint first (the repairs only add tiles, so the
+ * final ones are smaller still). Measured at level 4 over 6 seeds against no split, mean RMS /
+ * mean max: spot −5 % / −30 % (12 edges split), camelhead −5 % / −12 % (55), horse −8 % / +16 %
+ * (21), eight 0 % / +43 % (46; one seed's fold, +4 % without it), max-planck +2 % / −10 % (95);
+ * at 0.5 the tube still folded 178 faces. */
+#define SRM_LONG_EDGE_SHARE 0.35
+/* Except the edges at the tip of a spike, a vertex whose face angles sum to less than this (a
+ * scan's outlier pulled far out of the surface): split along its length, the spike becomes a
+ * cone thinner than a tile, which no disk-shaped tile covers (a sphere's spike 20 radii long,
+ * 9° at its tip, folded 58 output faces after the squeezed tiles were refined; left as 5
+ * needles, it sits in one chart and none folds). 45° as for the ears (split_ears). */
+#define SRM_SPIKE_ANGLE (0.25 * 3.14159265358979323846)
+/* The passes stop when no edge is too long, or after this many (each shortens the longest edge
+ * still too long by at least 13 %: srm_split_marked_edges). When that would grow the input
+ * more than SRM_LONG_EDGE_GROWTH times, nothing is split: such an input is far coarser than
+ * the tiles everywhere (a band thinner than a tile, in needles around it, went from 3456 to
+ * over 10⁵ vertices and 150 s, the output still folded), and the caller learns how many edges
+ * were too long (stats.long_edges_kept). */
+#define SRM_LONG_EDGE_PASSES 40
+#define SRM_LONG_EDGE_GROWTH 10
+
+static double surface_area(const srm_mesh *m)
+{
+    double area = 0.0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        double n[3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    return area;
+}
+
+/* Flags in split[] the edges of (t, x) longer than `limit` and not at a vertex flagged in
+ * spike[] (its first spike_count vertices: the others came from splits); returns how many. */
+static uint32_t mark_long_edges(const srm_topo *t, const double *x, double limit,
+                                const uint8_t *spike, uint32_t spike_count, uint8_t *split)
+{
+    uint32_t n = 0;
+    for (uint32_t e = 0; e < t->edge_count; e++) {
+        const uint32_t h = t->edge_he[e], a = t->tri[h], b = t->tri[srm_he_next(h)];
+        const bool at_spike = (a < spike_count && spike[a]) || (b < spike_count && spike[b]);
+        split[e] = !at_spike && srm_distance3(x + 3 * (size_t)a, x + 3 * (size_t)b) > limit;
+        n += split[e];
+    }
+    return n;
+}
+
+/* The passes of srm_split_marked_edges from (p->work, p->topo) until no edge but those at
+ * spikes is longer than `limit`, into *out and *out_topo (empty when nothing was split);
+ * *split gets the edges split in all. *kept is 0, or the edges too long at the start when
+ * splitting them all would take more than `cap` vertices: then nothing is split. */
+static srm_status split_until_short(const pipeline *p, double limit, size_t cap, const uint8_t *spike,
+                                    srm_mesh *out, srm_topo *out_topo, uint32_t *split, uint32_t *kept,
+                                    srm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    memset(out_topo, 0, sizeof *out_topo);
+    *split = *kept = 0;
+    srm_status st = SRM_OK;
+    uint32_t first = 0;
+    for (int pass = 0; st == SRM_OK && pass < SRM_LONG_EDGE_PASSES; pass++) {
+        const bool have = pass > 0;
+        const srm_topo *t = have ? out_topo : &p->topo;
+        const srm_mesh *m = have ? out : &p->work;
+        uint8_t *flag = srm_alloc_array((size_t)t->edge_count + 1, 1);
+        if (!flag) {
+            st = srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");
+            break;
+        }
+        const uint32_t count = mark_long_edges(t, m->positions, limit, spike, p->topo.vertex_count, flag);
+        if (!pass) first = count;
+        srm_mesh finer;
+        memset(&finer, 0, sizeof finer);
+        if (count) st = srm_split_marked_edges(t, m->positions, flag, &finer, err);
+        srm_free(flag);
+        if (st != SRM_OK || !count) break;
+        if (finer.vertex_count > cap) {
+            srm_mesh_free(&finer);
+            *kept = first;
+            break;
+        }
+        *split += count;
+        srm_mesh_free(out);
+        srm_topo_free(out_topo);
+        *out = finer;
+        st = srm_topo_build(out_topo, out->triangles, out->face_count, out->vertex_count, err);
+    }
+    if (st != SRM_OK || *kept) {
+        srm_mesh_free(out);
+        srm_topo_free(out_topo);
+        *split = 0;
+    }
+    return st;
+}
+
+static srm_status split_long_edges(pipeline *p, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    const uint32_t asked = p->opt->final_base ? p->opt->final_base : p->opt->chart.base_vertices;
+    const uint32_t base = asked ? asked : 1;
+    const double limit = SRM_LONG_EDGE_SHARE * sqrt(surface_area(&p->work) / base);
+    s->long_edge_limit = limit * p->scale;
+    uint8_t *spike = srm_alloc_array((size_t)p->topo.vertex_count + 1, 1);
+    if (!spike) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");
+    for (uint32_t v = 0; v < p->topo.vertex_count; v++)
+        spike[v] = p->topo.out[v] != SRM_NONE && srm_topo_angle_sum(&p->topo, p->work.positions, v) < SRM_SPIKE_ANGLE;
+    srm_mesh finer;
+    srm_topo topo;
+    srm_status st = split_until_short(p, limit, SRM_LONG_EDGE_GROWTH * p->work.vertex_count, spike, &finer,
+                                      &topo, &s->long_edges_split, &s->long_edges_kept, err);
+    srm_free(spike);
+    if (st != SRM_OK || !s->long_edges_split) return st;
+    srm_mesh_free(&p->work);
+    srm_topo_free(&p->topo);
+    p->work = finer;
+    p->topo = topo;
+    return SRM_OK;
+}
+
 static srm_status stage_input(pipeline *p, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -326,6 +450,7 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     if (st == SRM_OK) st = normalize_input(p, &rep, err);
     if (st == SRM_OK && coarse_but_refinable(&rep, &p->opt->chart))
         st = refine_coarse_input(p, vertices_needed(&p->opt->chart), err);
+    if (st == SRM_OK) st = split_long_edges(p, err);
     if (st == SRM_OK) st = split_ears(p, err);
     srm_mesh_report_free(&rep);
     if (st != SRM_OK) return st;
@@ -336,6 +461,26 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     p->shape = srm_alloc_array(p->in->vertex_count, 3 * sizeof(double));
     if (!p->shape) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the exaggerated mesh");
     return srm_exaggerate(p->in, p->opt->aniso, NULL, p->shape, NULL, err);
+}
+
+/* srm_options.final_base: the initial seed count that ends closest to it, searched on the input
+ * as chartified here (split, exaggerated), into chart->base_vertices; where the search cannot
+ * chartify (tiles the refining chartification handles), the count itself. */
+static srm_status search_seed_count(pipeline *p, srm_chart_options *chart, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    const double t0 = srm_now();
+    srm_mesh shaped = p->work; /* a view: the search reads positions and triangles only */
+    shaped.positions = p->shape;
+    uint32_t seeds = 0, tiles = 0;
+    srm_error sub;
+    srm_error_clear(&sub);
+    srm_status st = srm_chartify_seeds_for(&shaped, chart, p->opt->final_base, &seeds, &tiles, &sub);
+    s->seconds.final_base_search = srm_now() - t0;
+    if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "%s", sub.message);
+    s->final_base_seeds = st == SRM_OK ? seeds : 0;
+    chart->base_vertices = st == SRM_OK ? seeds : p->opt->final_base;
+    return SRM_OK;
 }
 
 static srm_status stage_chartify(pipeline *p, srm_error *err)
@@ -349,7 +494,12 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
      * care here: the NZ/MB/SC/MN repairs add them. */
     srm_chart_options chart = p->opt->chart;
     chart.density = p->opt->density;
-    const size_t used = s->coarse_rounds ? p->work.vertex_count : s->input.vertices; /* all used once split */
+    if (p->opt->final_base) {
+        srm_status st = search_seed_count(p, &chart, err);
+        if (st != SRM_OK) return st;
+    }
+    /* the caller's vertices in use, and those the splits added (all in use) */
+    const size_t used = s->input.vertices + (p->work.vertex_count - p->caller->vertex_count);
     const uint32_t cap = (uint32_t)(used / SRM_VERTICES_PER_BASE_VERTEX);
     if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
     srm_status st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, &chart, &p->tiling, &s->chart, err);

@@ -51,6 +51,28 @@ static void test_cylinder(void **state)
     check_model("@cylinder", 30, 3);
 }
 
+/* A tube of 20 x 1 tessellated in strips 1.18 long (48 around, 18 rings) against tiles about
+ * 1.6 across (base 50): each strip triangle lies in no chart whole, so unsplit the output
+ * folded 26 of 1616 faces, with 45 samples in no chart. Its long edges are split first: no
+ * fold, every sample covered (check_remesh_invariants), every output vertex on the input, whose
+ * faces lie between radius cos(π/48) (the middle of a chord) and 1. */
+static void test_needle_strips_split(void **state)
+{
+    (void)state;
+    srm_mesh in;
+    srm_result *r = remesh("@cylinder:20,48,18", 50, 2, &in);
+    check_remesh_invariants(&in, r);
+    assert_true(r->stats.long_edges_split > 0);
+    assert_int_equal(r->stats.long_edges_kept, 0);
+    for (size_t v = 0; v < r->mesh.vertex_count; v++) {
+        const double *x = r->mesh.positions + 3 * v, radius = hypot(x[0], x[1]);
+        assert_true(radius > cos(3.14159265358979323846 / 48) - 1e-9 && radius < 1 + 1e-9);
+        assert_true(fabs(x[2]) < 10 + 1e-9);
+    }
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 /* A flat square sheet is reproduced exactly: every output vertex on the square, the output's
  * area that of the square (a corner cut off by one input edge would miss 1/2N² = 5e-5), its
  * four corners output vertices, no face of zero area. Two of the corners are ears (one input
@@ -276,6 +298,7 @@ int main(void)
         cmocka_unit_test(test_genus2),
         cmocka_unit_test(test_disk),
         cmocka_unit_test(test_square_keeps_corners),
+        cmocka_unit_test(test_needle_strips_split),
         cmocka_unit_test(test_narrow_ear_not_split),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),

@@ -48,11 +48,34 @@ static bool is_edge_midpoint(const srm_mesh *m, const double *x)
     return false;
 }
 
-/* Splits the faces of `spec` chosen by `pick` and checks what must not change: the original
- * vertices (bit for bit), the area and vector area (same surface, same orientation), the Euler
- * characteristic and the boundary loops (a T-junction would open a slit: more loops, another
- * χ), manifoldness; and that every new vertex is an edge midpoint and every marked face was
- * split. Returns the refined mesh. */
+/* What a split must not change: the original vertices (bit for bit), the area and vector area
+ * (same surface, same orientation), the Euler characteristic and the boundary loops (a
+ * T-junction would open a slit: more loops, another χ), manifoldness; and every new vertex is
+ * an edge midpoint of m, no face degenerate. */
+static void check_same_surface(const srm_mesh *m, const srm_mesh *fine)
+{
+    assert_memory_equal(fine->positions, m->positions, 3 * sizeof(double) * m->vertex_count);
+    for (size_t v = m->vertex_count; v < fine->vertex_count; v++)
+        assert_true(is_edge_midpoint(m, fine->positions + 3 * v));
+    SRM_ASSERT_NEAR(total_area(fine), total_area(m), 1e-12 * total_area(m));
+    double a0[3], a1[3];
+    vector_area(m, a0);
+    vector_area(fine, a1);
+    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(a1[k], a0[k], 1e-12 * total_area(m));
+    long chi0, loops0, chi1, loops1;
+    tcu_topology(m, &chi0, &loops0);
+    tcu_topology(fine, &chi1, &loops1);
+    assert_int_equal(chi1, chi0);
+    assert_int_equal(loops1, loops0);
+    srm_mesh_report rep;
+    SRM_ASSERT_OK(srm_mesh_analyze(fine, &rep, NULL));
+    assert_true(rep.manifold && rep.oriented);
+    assert_int_equal(rep.degenerate_face_count, 0);
+    srm_mesh_report_free(&rep);
+}
+
+/* Splits the faces of `spec` chosen by `pick`, checks check_same_surface and that every marked
+ * face was split. Returns the refined mesh. */
 static void check_split(const char *spec, bool (*pick)(const double *centroid), srm_mesh *fine)
 {
     srm_mesh m;
@@ -70,25 +93,7 @@ static void check_split(const char *spec, bool (*pick)(const double *centroid), 
     }
     assert_true(marked_count > 0 && marked_count < m.face_count);
     SRM_ASSERT_OK(srm_split_marked_faces(&t, m.positions, NULL, marked, NULL, fine, NULL, NULL, NULL));
-
-    assert_memory_equal(fine->positions, m.positions, 3 * sizeof(double) * m.vertex_count);
-    for (size_t v = m.vertex_count; v < fine->vertex_count; v++)
-        assert_true(is_edge_midpoint(&m, fine->positions + 3 * v));
-    SRM_ASSERT_NEAR(total_area(fine), total_area(&m), 1e-12 * total_area(&m));
-    double a0[3], a1[3];
-    vector_area(&m, a0);
-    vector_area(fine, a1);
-    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(a1[k], a0[k], 1e-12 * total_area(&m));
-    long chi0, loops0, chi1, loops1;
-    tcu_topology(&m, &chi0, &loops0);
-    tcu_topology(fine, &chi1, &loops1);
-    assert_int_equal(chi1, chi0);
-    assert_int_equal(loops1, loops0);
-    srm_mesh_report rep;
-    SRM_ASSERT_OK(srm_mesh_analyze(fine, &rep, NULL));
-    assert_true(rep.manifold && rep.oriented);
-    assert_int_equal(rep.degenerate_face_count, 0);
-    srm_mesh_report_free(&rep);
+    check_same_surface(&m, fine);
     /* a marked face is split 1-to-4: its three edge midpoints are all vertices now */
     for (size_t f = 0; f < m.face_count; f++) {
         if (!marked[f]) continue;
@@ -153,6 +158,95 @@ static void test_split_everything(void **state)
     free(marked);
     srm_mesh_free(&fine);
     srm_topo_free(&t);
+    srm_mesh_free(&m);
+}
+
+static double longest_edge(const srm_mesh *m)
+{
+    double longest = 0.0;
+    for (size_t f = 0; f < m->face_count; f++)
+        for (int k = 0; k < 3; k++) {
+            const double d = srm_distance3(m->positions + 3 * (size_t)m->triangles[3 * f + k],
+                                           m->positions + 3 * (size_t)m->triangles[3 * f + (k + 1) % 3]);
+            if (d > longest) longest = d;
+        }
+    return longest;
+}
+
+/* Flags the edges of (t, x) longer than limit; returns how many. */
+static uint32_t flag_long_edges(const srm_topo *t, const double *x, double limit, uint8_t *flag)
+{
+    uint32_t n = 0;
+    for (uint32_t e = 0; e < t->edge_count; e++) {
+        const uint32_t h = t->edge_he[e];
+        flag[e] = srm_distance3(x + 3 * (size_t)t->tri[h], x + 3 * (size_t)t->tri[srm_he_next(h)]) > limit;
+        n += flag[e];
+    }
+    return n;
+}
+
+/* One pass of srm_split_marked_edges over the edges longer than limit. */
+static uint32_t split_long(const srm_mesh *m, double limit, srm_mesh *fine)
+{
+    srm_topo t;
+    SRM_ASSERT_OK(srm_topo_build(&t, m->triangles, m->face_count, m->vertex_count, NULL));
+    uint8_t *flag = malloc(t.edge_count + 1);
+    const uint32_t n = flag_long_edges(&t, m->positions, limit, flag);
+    SRM_ASSERT_OK(srm_split_marked_edges(&t, m->positions, flag, fine, NULL));
+    free(flag);
+    srm_topo_free(&t);
+    return n;
+}
+
+/* Splits the long edges of `spec` pass after pass: each pass keeps the surface
+ * (check_same_surface), adds one vertex per flagged edge, and shortens the longest edge still
+ * too long by at least 13 % (the bound of split.h: the diagonal of a face with two split
+ * edges); at the end no edge is longer than `limit`. Returns the passes. */
+static int check_long_edge_passes(const char *spec, double limit)
+{
+    srm_mesh m;
+    tcu_load(spec, &m);
+    int passes = 0;
+    for (;; passes++) {
+        assert_true(passes < 40);
+        srm_mesh fine;
+        const uint32_t split = split_long(&m, limit, &fine);
+        assert_int_equal(fine.vertex_count, m.vertex_count + split);
+        check_same_surface(&m, &fine);
+        const double before = longest_edge(&m), after = longest_edge(&fine);
+        srm_mesh_free(&m);
+        m = fine;
+        if (!split) break;
+        assert_true(after <= fmax(limit, 0.87 * before));
+    }
+    assert_true(longest_edge(&m) <= limit);
+    srm_mesh_free(&m);
+    return passes;
+}
+
+/* A tube tessellated in strips (triangles 1.18 x 0.065 with a diagonal: two long edges per
+ * face, the corner-cut template) and a sphere at the median edge length (faces with one, two
+ * and three long edges side by side). */
+static void test_split_long_edges(void **state)
+{
+    (void)state;
+    const int tube = check_long_edge_passes("@cylinder:40,96,35", 0.3);
+    assert_int_equal(tube, 2); /* 1.18 / 4 = 0.295 ≤ 0.3: two halvings, the diagonals with them */
+    check_long_edge_passes("@bumpy:2,0.3,3", 0.12);
+    check_long_edge_passes("@disk:6", 0.1);
+    /* one face (a, b, o) with |bo| = √8 and |oa| = √13 over the limit: the corner at o is cut,
+     * the rest split along the shorter diagonal, b to the midpoint of oa (√1.25, not √5 from a
+     * to that of bo), so the longest edge left is half of oa */
+    srm_mesh m, fine;
+    SRM_ASSERT_OK(srm_mesh_init(&m, 3, 1));
+    const double x[9] = {0, 0, 0, 1, 0, 0, 3, 2, 0};
+    memcpy(m.positions, x, sizeof x);
+    for (uint32_t k = 0; k < 3; k++) m.triangles[k] = k;
+    assert_int_equal(split_long(&m, 1.5, &fine), 2);
+    assert_int_equal(fine.face_count, 3);
+    check_same_surface(&m, &fine);
+    SRM_ASSERT_NEAR(longest_edge(&fine), 0.5 * sqrt(13.0), 1e-15);
+    srm_mesh_free(&fine);
     srm_mesh_free(&m);
 }
 
@@ -280,7 +374,10 @@ static void test_remesh_thin_torus(void **state)
     double worst = 0;
     for (size_t v = 0; v < r->mesh.vertex_count; v++) worst = fmax(worst, d[v]);
     print_message("thin torus: output vertices within %g of the input\n", worst);
-    assert_true(worst < 1e-3); /* the tube's radius is 0.1 */
+    /* the tube's radius is 0.1; the blend of the chart inverses cuts its right-angle creases
+     * by about 1 % of it (1.27e-3 since its 192 edges around, 0.157 long, are split first for
+     * tiles of 0.42; under 1e-3 before) */
+    assert_true(worst < 2e-3);
     free(d);
     srm_result_free(r);
     srm_mesh_free(&m);
@@ -393,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_split_torus_band),
         cmocka_unit_test(test_split_everything),
         cmocka_unit_test(test_split_rounds_keep_angles),
+        cmocka_unit_test(test_split_long_edges),
         cmocka_unit_test(test_remesh_thin_torus),
         cmocka_unit_test(test_remesh_tiny_tunnel),
         cmocka_unit_test(test_refining_allocation_failures),

@@ -112,10 +112,16 @@ grep -q -- "--final-base 40: .* initial seeds end with" "$tmp/err" || fail "--fi
 python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["base"]["vertices"]; s=json.load(open(sys.argv[2])); sys.exit(not (p > 40 and s["options"]["final_base"] == 40 and s["options"]["normal_eps"] == 0 and s["options"]["base"] < 40 and abs(s["base"]["vertices"] - 40) < p - 40))' \
     "$tmp/plain.json" "$tmp/out" || fail "--final-base: the base count is not closer to 40"
 expect 2 remesh @disk -o "$tmp/fb.obj" --final-base 40 --base 20
-# where no chartification of that count succeeds (162 vertices), remesh starts from the count
-# (and lowers it, as for --base) with a warning
-expect 0 remesh @icosphere:2 -o "$tmp/fb.obj" --final-base 30 --level 1
-grep -q "warning: @icosphere:2: --final-base 30: no search" "$tmp/err" || fail "--final-base: no warning when the search fails"
+# where no chartification of that count succeeds without refining (a tube four vertices
+# around), remesh starts from the count with a warning, and refines
+expect 0 remesh @torus:1,0.1,48,4 -o "$tmp/fb.obj" --final-base 12 --level 1
+grep -q "warning: @torus:1,0.1,48,4: --final-base 12: no search" "$tmp/err" || fail "--final-base: no warning when the search fails"
+# the search sees the input as remeshed: @icosphere:2's edges are longer than a third of the
+# tiles of 30 base vertices, so they are split first, and its 162 vertices become 642, which
+# hold 30 tiles
+expect 0 remesh @icosphere:2 -o "$tmp/fb.obj" --final-base 30 --level 1 --json
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["input"]["long_edges_split"] == 480 and abs(s["base"]["vertices"] - 30) <= 2))' \
+    "$tmp/out" || fail "--final-base 30 on @icosphere:2: not about 30 base vertices after splitting its 480 edges"
 
 # --remove-handles: the torus's one handle is cut and capped, so the output is a sphere
 expect 2 remesh @torus -o "$tmp/h.obj" --remove-handles -1
@@ -184,9 +190,12 @@ ls "$tmp" | grep -q -e "^fmt" -e "^lv.obj" -e "^lv.0" && fail "a refused run wro
 expect 0 remesh @cylinder:0.003 -o "$tmp/cyl.obj" --level 2
 grep -q "warning: @cylinder:0.003: [0-9]* of [0-9]* output faces (.* %) are folded against the input" "$tmp/err" ||
     fail "a mostly folded output is not warned about: $(cat "$tmp/err")"
-# ... and why: its 0.065-long faces on a band 0.003 high, against tiles about 0.025 across
-grep -q "[0-9]* input faces have an edge longer than half a tile (tiles about 0.0[0-9]* across)" "$tmp/err" ||
-    fail "the fold warning does not name the long input faces: $(cat "$tmp/err")"
+# ... and why: all its 10176 edges (0.065 around, 0.033 across its staggered rings) are longer
+# than 0.35 √(A / 100) = 0.0121 (A = 0.1192, the area of its 6720 slanted faces, 100 base
+# vertices); splitting them that short would grow its 3456 vertices about 30 times, so the
+# library left them
+grep -q "10176 input edges are longer than 0.0121, a third of a tile, .* would grow the input more than tenfold" "$tmp/err" ||
+    fail "the fold warning does not name the long input edges: $(cat "$tmp/err")"
 
 # an output beyond the memory limit is refused at once, naming the level that fits
 expect 1 remesh @icosphere:3 -o "$tmp/big.obj" --base 20 --level 8 --memory 0.002

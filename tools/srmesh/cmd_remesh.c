@@ -241,34 +241,18 @@ static int parse_args(int argc, char **argv, remesh_args *a)
     return 0;
 }
 
-/* --final-base: the initial seed count that ends closest to the count asked for. Where the
- * search cannot chartify (a mesh so coarse that srm_remesh lowers the count, or refines the
- * input locally), srm_remesh starts from the count itself. */
-static void search_seed_count(remesh_args *a, const srm_mesh *mesh)
+/* --final-base: the library searched the initial seed count (srm_options.final_base); say
+ * what it found. */
+static void report_seed_search(const remesh_args *a, const srm_remesh_stats *s)
 {
-    if (!a->final_base) return;
-    uint32_t seeds = 0, tiles = 0;
-    double t0 = srm_now();
-    srm_error err;
-    srm_error_clear(&err);
-    srm_chart_options chart = a->opt.chart;
-    chart.density = a->opt.density; /* as srm_remesh chartifies */
-    srm_status st = srm_chartify_seeds_for(mesh, &chart, a->final_base, &seeds, &tiles, &err);
-    if (st != SRM_OK) {
-        a->opt.chart.base_vertices = a->final_base;
-        if (!a->quiet)
-            cli_error(CMD, "warning: %s: --final-base %u: no search (%s); starting from %u seeds",
-                      a->input, a->final_base, err.message[0] ? err.message : srm_status_str(st),
-                      a->final_base);
-        return;
-    }
-    a->opt.chart.base_vertices = seeds;
-    if (!a->quiet)
-        cli_error(
-            CMD,
-            "--final-base %u: %u initial seeds end with %u base vertices%s (searched in %.2f s)",
-            a->final_base, seeds, tiles, a->normal_eps_given ? "" : " (normal condition off)",
-            srm_now() - t0);
+    if (!a->final_base || a->quiet) return;
+    if (!s->final_base_seeds)
+        cli_error(CMD, "warning: %s: --final-base %u: no search (the input cannot be chartified "
+                  "without refining it); started from %u seeds", a->input, a->final_base, a->final_base);
+    else
+        cli_error(CMD, "--final-base %u: %u initial seeds end with %u base vertices%s (searched in %.2f s)",
+                  a->final_base, s->final_base_seeds, s->base.vertices,
+                  a->normal_eps_given ? "" : " (normal condition off)", s->seconds.final_base_search);
 }
 
 static void show_progress(const char *stage, double fraction, void *user)
@@ -293,6 +277,14 @@ static void json_real(FILE *f, double x)
         fputs("null", f);
 }
 
+/* The initial seed count the run asked for: --base, or what the --final-base search found
+ * (the target itself where it could not search). */
+static uint32_t seeds_asked(const remesh_args *a, const srm_remesh_stats *s)
+{
+    if (!a->final_base) return a->opt.chart.base_vertices;
+    return s->final_base_seeds ? s->final_base_seeds : a->final_base;
+}
+
 static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_stats *s,
                              double read_s, double write_s, double total_s)
 {
@@ -302,15 +294,18 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             s->input.vertices, s->input.faces, s->input.components);
     if (s->input.genus >= 0) fprintf(f, "%ld", s->input.genus);
     else fputs("null", f);
-    fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"ears_split\": %u, \"bbox_diagonal\": ",
-            s->input.euler, s->input.boundary_loops, s->ears_split);
+    fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"ears_split\": %u, \"long_edges_split\": %u, "
+            "\"long_edges_kept\": %u, \"long_edge_limit\": ", s->input.euler, s->input.boundary_loops,
+            s->ears_split, s->long_edges_split, s->long_edges_kept);
+    json_real(f, s->long_edge_limit);
+    fprintf(f, ", \"bbox_diagonal\": ");
     json_real(f, s->input.bbox_diagonal);
     fprintf(f,
             "},\n  \"options\": {\"base\": %u, \"level\": %u, \"h\": %g, \"delta0\": %g, "
             "\"delta1\": %g, \"normal_eps\": %g, \"passes\": %u, \"stretch\": %g, \"density\": %g, "
             "\"aniso\": %g, "
             "\"snap\": %g, \"snap_edges\": %g, \"fit\": %s, \"final_base\": %u, \"seed\": %llu},\n",
-            a->opt.chart.base_vertices, a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
+            seeds_asked(a, s), a->opt.level, a->opt.h, a->opt.delta0, a->opt.delta1,
             a->opt.chart.normal_eps, a->opt.passes, a->opt.stretch, a->opt.density, a->opt.aniso,
             a->opt.snap, a->opt.snap_edges, a->opt.fit ? "true" : "false", a->final_base,
             (unsigned long long)a->opt.chart.seed);
@@ -341,10 +336,11 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
             "  \"seconds\": {\"read\": %.4f, \"chartify\": %.4f, \"param_init\": %.4f, "
             "\"optimize\": %.4f, \"resample\": %.4f, \"write\": %.4f, \"total\": %.4f, "
             "\"edge_regions\": %.4f, \"vertex_regions\": %.4f, \"untangle\": %.4f, "
-            "\"snap\": %.4f, \"fit\": %.4f},\n",
+            "\"snap\": %.4f, \"fit\": %.4f, \"final_base_search\": %.4f},\n",
             read_s, s->seconds.chartify, s->seconds.param_init, s->seconds.optimize,
             s->seconds.resample, write_s, total_s, s->seconds.edge_regions,
-            s->seconds.vertex_regions, s->seconds.untangle, s->seconds.snap, s->seconds.fit);
+            s->seconds.vertex_regions, s->seconds.untangle, s->seconds.snap, s->seconds.fit,
+            s->seconds.final_base_search);
     fprintf(f, "  \"fit\": {\"moved\": %u, \"limited\": %u, \"rms_before_rel\": ", s->fit.moved,
             s->fit.limited);
     json_real(f, s->fit.rms_before_rel);
@@ -695,49 +691,23 @@ static void name_defect_in_file(const remesh_args *a, const srm_mesh *cleaned)
 
 /* Output faces left folded against the input, above which the run warns: the repairs leave at
  * most 1 in 4·10⁴ on the real test models, thousands in 10⁴ where the parameterization could
- * not lay the surface out (a tube far thinner than its length, a model stretched 20 times: both
- * have input triangles longer than a tile). */
+ * not lay the surface out (a band thinner than its tiles, in needles longer than a tile that
+ * the library did not split: srm_remesh_stats.long_edges_kept). */
 #define FOLDED_WARNING_SHARE 1e-3
 
-/* The input faces with an edge longer than half the tile size √(area / base vertices), and
- * that size. A chart holds the input triangles whose corners all map into its star, so a
- * triangle about as long as a tile lies in none and the samples over it fold: a tube of 40 × 1
- * tessellated in strips of 1.18 × 0.065 folds 5 % at about 164 base vertices (tiles 1.2 across),
- * 34 faces at 70 and 1 at 50. */
-static size_t faces_longer_than_tiles(const srm_mesh *m, uint32_t base_vertices, double *tile)
-{
-    double area = 0.0;
-    for (size_t f = 0; f < m->face_count; f++) {
-        double n[3];
-        srm_face_normal(m->positions, m->triangles + 3 * f, n);
-        area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    }
-    *tile = base_vertices ? sqrt(area / base_vertices) : 0.0;
-    size_t n = 0;
-    for (size_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = m->triangles + 3 * f;
-        bool is_long = false;
-        for (int k = 0; k < 3; k++)
-            is_long |= srm_distance3(m->positions + 3 * (size_t)t[k], m->positions + 3 * (size_t)t[(k + 1) % 3]) > 0.5 * *tile;
-        n += is_long;
-    }
-    return n;
-}
-
 /* Warnings on a result that exists but may not be what the user wants. */
-static void warn_quality(const remesh_args *a, const srm_mesh *mesh, const srm_remesh_stats *s)
+static void warn_quality(const remesh_args *a, const srm_remesh_stats *s)
 {
     if (!s->chart.converged)
         cli_error(CMD, "warning: %s: chartification: %s", a->input, s->chart.reason);
     if (!(s->output.faces && s->output.folded_faces > FOLDED_WARNING_SHARE * s->output.faces)) return;
-    double tile = 0.0;
-    size_t long_faces = faces_longer_than_tiles(mesh, s->base.vertices, &tile);
     char why[240];
-    if (long_faces)
+    if (s->long_edges_kept)
         snprintf(why, sizeof why,
-                 "%zu input faces have an edge longer than half a tile (tiles about %.3g across), "
-                 "which the charts hold poorly: fewer base vertices (--base) or a finer input help",
-                 long_faces, tile);
+                 "%u input edges are longer than %.3g, a third of a tile, which the charts hold "
+                 "poorly, and splitting them would grow the input more than tenfold: fewer base "
+                 "vertices (--base) or a finer input help",
+                 s->long_edges_kept, s->long_edge_limit);
     else
         snprintf(why, sizeof why, "the parameterization could not lay this surface out well");
     cli_error(CMD, "warning: %s: %u of %u output faces (%.2g %%) are folded against the input: %s",
@@ -757,8 +727,8 @@ int cmd_remesh(int argc, char **argv)
     if ((r = load_input(&a, &mesh))) return r;
     if ((r = set_aside_small_components(&a, &mesh))) return r;
     if ((r = remove_handles(&a, &mesh))) return r;
-    double read_s = srm_now() - t0; /* the --final-base search counts in the total only */
-    search_seed_count(&a, &mesh);
+    double read_s = srm_now() - t0;
+    a.opt.final_base = a.final_base;
     srm_result *res = NULL;
     srm_error err;
     srm_error_clear(&err);
@@ -780,11 +750,13 @@ int cmd_remesh(int argc, char **argv)
     double write_s = srm_now() - t1, total_s = srm_now() - t0;
     if (st == SRM_OK && a.stats) st = wrote(&a, a.stats, write_stats_file(&a, &res->stats, read_s, write_s, total_s, &err));
     if (st == SRM_OK && a.json) write_stats_json(stdout, &a, &res->stats, read_s, write_s, total_s);
-    if (st == SRM_OK && !a.quiet && res->stats.chart.initial_seeds < a.opt.chart.base_vertices)
+    if (st == SRM_OK) report_seed_search(&a, &res->stats);
+    const uint32_t asked = st == SRM_OK ? seeds_asked(&a, &res->stats) : 0;
+    if (st == SRM_OK && !a.quiet && res->stats.chart.initial_seeds < asked)
         cli_error(CMD,
                   "warning: %s: %s %u is too many for %zu vertices; started from %u base vertices "
                   "(at most one per 16 input vertices)",
-                  a.input, a.final_base ? "--final-base" : "--base", a.opt.chart.base_vertices,
+                  a.input, a.final_base ? "--final-base" : "--base", asked,
                   res->stats.input.vertices, res->stats.chart.initial_seeds);
     if (st == SRM_OK && !a.quiet && res->stats.coarse_rounds)
         cli_error(CMD, "%s: %zu vertices are too few for a base mesh; the input was split 1-to-4 %u time%s first "
@@ -795,7 +767,7 @@ int cmd_remesh(int argc, char **argv)
                   "(%u round%s, %u edge midpoints added; the surface is unchanged)", a.input,
                   a.opt.chart.min_tile_vertices, res->stats.chart.refine_rounds,
                   res->stats.chart.refine_rounds == 1 ? "" : "s", res->stats.chart.refined_vertices);
-    if (st == SRM_OK && !a.quiet) warn_quality(&a, &mesh, &res->stats);
+    if (st == SRM_OK && !a.quiet) warn_quality(&a, &res->stats);
     if (st == SRM_OK && !a.quiet && res->stats.param.uncovered_samples)
         cli_error(CMD, "warning: %u samples were covered by no chart (nearest-triangle fallback used)",
                   res->stats.param.uncovered_samples);
