@@ -328,17 +328,6 @@ static srm_status split_ears(pipeline *p, srm_error *err)
 #define SRM_LONG_EDGE_PASSES 40
 #define SRM_LONG_EDGE_GROWTH 10
 
-static double surface_area(const srm_mesh *m)
-{
-    double area = 0.0;
-    for (size_t f = 0; f < m->face_count; f++) {
-        double n[3];
-        srm_face_normal(m->positions, m->triangles + 3 * f, n);
-        area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    }
-    return area;
-}
-
 /* Flags in split[] the edges of (t, x) longer than `limit` and not at a vertex flagged in
  * spike[] (its first spike_count vertices: the others came from splits); returns how many. */
 static uint32_t mark_long_edges(const srm_topo *t, const double *x, double limit,
@@ -407,7 +396,7 @@ static srm_status split_long_edges(pipeline *p, srm_error *err)
     srm_remesh_stats *s = &p->result->stats;
     const uint32_t asked = p->opt->final_base ? p->opt->final_base : p->opt->chart.base_vertices;
     const uint32_t base = asked ? asked : 1;
-    const double limit = SRM_LONG_EDGE_SHARE * sqrt(surface_area(&p->work) / base);
+    const double limit = SRM_LONG_EDGE_SHARE * sqrt(srm_mesh_area(&p->work) / base);
     s->long_edge_limit = limit * p->scale;
     uint8_t *spike = srm_alloc_array((size_t)p->topo.vertex_count + 1, 1);
     if (!spike) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");

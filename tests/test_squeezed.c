@@ -23,17 +23,6 @@ static void vector_area(const srm_mesh *m, double out[3])
     }
 }
 
-static double total_area(const srm_mesh *m)
-{
-    double a = 0.0;
-    for (size_t f = 0; f < m->face_count; f++) {
-        double n[3];
-        srm_face_normal(m->positions, m->triangles + 3 * f, n);
-        a += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    }
-    return a;
-}
-
 /* Whether x is the midpoint of an edge of m (brute force: small meshes). */
 static bool is_edge_midpoint(const srm_mesh *m, const double *x)
 {
@@ -57,11 +46,11 @@ static void check_same_surface(const srm_mesh *m, const srm_mesh *fine)
     assert_memory_equal(fine->positions, m->positions, 3 * sizeof(double) * m->vertex_count);
     for (size_t v = m->vertex_count; v < fine->vertex_count; v++)
         assert_true(is_edge_midpoint(m, fine->positions + 3 * v));
-    SRM_ASSERT_NEAR(total_area(fine), total_area(m), 1e-12 * total_area(m));
+    SRM_ASSERT_NEAR(srm_mesh_area(fine), srm_mesh_area(m), 1e-12 * srm_mesh_area(m));
     double a0[3], a1[3];
     vector_area(m, a0);
     vector_area(fine, a1);
-    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(a1[k], a0[k], 1e-12 * total_area(m));
+    for (int k = 0; k < 3; k++) SRM_ASSERT_NEAR(a1[k], a0[k], 1e-12 * srm_mesh_area(m));
     long chi0, loops0, chi1, loops1;
     tcu_topology(m, &chi0, &loops0);
     tcu_topology(fine, &chi1, &loops1);

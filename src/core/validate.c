@@ -50,6 +50,17 @@ void srm_face_normal(const double *p, const uint32_t *t, double n[3])
     n[2] = u[0] * v[1] - u[1] * v[0];
 }
 
+double srm_mesh_area(const srm_mesh *m)
+{
+    double area = 0.0;
+    for (size_t f = 0; f < m->face_count; f++) {
+        double n[3];
+        srm_face_normal(m->positions, m->triangles + 3 * f, n);
+        area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    return area;
+}
+
 /* Face t's normal over its length, or zero for a degenerate face. */
 static void unit_face_normal(const double *positions, const uint32_t *t, double n[3])
 {

@@ -23,6 +23,8 @@ static inline double srm_distance3(const double *a, const double *b)
 
 /* The face's normal, not normalized (its length is twice the area; CCW is positive). */
 void srm_face_normal(const double *positions, const uint32_t *t, double n[3]);
+/* The surface area of m, the sum of its faces' areas. */
+double srm_mesh_area(const srm_mesh *m);
 /* How well face t of (positions, ·) agrees with the surface of `input` under its vertices:
  * the sum of the cosines between its normal and the normals of input->triangles face[v] of
  * its vertices v (face[v] == SRM_NONE: not counted). Negative: the face is turned over. */
