@@ -754,12 +754,17 @@ typedef struct srm_remesh_stats {
      * longer than long_edge_limit (0.35 of the tile size √(area / chart.base_vertices), in the
      * input's units) are split at their midpoints first, the halves too while longer, the
      * surface unchanged: long_edges_split in all. Not those at a spike's tip (face angles
-     * summing to under 45°), and none when that would grow the input more than 10 times:
-     * then long_edges_kept counts them. */
+     * summing to under 45°), and none when that would take more than 10 times the input's
+     * vertices and 400 per base vertex (at most 2·10⁵): then long_edges_kept counts them.
+     * Where the chartification ends with over twice the tiles asked for, the edges are split
+     * again for those and the input chartified again (chart_reruns). */
     uint32_t long_edges_split, long_edges_kept;
     double long_edge_limit;
     uint32_t final_base_seeds; /* the initial seed count the srm_options.final_base search found
                                 * (0: no search, or it could not chartify) */
+    uint32_t chart_reruns; /* 1 when the chartification ended with over twice the tiles asked
+                            * for and the long edges were split again for them, then the input
+                            * chartified again (chart holds the second run) */
 } srm_remesh_stats;
 
 typedef struct srm_result {

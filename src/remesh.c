@@ -320,13 +320,20 @@ static srm_status split_ears(pipeline *p, srm_error *err)
  * needles, it sits in one chart and none folds). 45° as for the ears (split_ears). */
 #define SRM_SPIKE_ANGLE (0.25 * 3.14159265358979323846)
 /* The passes stop when no edge is too long, or after this many (each shortens the longest edge
- * still too long by at least 13 %: srm_split_marked_edges). When that would grow the input
- * more than SRM_LONG_EDGE_GROWTH times, nothing is split: such an input is far coarser than
- * the tiles everywhere (a band thinner than a tile, in needles around it, went from 3456 to
- * over 10⁵ vertices and 150 s, the output still folded), and the caller learns how many edges
- * were too long (stats.long_edges_kept). */
+ * still too long by at least 13 %: srm_split_marked_edges). When that would take more than
+ * SRM_LONG_EDGE_GROWTH times the input's vertices and SRM_LONG_EDGE_PER_BASE per base vertex
+ * asked for, nothing is split, and the caller learns how many edges were too long
+ * (stats.long_edges_kept). Split, a CAD cylinder of 130 vertices (64 sides as single quads,
+ * caps as fans) takes 17K vertices for 100 base vertices, 170 per base vertex, and its max
+ * error falls from 5.2 % to 0.48 % of the diagonal (a box of 12 triangles: 3.3 % to 0.48 %);
+ * a band thinner than a tile in needles around it (`@cylinder:0.003`) would take over 10⁵
+ * vertices and 150 s, its output still folded. */
 #define SRM_LONG_EDGE_PASSES 40
 #define SRM_LONG_EDGE_GROWTH 10
+#define SRM_LONG_EDGE_PER_BASE 400
+/* ... but never past this many vertices for the base count alone (100000 base vertices asked of
+ * an icosphere of 162 vertices are lowered to 10, as before, not met by 4·10⁷ vertices) */
+#define SRM_LONG_EDGE_MAX_VERTICES 200000
 
 /* Flags in split[] the edges of (t, x) longer than `limit` and not at a vertex flagged in
  * spike[] (its first spike_count vertices: the others came from splits); returns how many. */
@@ -391,11 +398,18 @@ static srm_status split_until_short(const pipeline *p, double limit, size_t cap,
     return st;
 }
 
-static srm_status split_long_edges(pipeline *p, srm_error *err)
+/* The base vertex count the first split of the long edges assumes: the count asked for. */
+static uint32_t base_asked(const pipeline *p)
+{
+    const uint32_t asked = p->opt->final_base ? p->opt->final_base : p->opt->chart.base_vertices;
+    return asked ? asked : 1;
+}
+
+/* Splits the long edges of p->work for tiles of `base` base vertices; the counts add to the
+ * stats. */
+static srm_status split_long_edges(pipeline *p, uint32_t base, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
-    const uint32_t asked = p->opt->final_base ? p->opt->final_base : p->opt->chart.base_vertices;
-    const uint32_t base = asked ? asked : 1;
     const double limit = SRM_LONG_EDGE_SHARE * sqrt(srm_mesh_area(&p->work) / base);
     s->long_edge_limit = limit * p->scale;
     uint8_t *spike = srm_alloc_array((size_t)p->topo.vertex_count + 1, 1);
@@ -404,15 +418,31 @@ static srm_status split_long_edges(pipeline *p, srm_error *err)
         spike[v] = p->topo.out[v] != SRM_NONE && srm_topo_angle_sum(&p->topo, p->work.positions, v) < SRM_SPIKE_ANGLE;
     srm_mesh finer;
     srm_topo topo;
-    srm_status st = split_until_short(p, limit, SRM_LONG_EDGE_GROWTH * p->work.vertex_count, spike, &finer,
-                                      &topo, &s->long_edges_split, &s->long_edges_kept, err);
+    size_t cap = SRM_LONG_EDGE_PER_BASE * (size_t)base;
+    if (cap > SRM_LONG_EDGE_MAX_VERTICES) cap = SRM_LONG_EDGE_MAX_VERTICES;
+    if (cap < SRM_LONG_EDGE_GROWTH * (size_t)p->work.vertex_count) cap = SRM_LONG_EDGE_GROWTH * (size_t)p->work.vertex_count;
+    uint32_t split = 0;
+    srm_status st = split_until_short(p, limit, cap, spike, &finer, &topo, &split, &s->long_edges_kept, err);
     srm_free(spike);
-    if (st != SRM_OK || !s->long_edges_split) return st;
+    if (st != SRM_OK || !split) return st;
+    s->long_edges_split += split;
     srm_mesh_free(&p->work);
     srm_topo_free(&p->topo);
     p->work = finer;
     p->topo = topo;
     return SRM_OK;
+}
+
+/* The positions chartification and the MVP weights see: the input's, or exaggerated. */
+static srm_status build_shape(pipeline *p, srm_error *err)
+{
+    if (p->opt->aniso == 0.0) {
+        p->shape = p->in->positions;
+        return SRM_OK;
+    }
+    p->shape = srm_alloc_array(p->in->vertex_count, 3 * sizeof(double));
+    if (!p->shape) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the exaggerated mesh");
+    return srm_exaggerate(p->in, p->opt->aniso, NULL, p->shape, NULL, err);
 }
 
 static srm_status stage_input(pipeline *p, srm_error *err)
@@ -439,17 +469,39 @@ static srm_status stage_input(pipeline *p, srm_error *err)
     if (st == SRM_OK) st = normalize_input(p, &rep, err);
     if (st == SRM_OK && coarse_but_refinable(&rep, &p->opt->chart))
         st = refine_coarse_input(p, vertices_needed(&p->opt->chart), err);
-    if (st == SRM_OK) st = split_long_edges(p, err);
+    if (st == SRM_OK) st = split_long_edges(p, base_asked(p), err);
     if (st == SRM_OK) st = split_ears(p, err);
     srm_mesh_report_free(&rep);
+    return st == SRM_OK ? build_shape(p, err) : st;
+}
+
+/* The repairs and the normal condition may end with many more tiles than were asked for (a
+ * CAD cylinder's rims: 40 seeds, 87 tiles), and then the edges split for the tiles asked for are
+ * long against the tiles made: a CAD cylinder kept 33 flipped triangles and an uncovered sample.
+ * Past this many times the tiles asked for (edges up to 0.35 √2 ≈ 0.5 of a tile made), the
+ * edges are split again for the tiles made and the chartification is run again, from the same
+ * seeds. */
+#define SRM_RESPLIT_TILES 2
+
+static srm_status resplit_for_tiles(pipeline *p, const srm_chart_options *chart, srm_error *err)
+{
+    srm_remesh_stats *s = &p->result->stats;
+    const bool own_shape = p->shape != p->work.positions;
+    const uint32_t before = s->long_edges_split;
+    srm_status st = split_long_edges(p, s->chart.tiles, err);
+    if (st != SRM_OK || s->long_edges_split == before) return st;
+    srm_tiling_free(&p->tiling);
+    if (own_shape) srm_free(p->shape); /* else it was the replaced mesh's positions */
+    p->shape = NULL;
+    st = build_shape(p, err);
     if (st != SRM_OK) return st;
-    if (p->opt->aniso == 0.0) {
-        p->shape = p->in->positions;
-        return SRM_OK;
-    }
-    p->shape = srm_alloc_array(p->in->vertex_count, 3 * sizeof(double));
-    if (!p->shape) return srm_fail(err, SRM_ERR_NOMEM, "out of memory for the exaggerated mesh");
-    return srm_exaggerate(p->in, p->opt->aniso, NULL, p->shape, NULL, err);
+    s->chart_reruns++;
+    /* the first run's local refinement stays in the input */
+    const uint32_t rounds = s->chart.refine_rounds, refined = s->chart.refined_vertices;
+    st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, chart, &p->tiling, &s->chart, err);
+    s->chart.refine_rounds += rounds;
+    s->chart.refined_vertices += refined;
+    return st;
 }
 
 /* srm_options.final_base: the initial seed count that ends closest to it, searched on the input
@@ -492,6 +544,7 @@ static srm_status stage_chartify(pipeline *p, srm_error *err)
     const uint32_t cap = (uint32_t)(used / SRM_VERTICES_PER_BASE_VERTEX);
     if (chart.base_vertices > cap) chart.base_vertices = cap > 0 ? cap : 1;
     srm_status st = srm_chart_tile_refining(&p->work, &p->topo, &p->shape, &chart, &p->tiling, &s->chart, err);
+    if (st == SRM_OK && s->chart.tiles > SRM_RESPLIT_TILES * base_asked(p)) st = resplit_for_tiles(p, &chart, err);
     if (st == SRM_OK) st = srm_base_build(p->in, &p->topo, &p->tiling, &p->base, err);
     if (st != SRM_OK) return st;
     s->base.vertices = p->base.topo.vertex_count;

@@ -73,6 +73,44 @@ static void test_needle_strips_split(void **state)
     srm_mesh_free(&in);
 }
 
+/* A CAD export: a cylinder of radius 1 and height 3, its 64 sides single quads (two triangles
+ * 3 long), its caps fans from their centres. Its 130 vertices hold 8 tiles of the 16 vertices
+ * each a tile needs; split for 40 base vertices, it gets them (the normal condition makes them
+ * 93 at its rims, past twice 40, so the edges are split again for those), and at level 2 the
+ * output keeps the rims: every input vertex within 2 % of the diagonal of it (1.1 %; unsplit,
+ * 8 base vertices cut the rims by 6.2 %). */
+static void test_cad_cylinder(void **state)
+{
+    (void)state;
+    const uint32_t n = 64;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_mesh_init(&in, 2 * n + 2, 4 * n));
+    for (uint32_t k = 0; k < 2 * n; k++) {
+        double *x = in.positions + 3 * k, a = 2 * 3.14159265358979323846 * (k % n) / n;
+        x[0] = cos(a), x[1] = sin(a), x[2] = k < n ? 0.0 : 3.0;
+    }
+    double *c = in.positions + 6 * n;
+    c[0] = c[1] = c[2] = c[3] = c[4] = 0.0, c[5] = 3.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const uint32_t j = (i + 1) % n, t[4][3] = {{i, j, n + j}, {i, n + j, n + i}, {2 * n, j, i}, {2 * n + 1, n + i, n + j}};
+        memcpy(in.triangles + 12 * i, t, sizeof t);
+    }
+    srm_result *r = remesh_or_fail(&in, 40, 2, "a CAD cylinder");
+    check_remesh_invariants(&in, r);
+    assert_true(r->stats.long_edges_split > 0);
+    assert_true(r->stats.chart.initial_seeds == 40);
+    assert_int_equal(r->stats.chart_reruns, 1);
+    double *d = malloc(sizeof(double) * in.vertex_count), worst = 0.0;
+    SRM_ASSERT_OK(srm_vertex_distances(&in, &r->mesh, 1, d, NULL));
+    for (size_t v = 0; v < in.vertex_count; v++) worst = fmax(worst, d[v]);
+    print_message("CAD cylinder: %u edges split, input vertices within %g of the output\n",
+                  r->stats.long_edges_split, worst);
+    assert_true(worst < 0.02 * sqrt(4 + 4 + 9));
+    free(d);
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 /* A flat square sheet is reproduced exactly: every output vertex on the square, the output's
  * area that of the square (a corner cut off by one input edge would miss 1/2N² = 5e-5), its
  * four corners output vertices, no face of zero area. Two of the corners are ears (one input
@@ -299,6 +337,7 @@ int main(void)
         cmocka_unit_test(test_disk),
         cmocka_unit_test(test_square_keeps_corners),
         cmocka_unit_test(test_needle_strips_split),
+        cmocka_unit_test(test_cad_cylinder),
         cmocka_unit_test(test_narrow_ear_not_split),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),

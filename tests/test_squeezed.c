@@ -347,16 +347,19 @@ static srm_result *remesh_refined(const srm_mesh *m, uint32_t base, uint32_t lev
 }
 
 /* A thin tube of four vertices around: no tile may wrap around it, so chartification alone
- * ends with tiles of one vertex (`srmesh chartify` refuses it). The remesher refines the tube
- * and keeps every invariant, the genus included, and its output lies on the input. The tube's
- * creases are right angles, where an output face spanning one may face away from the input face
- * nearest to it (srm_count_flipped_faces' caveat): one face in 10880 does, hence a bound. */
+ * ends with tiles of one vertex (`srmesh chartify` refuses it). The remesher splits its edges
+ * around (0.157 long, over a third of the tiles of 20 base vertices), which gives the tiles
+ * enough vertices without the local refinement, and keeps every invariant, the genus included,
+ * and its output lies on the input. The tube's creases are right angles, where an output face
+ * spanning one may face away from the input face nearest to it (srm_count_flipped_faces'
+ * caveat): one face in 10880 did, hence a bound. */
 static void test_remesh_thin_torus(void **state)
 {
     (void)state;
     srm_mesh m;
     tcu_load("@torus:1,0.1,48,4", &m);
-    srm_result *r = remesh_refined(&m, 20, 3, "@torus:1,0.1,48,4");
+    srm_result *r = remesh_or_fail(&m, 20, 3, "@torus:1,0.1,48,4");
+    assert_true(r->stats.long_edges_split > 0);
     check_remesh_invariants_flips(&m, r, 2e-4);
     double *d = malloc(sizeof(double) * r->mesh.vertex_count);
     SRM_ASSERT_OK(srm_vertex_distances(&r->mesh, &m, 1, d, NULL));

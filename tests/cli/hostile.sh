@@ -447,8 +447,9 @@ run remesh "$corpus/small_component.obj" -o "$out/x.ply" --small-components some
 run remesh "$corpus/tetra.off" -o "$out/x.ply" --small-components drop
 error_expected remesh tetra.off "fewer than 64 vertices: nothing to remesh"
 [ -z "$(ls -A "$out")" ] || fail "remesh with nothing to remesh wrote $(ls -A "$out")"
-# more base vertices than the mesh can hold: lowered to one per 16 vertices, with a warning
-remesh_ok unreferenced.obj "--base 100 is too many for 162 vertices; started from 10" 1 0 --base 100
+# more base vertices than the mesh can hold, even with its long edges split (that would take
+# over 2·10⁵ vertices): lowered to one per 16 vertices, with a warning
+remesh_ok unreferenced.obj "--base 100000 is too many for 162 vertices; started from 10" 1 0 --base 100000
 # fewer than the topology needs: the chart repairs add seeds (the stats count them)
 run remesh @torus:1,0.4,48,24 -o "$out/t.ply" --base 1 --level 1 --stats "$out/t.json" -q
 [ "$rc" -eq 0 ] || { fail "remesh of a torus with --base 1: exit $rc"; show; }

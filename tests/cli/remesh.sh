@@ -192,9 +192,9 @@ grep -q "warning: @cylinder:0.003: [0-9]* of [0-9]* output faces (.* %) are fold
     fail "a mostly folded output is not warned about: $(cat "$tmp/err")"
 # ... and why: all its 10176 edges (0.065 around, 0.033 across its staggered rings) are longer
 # than 0.35 √(A / 100) = 0.0121 (A = 0.1192, the area of its 6720 slanted faces, 100 base
-# vertices); splitting them that short would grow its 3456 vertices about 30 times, so the
-# library left them
-grep -q "10176 input edges are longer than 0.0121, a third of a tile, .* would grow the input more than tenfold" "$tmp/err" ||
+# vertices); splitting them that short would take some 10⁵ vertices, over 10 times its 3456
+# and 400 per base vertex, so the library left them
+grep -q "10176 input edges are longer than 0.0121, a third of a tile, .* would take too many vertices" "$tmp/err" ||
     fail "the fold warning does not name the long input edges: $(cat "$tmp/err")"
 
 # an output beyond the memory limit is refused at once, naming the level that fits

@@ -295,8 +295,8 @@ static void write_stats_json(FILE *f, const remesh_args *a, const srm_remesh_sta
     if (s->input.genus >= 0) fprintf(f, "%ld", s->input.genus);
     else fputs("null", f);
     fprintf(f, ", \"euler\": %ld, \"boundary_loops\": %zu, \"ears_split\": %u, \"long_edges_split\": %u, "
-            "\"long_edges_kept\": %u, \"long_edge_limit\": ", s->input.euler, s->input.boundary_loops,
-            s->ears_split, s->long_edges_split, s->long_edges_kept);
+            "\"long_edges_kept\": %u, \"chart_reruns\": %u, \"long_edge_limit\": ", s->input.euler,
+            s->input.boundary_loops, s->ears_split, s->long_edges_split, s->long_edges_kept, s->chart_reruns);
     json_real(f, s->long_edge_limit);
     fprintf(f, ", \"bbox_diagonal\": ");
     json_real(f, s->input.bbox_diagonal);
@@ -701,12 +701,12 @@ static void warn_quality(const remesh_args *a, const srm_remesh_stats *s)
     if (!s->chart.converged)
         cli_error(CMD, "warning: %s: chartification: %s", a->input, s->chart.reason);
     if (!(s->output.faces && s->output.folded_faces > FOLDED_WARNING_SHARE * s->output.faces)) return;
-    char why[240];
+    char why[400];
     if (s->long_edges_kept)
         snprintf(why, sizeof why,
                  "%u input edges are longer than %.3g, a third of a tile, which the charts hold "
-                 "poorly, and splitting them would grow the input more than tenfold: fewer base "
-                 "vertices (--base) or a finer input help",
+                 "poorly, and splitting them would take too many vertices (over 10 times the "
+                 "input's and 400 per base vertex): fewer base vertices (--base) or a finer input help",
                  s->long_edges_kept, s->long_edge_limit);
     else
         snprintf(why, sizeof why, "the parameterization could not lay this surface out well");
