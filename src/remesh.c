@@ -313,12 +313,17 @@ static srm_status split_ears(pipeline *p, srm_error *err)
  * (21), eight 0 % / +43 % (46; one seed's fold, +4 % without it), max-planck +2 % / −10 % (95);
  * at 0.5 the tube still folded 178 faces. */
 #define SRM_LONG_EDGE_SHARE 0.35
-/* Except the edges at the tip of a spike, a vertex whose face angles sum to less than this (a
- * scan's outlier pulled far out of the surface): split along its length, the spike becomes a
- * cone thinner than a tile, which no disk-shaped tile covers (a sphere's spike 20 radii long,
- * 9° at its tip, folded 58 output faces after the squeezed tiles were refined; left as 5
- * needles, it sits in one chart and none folds). 45° as for the ears (split_ears). */
+/* Except the edges at the tip of a spike, a vertex whose face angles sum to less than
+ * SRM_SPIKE_ANGLE and whose faces' far edges (the ring around it) are shorter in all than
+ * SRM_SPIKE_RING tiles (a scan's outlier pulled far out of the surface): split along its
+ * length, the spike becomes a cone thinner than a tile, which no disk-shaped tile covers (a
+ * sphere's spike 20 radii long, 9° at its tip, its ring 0.8 around against tiles 1 across,
+ * folded 58 output faces after the squeezed tiles were refined; left as 5 needles, it sits in
+ * one chart and none folds). A cone as sharp but wide at its base is no spike: a CAD cone of
+ * height 20 and radius 1 (18° at its tip, 2π around) kept whole while its base was split got
+ * 9 % of its diagonal of max error. 45° as for the ears (split_ears). */
 #define SRM_SPIKE_ANGLE (0.25 * 3.14159265358979323846)
+#define SRM_SPIKE_RING 3.0
 /* The passes stop when no edge is too long, or after this many (each shortens the longest edge
  * still too long by at least 13 %: srm_split_marked_edges). When that would take more than
  * SRM_LONG_EDGE_GROWTH times the input's vertices and SRM_LONG_EDGE_PER_BASE per base vertex
@@ -407,6 +412,25 @@ static uint32_t base_asked(const pipeline *p)
 
 /* Splits the long edges of p->work for tiles of `base` base vertices; the counts add to the
  * stats. */
+/* The length of the ring around v: the sum of the edges of its faces opposite it. */
+static double ring_length(const srm_topo *t, const double *x, uint32_t v)
+{
+    double sum = 0.0;
+    const uint32_t first = t->out[v];
+    for (uint32_t h = first; h != SRM_NONE;) {
+        sum += srm_distance3(x + 3 * (size_t)srm_he_dst(t, h), x + 3 * (size_t)t->tri[srm_he_prev(h)]);
+        h = srm_topo_ccw(t, h);
+        if (h == first) break;
+    }
+    return sum;
+}
+
+static bool is_spike(const srm_topo *t, const double *x, uint32_t v, double tile)
+{
+    return t->out[v] != SRM_NONE && srm_topo_angle_sum(t, x, v) < SRM_SPIKE_ANGLE &&
+           ring_length(t, x, v) < SRM_SPIKE_RING * tile;
+}
+
 static srm_status split_long_edges(pipeline *p, uint32_t base, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -415,7 +439,7 @@ static srm_status split_long_edges(pipeline *p, uint32_t base, srm_error *err)
     uint8_t *spike = srm_alloc_array((size_t)p->topo.vertex_count + 1, 1);
     if (!spike) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");
     for (uint32_t v = 0; v < p->topo.vertex_count; v++)
-        spike[v] = p->topo.out[v] != SRM_NONE && srm_topo_angle_sum(&p->topo, p->work.positions, v) < SRM_SPIKE_ANGLE;
+        spike[v] = is_spike(&p->topo, p->work.positions, v, limit / SRM_LONG_EDGE_SHARE);
     srm_mesh finer;
     srm_topo topo;
     size_t cap = SRM_LONG_EDGE_PER_BASE * (size_t)base;

@@ -111,6 +111,34 @@ static void test_cad_cylinder(void **state)
     srm_mesh_free(&in);
 }
 
+/* A cone of radius 1 and height 20 (64 sides, a fan base), as sharp at its tip (18° in all) as
+ * a scan's spike but 2π around, 7.7 tiles: no spike, so its sides are split like every other
+ * edge, which would take more vertices than allowed for 100 base vertices, so none is (its
+ * base split alone, the tip's sides kept, ended with 9 % of max error, against 1.6 % left
+ * whole). */
+static void test_needle_cone_is_no_spike(void **state)
+{
+    (void)state;
+    const uint32_t n = 64;
+    srm_mesh in;
+    SRM_ASSERT_OK(srm_mesh_init(&in, n + 2, 2 * n));
+    for (uint32_t k = 0; k < n; k++) {
+        double *x = in.positions + 3 * k, a = 2 * 3.14159265358979323846 * k / n;
+        x[0] = cos(a), x[1] = sin(a), x[2] = 0.0;
+    }
+    double *c = in.positions + 3 * n;
+    c[0] = c[1] = 0.0, c[2] = 20.0, c[3] = c[4] = c[5] = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const uint32_t j = (i + 1) % n, t[2][3] = {{i, j, n}, {n + 1, j, i}};
+        memcpy(in.triangles + 6 * i, t, sizeof t);
+    }
+    srm_result *r = remesh_or_fail(&in, 100, 0, "a needle cone");
+    assert_int_equal(r->stats.long_edges_split, 0);
+    assert_true(r->stats.long_edges_kept > 0);
+    srm_result_free(r);
+    srm_mesh_free(&in);
+}
+
 /* A flat square sheet is reproduced exactly: every output vertex on the square, the output's
  * area that of the square (a corner cut off by one input edge would miss 1/2N² = 5e-5), its
  * four corners output vertices, no face of zero area. Two of the corners are ears (one input
@@ -338,6 +366,7 @@ int main(void)
         cmocka_unit_test(test_square_keeps_corners),
         cmocka_unit_test(test_needle_strips_split),
         cmocka_unit_test(test_cad_cylinder),
+        cmocka_unit_test(test_needle_cone_is_no_spike),
         cmocka_unit_test(test_narrow_ear_not_split),
         cmocka_unit_test(test_cylinder),
         cmocka_unit_test(test_sphere_stays_on_sphere),
