@@ -76,6 +76,7 @@ typedef struct pipeline {
     srm_refinement ref;
     srm_chart_images charts;
     srm_result *result;
+    bool keep_long_edges;     /* the retry after a chartification of the split input failed */
 } pipeline;
 
 static void pipeline_free(pipeline *p)
@@ -436,6 +437,13 @@ static srm_status split_long_edges(pipeline *p, uint32_t base, srm_error *err)
     srm_remesh_stats *s = &p->result->stats;
     const double limit = SRM_LONG_EDGE_SHARE * sqrt(srm_mesh_area(&p->work) / base);
     s->long_edge_limit = limit * p->scale;
+    if (p->keep_long_edges) {
+        uint8_t *flag = srm_alloc_array((size_t)p->topo.edge_count + 1, 1);
+        if (!flag) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");
+        s->long_edges_kept = mark_long_edges(&p->topo, p->work.positions, limit, NULL, 0, flag);
+        srm_free(flag);
+        return SRM_OK;
+    }
     uint8_t *spike = srm_alloc_array((size_t)p->topo.vertex_count + 1, 1);
     if (!spike) return srm_fail(err, SRM_ERR_NOMEM, "out of memory splitting the input's long edges");
     for (uint32_t v = 0; v < p->topo.vertex_count; v++)
@@ -809,10 +817,25 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
     p.opt = &opt;
     p.result = srm_calloc(1, sizeof *p.result);
     if (!p.result) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
+    srm_result *const retry_result = p.result;
     int saved_threads = omp_get_max_threads();
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     st = stage_input(&p, err);
     if (st == SRM_OK) st = stage_chartify(&p, err);
+    if (st == SRM_ERR_TOPOLOGY && p.result->stats.long_edges_split) {
+        /* the split may put seeds on one line (midpoints of one long edge of a scan stretched
+         * 20 times made a base face of three collinear seeds): chartify the input as given */
+        pipeline_free(&p);
+        memset(&p, 0, sizeof p);
+        p.in = p.caller = in;
+        p.opt = &opt;
+        p.result = retry_result;
+        memset(p.result, 0, sizeof *p.result);
+        p.keep_long_edges = true;
+        srm_error_clear(err);
+        st = stage_input(&p, err);
+        if (st == SRM_OK) st = stage_chartify(&p, err);
+    }
     if (st == SRM_OK) st = check_output_size(&p, err);
     if (st == SRM_OK) st = stage_parameterize(&p, err);
     if (st == SRM_OK) st = stage_resample(&p, err);
