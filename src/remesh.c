@@ -79,6 +79,14 @@ typedef struct pipeline {
     bool keep_long_edges;     /* the retry after a chartification of the split input failed */
 } pipeline;
 
+static void pipeline_start(pipeline *p, const srm_mesh *in, const srm_options *opt, srm_result *result)
+{
+    memset(p, 0, sizeof *p);
+    p->in = p->caller = in;
+    p->opt = opt;
+    p->result = result;
+}
+
 static void pipeline_free(pipeline *p)
 {
     srm_chart_images_free(&p->charts);
@@ -411,8 +419,6 @@ static uint32_t base_asked(const pipeline *p)
     return asked ? asked : 1;
 }
 
-/* Splits the long edges of p->work for tiles of `base` base vertices; the counts add to the
- * stats. */
 /* The length of the ring around v: the sum of the edges of its faces opposite it. */
 static double ring_length(const srm_topo *t, const double *x, uint32_t v)
 {
@@ -432,6 +438,8 @@ static bool is_spike(const srm_topo *t, const double *x, uint32_t v, double tile
            ring_length(t, x, v) < SRM_SPIKE_RING * tile;
 }
 
+/* Splits the long edges of p->work for tiles of `base` base vertices; the counts add to the
+ * stats. */
 static srm_status split_long_edges(pipeline *p, uint32_t base, srm_error *err)
 {
     srm_remesh_stats *s = &p->result->stats;
@@ -545,10 +553,10 @@ static srm_status search_seed_count(pipeline *p, srm_chart_options *chart, srm_e
     const double t0 = srm_now();
     srm_mesh shaped = p->work; /* a view: the search reads positions and triangles only */
     shaped.positions = p->shape;
-    uint32_t seeds = 0, tiles = 0;
+    uint32_t seeds = 0;
     srm_error sub;
     srm_error_clear(&sub);
-    srm_status st = srm_chartify_seeds_for(&shaped, chart, p->opt->final_base, &seeds, &tiles, &sub);
+    srm_status st = srm_chartify_seeds_for(&shaped, chart, p->opt->final_base, &seeds, NULL, &sub);
     s->seconds.final_base_search = srm_now() - t0;
     if (st == SRM_ERR_NOMEM) return srm_fail(err, st, "%s", sub.message);
     s->final_base_seeds = st == SRM_OK ? seeds : 0;
@@ -811,13 +819,10 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
     *out = NULL;
     srm_status st = check_options(&opt, err);
     if (st != SRM_OK) return st;
+    srm_result *result = srm_calloc(1, sizeof *result);
+    if (!result) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
     pipeline p;
-    memset(&p, 0, sizeof p);
-    p.in = p.caller = in;
-    p.opt = &opt;
-    p.result = srm_calloc(1, sizeof *p.result);
-    if (!p.result) return srm_fail(err, SRM_ERR_NOMEM, "out of memory");
-    srm_result *const retry_result = p.result;
+    pipeline_start(&p, in, &opt, result);
     int saved_threads = omp_get_max_threads();
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     st = stage_input(&p, err);
@@ -826,11 +831,8 @@ srm_status srm_remesh(const srm_mesh *in, const srm_options *opt_in, srm_result 
         /* the split may put seeds on one line (midpoints of one long edge of a scan stretched
          * 20 times made a base face of three collinear seeds): chartify the input as given */
         pipeline_free(&p);
-        memset(&p, 0, sizeof p);
-        p.in = p.caller = in;
-        p.opt = &opt;
-        p.result = retry_result;
-        memset(p.result, 0, sizeof *p.result);
+        memset(result, 0, sizeof *result);
+        pipeline_start(&p, in, &opt, result);
         p.keep_long_edges = true;
         srm_error_clear(err);
         st = stage_input(&p, err);

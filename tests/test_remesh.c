@@ -73,6 +73,15 @@ static void test_needle_strips_split(void **state)
     srm_mesh_free(&in);
 }
 
+/* n points of the unit circle at height z, from angle 0 counterclockwise, into x (3n). */
+static void put_circle(double *x, uint32_t n, double z)
+{
+    for (uint32_t k = 0; k < n; k++, x += 3) {
+        const double a = 2 * 3.14159265358979323846 * k / n;
+        x[0] = cos(a), x[1] = sin(a), x[2] = z;
+    }
+}
+
 /* A CAD export: a cylinder of radius 1 and height 3, its 64 sides single quads (two triangles
  * 3 long), its caps fans from their centres. Its 130 vertices hold 8 tiles of the 16 vertices
  * each a tile needs; split for 40 base vertices, it gets them (the normal condition makes them
@@ -85,10 +94,8 @@ static void test_cad_cylinder(void **state)
     const uint32_t n = 64;
     srm_mesh in;
     SRM_ASSERT_OK(srm_mesh_init(&in, 2 * n + 2, 4 * n));
-    for (uint32_t k = 0; k < 2 * n; k++) {
-        double *x = in.positions + 3 * k, a = 2 * 3.14159265358979323846 * (k % n) / n;
-        x[0] = cos(a), x[1] = sin(a), x[2] = k < n ? 0.0 : 3.0;
-    }
+    put_circle(in.positions, n, 0.0);
+    put_circle(in.positions + 3 * n, n, 3.0);
     double *c = in.positions + 6 * n;
     c[0] = c[1] = c[2] = c[3] = c[4] = 0.0, c[5] = 3.0;
     for (uint32_t i = 0; i < n; i++) {
@@ -98,7 +105,7 @@ static void test_cad_cylinder(void **state)
     srm_result *r = remesh_or_fail(&in, 40, 2, "a CAD cylinder");
     check_remesh_invariants(&in, r);
     assert_true(r->stats.long_edges_split > 0);
-    assert_true(r->stats.chart.initial_seeds == 40);
+    assert_int_equal(r->stats.chart.initial_seeds, 40);
     assert_int_equal(r->stats.chart_reruns, 1);
     double *d = malloc(sizeof(double) * in.vertex_count), worst = 0.0;
     SRM_ASSERT_OK(srm_vertex_distances(&in, &r->mesh, 1, d, NULL));
@@ -122,10 +129,7 @@ static void test_needle_cone_is_no_spike(void **state)
     const uint32_t n = 64;
     srm_mesh in;
     SRM_ASSERT_OK(srm_mesh_init(&in, n + 2, 2 * n));
-    for (uint32_t k = 0; k < n; k++) {
-        double *x = in.positions + 3 * k, a = 2 * 3.14159265358979323846 * k / n;
-        x[0] = cos(a), x[1] = sin(a), x[2] = 0.0;
-    }
+    put_circle(in.positions, n, 0.0);
     double *c = in.positions + 3 * n;
     c[0] = c[1] = 0.0, c[2] = 20.0, c[3] = c[4] = c[5] = 0.0;
     for (uint32_t i = 0; i < n; i++) {

@@ -1,4 +1,4 @@
-/* Local conforming refinement at edge midpoints (see split.h). */
+/* Local conforming refinement at edge midpoints: of faces, or of edges (see split.h). */
 #include "split.h"
 
 #include <string.h>
@@ -53,6 +53,8 @@ static void midpoint(const double *x, uint32_t a, uint32_t b, double *m)
         m[d] = 0.5 * (x[3 * (size_t)a + d] + x[3 * (size_t)b + d]);
 }
 
+/* Squared, not srm_distance3: on a symmetric strip the two diagonals tie, and their square
+ * roots may tie where the squares do not, which would flip the choice. */
 static double squared_distance(const double *x, uint32_t a, uint32_t b)
 {
     double s = 0.0;
@@ -63,7 +65,7 @@ static double squared_distance(const double *x, uint32_t a, uint32_t b)
     return s;
 }
 
-/* Face f with two split edges (only srm_split_edges makes these): the corner between them is
+/* Face f with two split edges (only srm_split_marked_edges makes these): the corner between them is
  * cut off at the two midpoints, and the quadrilateral left is split along its shorter diagonal,
  * which is then at most as long as the longer of the face's own edges. */
 static void split_two_edges(const srm_topo *t, const double *x, uint32_t f, const uint8_t *split,

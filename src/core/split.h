@@ -1,6 +1,7 @@
-/* Local, conforming 1-to-4 refinement of a triangle mesh at its edge midpoints. The surface
- * does not change (a midpoint lies on its edge), only its sampling: chartification uses it to
- * give tiles squeezed by the topology (a thin neck or fin of a scan) enough vertices. */
+/* Local, conforming refinement of a triangle mesh at its edge midpoints. The surface does not
+ * change (a midpoint lies on its edge), only its sampling: chartification splits faces 1-to-4 to
+ * give tiles squeezed by the topology (a thin neck or fin of a scan) enough vertices, and the
+ * remesher splits edges longer than a share of a tile (needles no chart holds). */
 #ifndef SRM_SPLIT_H
 #define SRM_SPLIT_H
 
