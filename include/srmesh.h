@@ -682,7 +682,7 @@ typedef struct srm_options {
                                 output to the input (sample/fit.h): resampled triangles are
                                 chords of the surface, the fit centres them on it. Lowers the
                                 RMS distance by about a fifth; the vertices then no longer lie
-                                exactly on the input: 0 */
+                                exactly on the input (0 keeps them there): 1 */
     double memory_limit;     /* bytes: a level whose output is estimated to need more (about 200
                                 bytes per output vertex, 420 with the fit, whole process) is
                                 refused right after the chartification with SRM_ERR_NOMEM and a

@@ -46,6 +46,7 @@ void srm_options_default(srm_options *opt)
     opt->threads = 0;
     opt->snap = SRM_SNAP_ALL;
     opt->snap_edges = SRM_SNAP_ALL;
+    opt->fit = 1;
 }
 
 void srm_result_free(srm_result *r)

@@ -74,19 +74,30 @@ static inline void check_remesh_invariants_flips(const srm_mesh *in, const srm_r
     srm_mesh_report_free(&rout);
 }
 
-/* srm_remesh with the default options but the base count and level; fails the test with the
- * library's message (naming `what`) when it fails. */
-static inline srm_result *remesh_or_fail(const srm_mesh *in, uint32_t base, uint32_t level, const char *what)
+/* srm_remesh with the default options but the base count, the level and the fit (0: the
+ * output vertices stay on the input); fails the test with the library's message (naming
+ * `what`) when it fails. */
+static inline srm_result *remesh_fit_or_fail(const srm_mesh *in, uint32_t base, uint32_t level, int fit,
+                                             const char *what)
 {
     srm_options opt;
     srm_options_default(&opt);
     opt.chart.base_vertices = base;
     opt.level = level;
+    opt.fit = fit;
     srm_result *r = NULL;
     srm_error err;
     srm_error_clear(&err);
     if (srm_remesh(in, &opt, &r, &err) != SRM_OK) fail_msg("remesh %s: %s", what, err.message);
     return r;
+}
+
+/* The same with the default fit. */
+static inline srm_result *remesh_or_fail(const srm_mesh *in, uint32_t base, uint32_t level, const char *what)
+{
+    srm_options opt;
+    srm_options_default(&opt);
+    return remesh_fit_or_fail(in, base, level, opt.fit, what);
 }
 
 static inline void check_remesh_invariants(const srm_mesh *in, const srm_result *r)

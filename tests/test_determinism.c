@@ -125,7 +125,8 @@ static void test_power_of_two_units(void **state)
 }
 
 /* Every output vertex of a sphere of radius s lies on it (level 2 of @icosphere:3: the input's
- * flat faces sag by ~1.2e-2 s at most, the samples are on them) */
+ * flat faces sag by ~1.2e-2 s at most, the samples are on them and the fit moves them out by
+ * a part of the output's sagitta) */
 static void test_other_units(void **state)
 {
     (void)state;
@@ -139,7 +140,7 @@ static void test_other_units(void **state)
             const double *p = r->mesh.positions + 3 * v;
             double x = p[0] / scales[k], y = p[1] / scales[k], z = p[2] / scales[k];
             double radius = sqrt(x * x + y * y + z * z);
-            if (!(radius > 1 - 2e-2 && radius <= 1 + 1e-9))
+            if (!(fabs(radius - 1) < 2e-2)) /* chords inside, fitted outward by part of that */
                 fail_msg("scale %g: output vertex %zu at radius %.17g of the unit sphere", scales[k], v, radius);
         }
         srm_result_free(r);

@@ -54,13 +54,14 @@ static void test_cylinder(void **state)
 /* A tube of 20 x 1 tessellated in strips 1.18 long (48 around, 18 rings) against tiles about
  * 1.6 across (base 50): each strip triangle lies in no chart whole, so unsplit the output
  * folded 26 of 1616 faces, with 45 samples in no chart. Its long edges are split first: no
- * fold, every sample covered (check_remesh_invariants), every output vertex on the input, whose
+ * fold, every sample covered (check_remesh_invariants), without the fit every output vertex on the input, whose
  * faces lie between radius cos(π/48) (the middle of a chord) and 1. */
 static void test_needle_strips_split(void **state)
 {
     (void)state;
     srm_mesh in;
-    srm_result *r = remesh("@cylinder:20,48,18", 50, 2, &in);
+    SRM_ASSERT_OK(srm_procedural("@cylinder:20,48,18", &in, NULL));
+    srm_result *r = remesh_fit_or_fail(&in, 50, 2, 0, "@cylinder:20,48,18 without the fit");
     check_remesh_invariants(&in, r);
     assert_true(r->stats.long_edges_split > 0);
     assert_int_equal(r->stats.long_edges_kept, 0);
@@ -244,8 +245,8 @@ static void test_deterministic(void **state)
 }
 
 /* A closed mesh too coarse for a base mesh (a regular tetrahedron: 4 vertices, a base needs 12)
- * is split 1-to-4 twice (4 -> 10 -> 34 vertices) and remeshed: the invariants hold, every
- * output vertex lies on the tetrahedron (on the plane of one of its faces, inside the
+ * is split 1-to-4 twice (4 -> 10 -> 34 vertices) and remeshed: the invariants hold, with the
+ * fit and without, and without it every output vertex lies on the tetrahedron (on the plane of one of its faces, inside the
  * circumsphere), and each of its four corners is within an eighth of an edge of the output. */
 static void test_remeshes_tetrahedron(void **state)
 {
@@ -260,8 +261,15 @@ static void test_remeshes_tetrahedron(void **state)
     srm_options_default(&opt);
     opt.level = 2;
     srm_result *r = NULL;
+    /* fitted (the default): no output face turns against the input at the sharp corners, where
+     * a face already 50 degrees off may not turn the guard's other 60 */
     SRM_ASSERT_OK(srm_remesh(&in, &opt, &r, NULL));
     assert_int_equal(r->stats.coarse_rounds, 2);
+    check_remesh_invariants(&in, r);
+    assert_true(r->stats.fit.moved > 0);
+    srm_result_free(r);
+    opt.fit = 0;
+    SRM_ASSERT_OK(srm_remesh(&in, &opt, &r, NULL));
     check_remesh_invariants(&in, r);
     for (size_t v = 0; v < r->mesh.vertex_count; v++) {
         const double *p = r->mesh.positions + 3 * v;
@@ -323,7 +331,7 @@ static void test_rejects_bad_options(void **state)
 /* A level whose output would not fit the memory limit is refused before the parameterization,
  * naming the highest level that fits; that level runs, and the output's vertex count (the
  * refinement's own) is the count the estimate used: V + E (2^L − 1) + F (2^L − 1)(2^L − 2)/2,
- * at 200 bytes each, within the limit, while the next level's is not. */
+ * at 420 bytes each with the fit (the default), within the limit, while the next level's is not. */
 static void test_refuses_output_beyond_memory(void **state)
 {
     (void)state;
@@ -352,8 +360,10 @@ static void test_refuses_output_beyond_memory(void **state)
     const double v = s->base.vertices + s->base.edges * (n - 1) + s->base.faces * (n - 1) * (n - 2) / 2;
     const double next = s->base.vertices + s->base.edges * (m - 1) + s->base.faces * (m - 1) * (m - 2) / 2;
     assert_true(r->mesh.vertex_count == (size_t)v);
-    assert_true(v * 200 <= opt.memory_limit);
-    assert_true(next * 200 > opt.memory_limit);
+    const double bytes = opt.fit ? 420 : 200; /* per output vertex, srmesh.h */
+    assert_true(opt.fit); /* the default */
+    assert_true(v * bytes <= opt.memory_limit);
+    assert_true(next * bytes > opt.memory_limit);
     srm_result_free(r);
     opt.memory_limit = -1.0;
     assert_int_equal(srm_remesh(&in, &opt, &r, NULL), SRM_ERR_INVALID);

@@ -920,6 +920,7 @@ static void test_remesh_passes_through_input(void **state)
     srm_options_default(&opt);
     opt.chart.base_vertices = 60;
     opt.level = 4; /* ~4x the input's vertices */
+    opt.fit = 0;   /* the output on the input: snapped vertices exactly on theirs */
     assert_true(opt.snap == SRM_SNAP_ALL && opt.snap_edges == SRM_SNAP_ALL); /* the defaults */
     opt.snap_edges = 0; /* first onto vertices only */
     srm_result *with = NULL, *without = NULL;

@@ -350,7 +350,7 @@ static srm_result *remesh_refined(const srm_mesh *m, uint32_t base, uint32_t lev
  * ends with tiles of one vertex (`srmesh chartify` refuses it). The remesher splits its edges
  * around (0.157 long, over a third of the tiles of 20 base vertices), which gives the tiles
  * enough vertices without the local refinement, and keeps every invariant, the genus included,
- * and its output lies on the input. The tube's creases are right angles, where an output face
+ * and without the fit its output lies on the input. The tube's creases are right angles, where an output face
  * spanning one may face away from the input face nearest to it (srm_count_flipped_faces'
  * caveat): one face in 10880 did, hence a bound. */
 static void test_remesh_thin_torus(void **state)
@@ -358,7 +358,7 @@ static void test_remesh_thin_torus(void **state)
     (void)state;
     srm_mesh m;
     tcu_load("@torus:1,0.1,48,4", &m);
-    srm_result *r = remesh_or_fail(&m, 20, 3, "@torus:1,0.1,48,4");
+    srm_result *r = remesh_fit_or_fail(&m, 20, 3, 0, "@torus:1,0.1,48,4 without the fit");
     assert_true(r->stats.long_edges_split > 0);
     check_remesh_invariants_flips(&m, r, 2e-4);
     double *d = malloc(sizeof(double) * r->mesh.vertex_count);

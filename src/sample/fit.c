@@ -285,7 +285,10 @@ static void solve_offsets(fit_state *s)
     }
 }
 
-/* Whether face f, with its corners offset, keeps its orientation and area (GUARD_*). */
+/* Whether face f, with its corners offset, keeps its orientation and area (GUARD_*), and, if
+ * it faced the way of the input under its corners (srm_normal_agreement, the flip count's
+ * test), still does: a face already turned 50 degrees at a sharp corner (a tetrahedron's) may
+ * not turn the other 60 and flip against the input. */
 static bool face_keeps(const fit_state *s, const double *moved, size_t f)
 {
     const uint32_t *t = s->out->triangles + 3 * f;
@@ -296,7 +299,10 @@ static bool face_keeps(const fit_state *s, const double *moved, size_t f)
     const double a2 = after[0] * after[0] + after[1] * after[1] + after[2] * after[2];
     if (!(b2 > 0)) return true; /* degenerate as resampled: nothing to keep */
     const double dot = before[0] * after[0] + before[1] * after[1] + before[2] * after[2];
-    return a2 >= GUARD_MIN_AREA * GUARD_MIN_AREA * b2 && dot >= GUARD_MIN_COS * sqrt(a2 * b2);
+    if (!(a2 >= GUARD_MIN_AREA * GUARD_MIN_AREA * b2 && dot >= GUARD_MIN_COS * sqrt(a2 * b2)))
+        return false;
+    return srm_normal_agreement(before, t, s->input_normal, s->source) < 0 ||
+           srm_normal_agreement(after, t, s->input_normal, s->source) >= 0;
 }
 
 /* Applies the offsets under the guard; returns the number of vertices it cut back. A face that

@@ -88,14 +88,17 @@ cmp -s "$tmp/d1.ply" "$tmp/d8.ply" && fail "--density 1 changed nothing"
 expect 2 remesh @bumpy -o "$tmp/d2.ply" --density -1
 expect 2 remesh @bumpy -o "$tmp/d2.ply" --density 1e4
 
-# --fit: in the statistics (every vertex moved, the fit's time within resample), the same
-# connectivity as without, and closer to the input by `srmesh compare`
-expect 0 remesh @bumpy -o "$tmp/f1.obj" --base 20 --level 2 --fit --json -q
+# the fit (the default; --fit says so, --no-fit turns it off): in the statistics (every vertex
+# moved, the fit's time within resample), the same connectivity as without, and closer to the
+# input by `srmesh compare`
+expect 0 remesh @bumpy -o "$tmp/f1.obj" --base 20 --level 2 --json -q
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["options"]["fit"] is True and s["fit"]["moved"] == s["output"]["vertices"] and 0 < s["seconds"]["fit"] <= s["seconds"]["resample"] + 1e-3 and s["fit"]["offset_max_rel"] > 0))' \
-    "$tmp/out" || fail "--fit: the statistics are wrong"
-expect 0 remesh @bumpy -o "$tmp/f0.obj" --base 20 --level 2 --json -q
+    "$tmp/out" || fail "the fit: the statistics are wrong"
+expect 0 remesh @bumpy -o "$tmp/f2.obj" --base 20 --level 2 --fit -q
+cmp -s "$tmp/f1.obj" "$tmp/f2.obj" || fail "--fit differs from the default"
+expect 0 remesh @bumpy -o "$tmp/f0.obj" --base 20 --level 2 --no-fit --json -q
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(not (s["options"]["fit"] is False and s["fit"]["moved"] == 0))' \
-    "$tmp/out" || fail "without --fit: the statistics are wrong"
+    "$tmp/out" || fail "with --no-fit: the statistics are wrong"
 cmp -s <(grep "^f " "$tmp/f0.obj") <(grep "^f " "$tmp/f1.obj") || fail "--fit changed the connectivity"
 expect 0 compare @bumpy "$tmp/f0.obj" --json -q
 cp "$tmp/out" "$tmp/c0.json"

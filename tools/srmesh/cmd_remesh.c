@@ -84,16 +84,16 @@ static void usage(FILE *f)
         "  --snap-edges R         then an output vertex within R grid steps of an edge of\n"
         "                         the input face under it moves onto that edge: closer to\n"
         "                         the input, less round triangles; 0 = off (default %.3g)\n"
-        "  --fit                  last, move the output vertices off the input surface along\n"
-        "                         their normals by the least-squares fit of the output to\n"
-        "                         the input: resampled triangles are chords of the surface,\n"
-        "                         the fit centres them on it (RMS about a fifth lower; the\n"
-        "                         vertices no longer lie exactly on the input)\n"
+        "  --no-fit               keep the output vertices on the input surface; by default\n"
+        "                         (--fit) they move off it along their normals last, by the\n"
+        "                         least-squares fit of the output to the input: resampled\n"
+        "                         triangles are chords of the surface, the fit centres them\n"
+        "                         on it (RMS about a fifth lower)\n"
         "  --aniso A              anisotropy, 0 = isotropic (default %g)\n"
         "  --seed S               random seed of the chartification (default %llu)\n"
         "  --threads T            worker threads, 0 = all cores (default %d)\n"
         "  --memory GB            refuse a level whose output is estimated to need more memory\n"
-        "                         (about 200 bytes per output vertex, 420 with --fit), with\n"
+        "                         (about 420 bytes per output vertex, 200 with --no-fit), with\n"
         "                         the highest level that fits (default: this machine's memory)\n"
         "  --weld                 first merge vertices with exactly equal positions (triangle\n"
         "                         soups, exports with split seams)\n"
@@ -204,6 +204,7 @@ static int parse_option(remesh_args *a, int argc, char **argv, int *i)
     if (!strcmp(name, "--all-levels")) a->all_levels = true;
     else if (!strcmp(name, "--weld")) a->weld = true;
     else if (!strcmp(name, "--fit")) a->opt.fit = 1;
+    else if (!strcmp(name, "--no-fit")) a->opt.fit = 0;
     else if (!strcmp(name, "--json")) a->json = true;
     else if (!strcmp(name, "--quiet") || !strcmp(name, "-q")) a->quiet = true;
     else return cli_usage_error(CMD, "unknown option '%s'", name);
