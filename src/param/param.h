@@ -423,8 +423,8 @@ double srm_energy_vertex(const srm_mvp *mvp, const srm_atlas *atlas, const srm_u
 double srm_energy(const srm_mvp *mvp, const srm_atlas *atlas, const srm_uv *uv, int threads);
 
 /* The exact change of J caused by moving a set of vertices, and the triangles it flips, for
- * accepting or rejecting a region step. Begin with the old values in uv, write the new ones,
- * then call _end. The affected terms of J are those centred at a moved vertex or at one of
+ * accepting or rejecting a region step. Begin with the old values in uv, write the new ones
+ * of the moved vertices (no other vertex may change in between), then call _end. The affected terms of J are those centred at a moved vertex or at one of
  * its ring neighbours; the checked triangles are those touching a moved vertex, in every chart
  * R_b that holds their three vertices (a "new flip" is a non-positive signed area of the ρ_b
  * image in a chart where the triangle had a positive one, or was not held before). */
@@ -438,6 +438,14 @@ typedef struct srm_step_check {
     uint8_t (*positive)[3];   /* its signed area there was positive */
     uint8_t *flipped;         /* set by _end: the face has a new flip */
     double energy_before;     /* Σ srm_energy_vertex over the centres, before */
+    /* the R_b images of the parameters every term and face above reads: vertex (sorted,
+     * unique) i's image at corner k of its face, where its coordinate is positive; _end
+     * recomputes the moved ones (table indices in moved); slot: a hash table of the vertices
+     * (2^slot_bits of them, then as many rows of image) */
+    uint32_t vertex_count, moved_count;
+    uint32_t *vertex, *moved, *slot;
+    unsigned slot_bits;
+    double (*image)[3][2];
 } srm_step_check;
 
 srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo,
