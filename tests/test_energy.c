@@ -107,6 +107,12 @@ static void test_step_check_is_exact(void **state)
     assert_int_equal(srm_step_check_end(&chk, &fx.mvp, &fx.atlas, fx.uv, &after), 0);
     assert_true(j1 != j0);
     SRM_ASSERT_NEAR(after - chk.energy_before, j1 - j0, 1e-12 * j0);
+    /* its table of chart images gives the terms exactly as computed one by one, after the
+     * moves (the moved vertices' images recomputed) */
+    double sum = 0.0;
+    for (uint32_t i = 0; i < chk.centre_count; i++)
+        sum += srm_energy_vertex(&fx.mvp, &fx.atlas, fx.uv, chk.centre[i]);
+    assert_true(sum == after);
     srm_step_check_free(&chk);
     fx_free(&fx);
 }
@@ -154,6 +160,33 @@ static void test_step_check_sees_flips(void **state)
     fx_free(&fx);
 }
 
+/* The charts of every face from the vertices' images computed once are the charts computed
+ * face by face, flipped faces included. */
+static void test_face_charts_from_images(void **state)
+{
+    (void)state;
+    opt_fixture fx;
+    fx_build(&fx, FX_OCTA, 3, 1.0);
+    fx_perturb_all(&fx, 0.6); /* far enough to flip some */
+    double(*image)[3][2] = malloc(fx.topo.vertex_count * sizeof *image);
+    srm_vertex_chart_images(&fx.atlas, fx.uv, fx.topo.vertex_count, image);
+    uint32_t flipped = 0;
+    for (uint32_t f = 0; f < fx.topo.face_count; f++) {
+        uint32_t c0[3], c1[3];
+        uint8_t p0[3], p1[3];
+        srm_face_charts(&fx.topo, &fx.atlas, fx.uv, f, c0, p0);
+        srm_face_charts_from(&fx.topo, &fx.atlas, fx.uv, (const double(*)[3][2])image, f, c1, p1);
+        assert_memory_equal(c0, c1, sizeof c0);
+        for (int k = 0; k < 3; k++) {
+            if (c0[k] != SRM_NONE) assert_int_equal(p0[k], p1[k]);
+            flipped += c0[k] != SRM_NONE && !p0[k];
+        }
+    }
+    assert_true(flipped > 0);
+    free(image);
+    fx_free(&fx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +196,7 @@ int main(void)
         cmocka_unit_test(test_boundary_vertices_have_no_terms),
         cmocka_unit_test(test_step_check_is_exact),
         cmocka_unit_test(test_step_check_sees_flips),
+        cmocka_unit_test(test_face_charts_from_images),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,7 +21,8 @@
  * face with a positive coordinate (a vertex is asked for the same images by every term and
  * face around it: the table computes each once). */
 typedef struct image_table {
-    const uint32_t *slot; /* open addressing: 2^bits slots of vertex indices, SRM_NONE = free */
+    const uint32_t *slot; /* open addressing: 2^bits slots of vertex indices, SRM_NONE = free;
+                             NULL: the table has a row for every vertex, in vertex order */
     const uint32_t *index; /* per slot: the vertex's row of image */
     unsigned bits;
     const double (*image)[3][2];
@@ -34,6 +35,7 @@ static uint32_t slot_of(uint32_t v, unsigned bits)
 
 static uint32_t table_index(const image_table *t, uint32_t v)
 {
+    if (!t->slot) return v;
     const uint32_t mask = (1u << t->bits) - 1;
     uint32_t h = slot_of(v, t->bits);
     while (t->slot[h] != v) {
@@ -164,6 +166,30 @@ void srm_face_charts(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, u
     face_charts(mt, a, uv, NULL, f, chart, positive);
 }
 
+/* The images of vertex v's parameter at the corners of its face where it is positive. */
+static void corner_images(const srm_atlas *a, const srm_uv *q, double image[3][2])
+{
+    if (q->face == SRM_NONE) return;
+    for (unsigned k = 0; k < 3; k++)
+        if (q->bary[k] > 0.0) srm_chart_map_corner(a, q->face, k, q->bary, image[k]);
+}
+
+void srm_vertex_chart_images(const srm_atlas *a, const srm_uv *uv, uint32_t n,
+                             double (*image)[3][2])
+{
+#pragma omp parallel for schedule(static)
+    for (int64_t v = 0; v < (int64_t)n; v++)
+        corner_images(a, &uv[v], image[v]);
+}
+
+void srm_face_charts_from(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv,
+                          const double (*image)[3][2], uint32_t f, uint32_t chart[3],
+                          uint8_t positive[3])
+{
+    const image_table t = {NULL, NULL, 0, image};
+    face_charts(mt, a, uv, &t, f, chart, positive);
+}
+
 uint32_t srm_count_chart_flips(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv)
 {
     uint32_t flips = 0;
@@ -266,13 +292,9 @@ static bool index_table(srm_step_check *c)
     return true;
 }
 
-/* The images of table vertex i's parameter at the corners of its face where it is positive. */
 static void store_images(srm_step_check *c, const srm_atlas *a, const srm_uv *uv, uint32_t i)
 {
-    const srm_uv *q = &uv[c->vertex[i]];
-    if (q->face == SRM_NONE) return;
-    for (unsigned k = 0; k < 3; k++)
-        if (q->bary[k] > 0.0) srm_chart_map_corner(a, q->face, k, q->bary, c->image[i][k]);
+    corner_images(a, &uv[c->vertex[i]], c->image[i]);
 }
 
 /* The table's vertices: the centres, their MVP neighbours and the faces' corners. */

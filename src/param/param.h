@@ -466,6 +466,15 @@ bool srm_chart_triangle_area(const srm_atlas *a, uint32_t b, const srm_uv *uv,
  * area is positive in each. */
 void srm_face_charts(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
                      uint32_t f, uint32_t chart[3], uint8_t positive[3]);
+/* The same from the chart images of every vertex, srm_vertex_chart_images' (the same values:
+ * each vertex's images computed once instead of once per face around it). */
+void srm_face_charts_from(const srm_topo *mesh_topo, const srm_atlas *atlas, const srm_uv *uv,
+                          const double (*image)[3][2], uint32_t f, uint32_t chart[3],
+                          uint8_t positive[3]);
+/* image[v][k]: R_b of the parameter of vertex v < n for each corner b (k) of its face where its
+ * coordinate is positive (other entries unset), in parallel. */
+void srm_vertex_chart_images(const srm_atlas *atlas, const srm_uv *uv, uint32_t n,
+                             double (*image)[3][2]);
 /* Input triangles with a non-positive area in some chart that holds all three vertices (a
  * flipped triangle of the parameterization), over the whole mesh. */
 uint32_t srm_count_chart_flips(const srm_topo *mesh_topo, const srm_atlas *atlas,

@@ -252,15 +252,16 @@ static uint32_t flipped_chart(const srm_topo *mt, const srm_atlas *a, const srm_
 /* Marks the faces flipped in a chart or bad in the domain (bad[f] = 1), in parallel (each face
  * on its own: the result does not depend on the threads); returns how many, and in *flipped
  * those flipped in a chart (srm_count_chart_flips). */
-static uint32_t scan(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv, uint8_t *bad,
-                     uint32_t *flipped)
+static uint32_t scan(const srm_topo *mt, const srm_atlas *a, const srm_uv *uv,
+                     double (*image)[3][2], uint8_t *bad, uint32_t *flipped)
 {
     uint64_t flips = 0, count = 0;
+    srm_vertex_chart_images(a, uv, mt->vertex_count, image);
 #pragma omp parallel for schedule(static, 256) reduction(+ : flips, count)
     for (int64_t f = 0; f < (int64_t)mt->face_count; f++) {
         uint32_t chart[3];
         uint8_t positive[3];
-        srm_face_charts(mt, a, uv, (uint32_t)f, chart, positive);
+        srm_face_charts_from(mt, a, uv, (const double(*)[3][2])image, (uint32_t)f, chart, positive);
         bool flip = false;
         for (int k = 0; k < 3; k++) flip = flip || (chart[k] != SRM_NONE && !positive[k]);
         bad[f] = flip || bad_in_domain(mt, a, uv, (uint32_t)f);
@@ -316,8 +317,9 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
     /* failed: GIVEN_UP for a face only bad in the domain (not tried again), UNCHANGED for a
      * chart flip (tried again once a kept repair has moved a vertex of it) */
     uint8_t *given_up = srm_calloc(mt->face_count + 1, 1);
-    bool nomem = !w.mark || !w.local || !w.face_mark || !bad || !given_up;
-    uint32_t nbad = nomem ? 0 : scan(mt, a, uv, bad, &st->flips_before);
+    double(*image)[3][2] = srm_alloc_array(mt->vertex_count + 1, sizeof *image); /* for scan */
+    bool nomem = !w.mark || !w.local || !w.face_mark || !bad || !given_up || !image;
+    uint32_t nbad = nomem ? 0 : scan(mt, a, uv, image, bad, &st->flips_before);
     st->flips_after = st->flips_before;
     for (uint32_t sweep = 0; nbad && !nomem && sweep < SRM_UNTANGLE_SWEEPS; sweep++) {
         uint32_t repaired = 0;
@@ -333,8 +335,9 @@ srm_status srm_param_untangle(const srm_topo *mt, const srm_mvp *mvp, const srm_
         st->repaired_regions += repaired;
         st->sweeps = sweep + 1;
         if (!repaired || nomem) break;
-        nbad = scan(mt, a, uv, bad, &st->flips_after);
+        nbad = scan(mt, a, uv, image, bad, &st->flips_after);
     }
+    srm_free(image);
     srm_free(bad);
     srm_free(given_up);
     srm_free(w.mark);
