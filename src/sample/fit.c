@@ -307,20 +307,25 @@ static bool face_keeps(const fit_state *s, const double *moved, size_t f)
 
 /* Applies the offsets under the guard; returns the number of vertices it cut back. A face that
  * fails halves its corners' offsets (once a round), from round SRM_FIT_GUARD_ROUNDS on drops
- * them: a failing face has a corner still offset, so this ends. */
-static uint32_t apply_offsets(fit_state *s, double *moved, uint8_t *cut)
+ * them: a failing face has a corner still offset, so this ends. The faces are judged in
+ * parallel (fails: room for a flag per face); which fail decides the halving, not their order. */
+static uint32_t apply_offsets(fit_state *s, double *moved, uint8_t *cut, uint8_t *fails)
 {
     const srm_mesh *m = s->out;
-    const size_t nv = m->vertex_count;
-    memset(cut, 0, nv);
+    const int64_t nv = (int64_t)m->vertex_count, nf = (int64_t)m->face_count;
+    memset(cut, 0, (size_t)nv);
     for (unsigned round = 0;; round++) {
-        for (size_t v = 0; v < nv; v++)
+#pragma omp parallel for schedule(static)
+        for (int64_t v = 0; v < nv; v++)
             for (int c = 0; c < 3; c++)
                 moved[3 * v + c] = m->positions[3 * v + c] + s->offset[v] * s->normal[3 * v + c];
+#pragma omp parallel for schedule(static)
+        for (int64_t f = 0; f < nf; f++)
+            fails[f] = !face_keeps(s, moved, (size_t)f);
         const uint8_t mark = (uint8_t)(round % 255 + 1);
         bool all_keep = true;
-        for (size_t f = 0; f < m->face_count; f++) {
-            if (face_keeps(s, moved, f)) continue;
+        for (int64_t f = 0; f < nf; f++) {
+            if (!fails[f]) continue;
             all_keep = false;
             for (int k = 0; k < 3; k++) {
                 const uint32_t v = m->triangles[3 * f + k];
@@ -332,7 +337,7 @@ static uint32_t apply_offsets(fit_state *s, double *moved, uint8_t *cut)
         if (all_keep) break;
     }
     uint32_t limited = 0;
-    for (size_t v = 0; v < nv; v++)
+    for (int64_t v = 0; v < nv; v++)
         limited += cut[v] != 0;
     return limited;
 }
@@ -396,14 +401,16 @@ srm_status srm_fit_to_surface(const srm_mesh *input, const srm_topo *input_topo,
     }
     solve_offsets(&s);
     double *moved = srm_alloc_array(nv, 3 * sizeof *moved);
-    uint8_t *cut = srm_alloc_array(nv + 1, 1);
-    if (!moved || !cut) {
+    uint8_t *cut = srm_alloc_array(nv + 1, 1), *fails = srm_alloc_array(nf, 1);
+    if (!moved || !cut || !fails) {
         srm_free(moved);
         srm_free(cut);
+        srm_free(fails);
         free_state(&s);
         return srm_fail(err, SRM_ERR_NOMEM, "out of memory fitting the output to the input");
     }
-    stats->limited = apply_offsets(&s, moved, cut);
+    stats->limited = apply_offsets(&s, moved, cut, fails);
+    srm_free(fails);
     memcpy(out->positions, moved, 3 * nv * sizeof *moved);
     double sq = 0.0;
     for (size_t v = 0; v < nv; v++) {
