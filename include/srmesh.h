@@ -754,8 +754,9 @@ typedef struct srm_remesh_stats {
      * longer than long_edge_limit (0.35 of the tile size √(area / chart.base_vertices), in the
      * input's units) are split at their midpoints first, the halves too while longer, the
      * surface unchanged: long_edges_split in all. Not those at a spike's tip (face angles
-     * summing to under 45°, the ring around it under 3 tiles), and none when that would take more than 10 times the input's
-     * vertices and 400 per base vertex (at most 2·10⁵): then long_edges_kept counts them.
+     * summing to under 45°, the ring around it under 3 tiles), and none when that would take
+     * more than 10 times the input's vertices and 400 per base vertex (at most 2·10⁵): then
+     * long_edges_kept counts them.
      * Where the chartification ends with over twice the tiles asked for, the edges are split
      * again for those and the input chartified again (chart_reruns). */
     uint32_t long_edges_split, long_edges_kept;

@@ -360,8 +360,8 @@ static void test_refuses_output_beyond_memory(void **state)
     const double v = s->base.vertices + s->base.edges * (n - 1) + s->base.faces * (n - 1) * (n - 2) / 2;
     const double next = s->base.vertices + s->base.edges * (m - 1) + s->base.faces * (m - 1) * (m - 2) / 2;
     assert_true(r->mesh.vertex_count == (size_t)v);
-    const double bytes = opt.fit ? 420 : 200; /* per output vertex, srmesh.h */
-    assert_true(opt.fit); /* the default */
+    assert_true(opt.fit);     /* the default */
+    const double bytes = 420; /* per output vertex with the fit, srmesh.h */
     assert_true(v * bytes <= opt.memory_limit);
     assert_true(next * bytes > opt.memory_limit);
     srm_result_free(r);

@@ -292,23 +292,17 @@ static bool index_table(srm_step_check *c)
     return true;
 }
 
-static void store_images(srm_step_check *c, const srm_atlas *a, const srm_uv *uv, uint32_t i)
-{
-    corner_images(a, &uv[c->vertex[i]], c->image[i]);
-}
-
 /* The table's vertices: the centres, their MVP neighbours and the faces' corners. */
 static bool build_table(srm_step_check *c, const srm_topo *mt, const srm_mvp *mvp,
-                        const srm_atlas *a, const srm_uv *uv, uint32_t *tmp, size_t tmp_room)
+                        const srm_atlas *a, const srm_uv *uv)
 {
     size_t n = c->centre_count + 3 * (size_t)c->face_count;
     for (uint32_t i = 0; i < c->centre_count; i++)
         n += mvp->start[c->centre[i] + 1] - mvp->start[c->centre[i]];
-    uint32_t *v = srm_alloc_array(n, sizeof *v), m = 0;
-    uint32_t *sort_tmp = n <= tmp_room ? tmp : srm_alloc_array(n, sizeof *v);
-    if (!v || !sort_tmp) {
+    uint32_t *v = srm_alloc_array(n, sizeof *v), *tmp = srm_alloc_array(n, sizeof *tmp), m = 0;
+    if (!v || !tmp) {
         srm_free(v);
-        if (sort_tmp != tmp) srm_free(sort_tmp);
+        srm_free(tmp);
         return false;
     }
     for (uint32_t i = 0; i < c->centre_count; i++) {
@@ -321,12 +315,12 @@ static bool build_table(srm_step_check *c, const srm_topo *mt, const srm_mvp *mv
         for (int k = 0; k < 3; k++)
             v[m++] = mt->tri[3 * (size_t)c->face[i] + k];
     c->vertex = v;
-    c->vertex_count = sort_unique(v, sort_tmp, m);
-    if (sort_tmp != tmp) srm_free(sort_tmp);
+    c->vertex_count = sort_unique(v, tmp, m);
+    srm_free(tmp);
     c->image = srm_alloc_array(c->vertex_count, sizeof *c->image);
     if (!c->image || !index_table(c)) return false;
     for (uint32_t i = 0; i < c->vertex_count; i++)
-        store_images(c, a, uv, i);
+        corner_images(a, &uv[v[i]], c->image[i]);
     return true;
 }
 
@@ -345,7 +339,7 @@ srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo, co
     c->centre = srm_alloc_array(ncent, sizeof *c->centre);
     c->face = srm_alloc_array(nface, sizeof *c->face);
     c->moved = srm_alloc_array(moved_count, sizeof *c->moved);
-    uint32_t *tmp = srm_alloc_array(ncent + 3 * nface, sizeof *tmp);
+    uint32_t *tmp = srm_alloc_array(ncent > nface ? ncent : nface, sizeof *tmp); /* for sorting */
     if (!c->centre || !c->face || !c->moved || !tmp) goto nomem;
     uint32_t nc = 0, nf = 0;
     for (uint32_t i = 0; i < moved_count; i++) {
@@ -360,11 +354,10 @@ srm_status srm_step_check_begin(srm_step_check *c, const srm_topo *mesh_topo, co
     c->chart = srm_alloc_array(c->face_count, sizeof *c->chart);
     c->positive = srm_alloc_array(c->face_count, sizeof *c->positive);
     c->flipped = srm_calloc(c->face_count, sizeof *c->flipped);
-    if (!c->chart || !c->positive || !c->flipped ||
-        !build_table(c, mesh_topo, mvp, atlas, uv, tmp, ncent + 3 * nface))
-        goto nomem;
     srm_free(tmp);
     tmp = NULL;
+    if (!c->chart || !c->positive || !c->flipped || !build_table(c, mesh_topo, mvp, atlas, uv))
+        goto nomem;
     const image_table t = table_of(c);
     for (uint32_t i = 0; i < moved_count; i++)
         c->moved[i] = table_index(&t, moved[i]);
@@ -394,7 +387,7 @@ uint32_t srm_step_check_end(srm_step_check *c, const srm_mvp *mvp, const srm_atl
                             const srm_uv *uv, double *energy_after)
 {
     for (uint32_t i = 0; i < c->moved_count; i++) /* only they have new parameters */
-        store_images(c, atlas, uv, c->moved[i]);
+        corner_images(atlas, &uv[c->vertex[c->moved[i]]], c->image[c->moved[i]]);
     const image_table t = table_of(c);
     double e = 0.0;
     for (uint32_t i = 0; i < c->centre_count; i++)
